@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.25)
+project(ikopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(IKOPT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(IKOPT_BUILD_BENCH "Build the benchmarks (Google Benchmark, KDL)" ON)
+option(IKOPT_BUILD_TOOLS "Build the ikopt command-line program" ON)
+option(IKOPT_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
+set(IKOPT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+if(IKOPT_SANITIZE)
+  add_compile_options(-fsanitize=${IKOPT_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${IKOPT_SANITIZE})
+endif()
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+set(IKOPT_WARNINGS -Wall -Wextra -Wpedantic)
+
+# ---- the library --------------------------------------------------------------------------
+# One concept per file; each module folder contributes its sources.
+set(IKOPT_MODULES skeleton objectives constraints solver io)
+set(IKOPT_SOURCES "")
+set(IKOPT_HEADERS "")
+foreach(m ${IKOPT_MODULES})
+  file(GLOB _src CONFIGURE_DEPENDS ${m}/*.cc)
+  file(GLOB _hdr CONFIGURE_DEPENDS ${m}/*.h)
+  list(APPEND IKOPT_SOURCES ${_src})
+  list(APPEND IKOPT_HEADERS ${_hdr})
+endforeach()
+
+# The embedded default model (a copy of the Panda URDF, data/panda, Apache-2.0).
+set(IKOPT_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/data/panda/panda.urdf)
+file(READ ${IKOPT_DEFAULT_MODEL} IKOPT_DEFAULT_MODEL_TEXT)
+configure_file(io/default_model.cc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_model.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${IKOPT_DEFAULT_MODEL})
+
+add_library(ikopt ${IKOPT_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_model.cc)
+add_library(ikopt::ikopt ALIAS ikopt)
+target_include_directories(ikopt PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ikopt>)
+target_link_libraries(ikopt PUBLIC Eigen3::Eigen
+  PRIVATE Ceres::ceres NLopt::nlopt urdfdom::urdfdom_model console_bridge::console_bridge
+  nlohmann_json::nlohmann_json)
+target_compile_options(ikopt PRIVATE ${IKOPT_WARNINGS})
+set_target_properties(ikopt PROPERTIES EXPORT_NAME ikopt)
+
+# ---- install + package config -------------------------------------------------------------
+include(CMakePackageConfigHelpers)
+foreach(h ${IKOPT_HEADERS})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})
+  get_filename_component(dir ${rel} DIRECTORY)
+  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ikopt/${dir})
+endforeach()
+install(TARGETS ikopt EXPORT ikoptTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT ikoptTargets NAMESPACE ikopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ikopt)
+configure_package_config_file(cmake/ikoptConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ikoptConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ikopt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ikoptConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ikoptConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ikoptConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ikopt)
+
+# ---- program, tests, benchmarks -----------------------------------------------------------
+if(IKOPT_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(IKOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IKOPT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(IKOPT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()

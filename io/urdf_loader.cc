@@ -1,0 +1,159 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "io/urdf_loader.h"
+
+#include <console_bridge/console.h>
+
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <urdf_parser/urdf_parser.h>
+
+#include "io/default_model.h"
+
+namespace ikopt {
+namespace {
+
+// Collects urdfdom's console_bridge messages while one parse runs (the handler is global).
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+std::mutex& ParseMutex() {
+  static std::mutex m;
+  return m;
+}
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  // A NaN in <origin rpy> stays NaN here and is reported by the builder with the joint name.
+  X.linear() = q.normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string& source,
+                           const UrdfOptions& options) {
+  SkeletonBuilder builder(model.getName());
+  for (const auto& [name, link] : model.links_) {
+    Inertial inertial;
+    if (link->inertial) {
+      inertial.mass = link->inertial->mass;
+      const auto& p = link->inertial->origin.position;
+      inertial.p_LC = Eigen::Vector3d(p.x, p.y, p.z);
+      if (!std::isfinite(inertial.mass) || inertial.mass < 0.0 || !inertial.p_LC.allFinite()) {
+        return Expected<Skeleton>::Error(source + ": link '" + name +
+                                         "': <inertial> mass must be finite and >= 0");
+      }
+    }
+    builder.AddLink(name, inertial);
+  }
+  for (const auto& [name, joint] : model.joints_) {
+    JointSpec js;
+    js.name = name;
+    js.parent_link = joint->parent_link_name;
+    js.child_link = joint->child_link_name;
+    js.X_PJ = ToIsometry(joint->parent_to_joint_origin_transform);
+    js.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
+    switch (joint->type) {
+      case urdf::Joint::REVOLUTE: js.type = JointType::kRevolute; break;
+      case urdf::Joint::CONTINUOUS: js.type = JointType::kContinuous; break;
+      case urdf::Joint::PRISMATIC: js.type = JointType::kPrismatic; break;
+      case urdf::Joint::FIXED: js.type = JointType::kFixed; break;
+      case urdf::Joint::FLOATING: {
+        js.type = JointType::kFloating;
+        const char* t[3] = {"x", "y", "z"};
+        for (int k = 0; k < 3; ++k) {
+          Channel c;
+          c.translation = true;
+          c.axis = Eigen::Vector3d::Unit(k);
+          c.suffix = t[k];
+          js.channels.push_back(c);
+        }
+        const char* r[3] = {"rz", "ry", "rx"};
+        for (int k = 0; k < 3; ++k) {
+          Channel c;
+          c.axis = Eigen::Vector3d::Unit(2 - k);
+          c.suffix = r[k];
+          js.channels.push_back(c);
+        }
+        break;
+      }
+      case urdf::Joint::PLANAR:
+        return Expected<Skeleton>::Error(source + ": joint '" + name +
+                                         "': planar joints are not supported");
+      default:
+        return Expected<Skeleton>::Error(source + ": joint '" + name + "': unknown joint type");
+    }
+    if (js.type == JointType::kRevolute || js.type == JointType::kPrismatic) {
+      if (!joint->limits) {
+        return Expected<Skeleton>::Error(source + ": joint '" + name +
+                                         "': <limit> is required for revolute/prismatic joints");
+      }
+      js.lower = joint->limits->lower;
+      js.upper = joint->limits->upper;
+    }
+    if (joint->mimic) {
+      js.mimic_joint = joint->mimic->joint_name;
+      js.mimic_multiplier = joint->mimic->multiplier;
+      js.mimic_offset = joint->mimic->offset;
+    }
+    builder.AddJoint(js);
+  }
+  if (options.floating_base) builder.AddFloatingBase();
+  try {
+    return builder.Build();
+  } catch (const std::invalid_argument& e) {
+    return Expected<Skeleton>::Error(source + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& source_name,
+                                  const UrdfOptions& options) {
+  urdf::ModelInterfaceSharedPtr model;
+  std::string messages;
+  {
+    std::lock_guard<std::mutex> lock(ParseMutex());
+    CapturingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      handler.messages += std::string(handler.messages.empty() ? "" : "; ") + e.what();
+      model.reset();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    messages = handler.messages;
+  }
+  if (!model) {
+    return Expected<Skeleton>::Error(
+        source_name + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
+  }
+  return Convert(*model, source_name, options);
+}
+
+Expected<Skeleton> LoadUrdfFile(const std::string& path, const UrdfOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Expected<Skeleton>::Error(path + ": cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (ss.str().empty()) return Expected<Skeleton>::Error(path + ": empty file");
+  return LoadUrdfString(ss.str(), path, options);
+}
+
+Skeleton LoadDefaultModel(const UrdfOptions& options) {
+  auto sk = LoadUrdfString(DefaultModelUrdf(), "<embedded panda.urdf>", options);
+  return std::move(sk).value();
+}
+
+}  // namespace ikopt

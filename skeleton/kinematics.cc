@@ -1,0 +1,221 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "skeleton/kinematics.h"
+
+#include <cassert>
+#include <cmath>
+
+namespace ikopt {
+namespace {
+
+// Rotation by angle about a unit axis (Rodrigues), with a fast path for coordinate axes.
+inline Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& a, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  Eigen::Matrix3d R;
+  if (a.x() == 1.0 && a.y() == 0.0 && a.z() == 0.0) {
+    R << 1, 0, 0, 0, c, -s, 0, s, c;
+  } else if (a.y() == 1.0 && a.x() == 0.0 && a.z() == 0.0) {
+    R << c, 0, s, 0, 1, 0, -s, 0, c;
+  } else if (a.z() == 1.0 && a.x() == 0.0 && a.y() == 0.0) {
+    R << c, -s, 0, s, c, 0, 0, 0, 1;
+  } else {
+    const double t = 1.0 - c;
+    R << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
+        t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
+        t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
+  }
+  return R;
+}
+
+}  // namespace
+
+Kinematics::Kinematics(const Skeleton& skeleton)
+    : skeleton_(&skeleton),
+      q_(Eigen::VectorXd::Zero(skeleton.num_dofs())),
+      R_WS_(skeleton.num_segments(), Eigen::Matrix3d::Identity()),
+      p_WS_(skeleton.num_segments(), Eigen::Vector3d::Zero()),
+      axis_W_(skeleton.num_segments(), Eigen::Vector3d::UnitZ()) {
+  Update(q_);
+}
+
+void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  assert(q.size() == skeleton_->num_dofs());
+  q_ = q;
+  mass_sums_valid_ = false;
+  const std::vector<Segment>& segs = skeleton_->segments();
+  const int n = static_cast<int>(segs.size());
+  for (int s = 0; s < n; ++s) {
+    const Segment& seg = segs[s];
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    if (seg.parent < 0) {
+      R = seg.R_PJ;
+      p = seg.p_PJ;
+    } else {
+      const Eigen::Matrix3d& Rp = R_WS_[seg.parent];
+      R.noalias() = Rp * seg.R_PJ;
+      p.noalias() = Rp * seg.p_PJ;
+      p += p_WS_[seg.parent];
+    }
+    if (seg.dof >= 0) {
+      const double v = seg.multiplier * q_[seg.dof] + seg.offset;
+      if (seg.motion == Segment::Motion::kRotation) {
+        axis_W_[s].noalias() = R * seg.axis;
+        R_WS_[s].noalias() = R * AxisRotation(seg.axis, v);
+      } else {
+        axis_W_[s].noalias() = R * seg.axis;
+        p += v * axis_W_[s];
+        R_WS_[s] = R;
+      }
+    } else {
+      R_WS_[s] = R;
+    }
+    p_WS_[s] = p;
+  }
+}
+
+Eigen::Isometry3d Kinematics::FramePose(FrameId frame) const {
+  const FrameInfo& f = skeleton_->frame(frame);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R_WS_[f.segment];
+  X.translation() = p_WS_[f.segment];
+  if (!f.is_link) X = X * f.X_LF;
+  return X;
+}
+
+Eigen::Vector3d Kinematics::FramePosition(FrameId frame) const {
+  const FrameInfo& f = skeleton_->frame(frame);
+  if (f.is_link) return p_WS_[f.segment];
+  return p_WS_[f.segment] + R_WS_[f.segment] * f.X_LF.translation();
+}
+
+Eigen::Matrix3d Kinematics::FrameRotation(FrameId frame) const {
+  const FrameInfo& f = skeleton_->frame(frame);
+  if (f.is_link) return R_WS_[f.segment];
+  return R_WS_[f.segment] * f.X_LF.linear();
+}
+
+Eigen::Vector3d Kinematics::PointPosition(FrameId frame, const Eigen::Vector3d& p_F) const {
+  const FrameInfo& f = skeleton_->frame(frame);
+  const Eigen::Vector3d p_S = f.is_link ? p_F : Eigen::Vector3d(f.X_LF * p_F);
+  return p_WS_[f.segment] + R_WS_[f.segment] * p_S;
+}
+
+void Kinematics::AddPointJacobian(FrameId frame, const Eigen::Vector3d& p_W,
+                                  Eigen::Ref<Eigen::MatrixXd> J, double scale) const {
+  const std::vector<Segment>& segs = skeleton_->segments();
+  int s = skeleton_->frame(frame).segment;
+  if (segs[s].dof < 0) s = segs[s].motion_parent;
+  for (; s >= 0; s = segs[s].motion_parent) {
+    const Segment& seg = segs[s];
+    const double k = scale * seg.multiplier;
+    if (seg.motion == Segment::Motion::kRotation) {
+      J.col(seg.dof) += k * axis_W_[s].cross(p_W - p_WS_[s]);
+    } else {
+      J.col(seg.dof) += k * axis_W_[s];
+    }
+  }
+}
+
+void Kinematics::AddAngularJacobian(FrameId frame, Eigen::Ref<Eigen::MatrixXd> J,
+                                    double scale) const {
+  const std::vector<Segment>& segs = skeleton_->segments();
+  int s = skeleton_->frame(frame).segment;
+  if (segs[s].dof < 0) s = segs[s].motion_parent;
+  for (; s >= 0; s = segs[s].motion_parent) {
+    const Segment& seg = segs[s];
+    if (seg.motion == Segment::Motion::kRotation) {
+      J.col(seg.dof) += (scale * seg.multiplier) * axis_W_[s];
+    }
+  }
+}
+
+void Kinematics::AddDirectionJacobian(FrameId frame, const Eigen::Vector3d& v_W,
+                                      Eigen::Ref<Eigen::MatrixXd> J, double scale) const {
+  const std::vector<Segment>& segs = skeleton_->segments();
+  int s = skeleton_->frame(frame).segment;
+  if (segs[s].dof < 0) s = segs[s].motion_parent;
+  for (; s >= 0; s = segs[s].motion_parent) {
+    const Segment& seg = segs[s];
+    if (seg.motion == Segment::Motion::kRotation) {
+      J.col(seg.dof) += (scale * seg.multiplier) * axis_W_[s].cross(v_W);
+    }
+  }
+}
+
+void Kinematics::FrameJacobian(FrameId frame, Eigen::MatrixXd* J) const {
+  J->setZero(6, skeleton_->num_dofs());
+  AddPointJacobian(frame, FramePosition(frame), J->topRows<3>());
+  AddAngularJacobian(frame, J->bottomRows<3>());
+}
+
+void Kinematics::PointJacobian(FrameId frame, const Eigen::Vector3d& p_F,
+                               Eigen::MatrixXd* J) const {
+  J->setZero(3, skeleton_->num_dofs());
+  AddPointJacobian(frame, PointPosition(frame, p_F), *J);
+}
+
+void Kinematics::AngularJacobian(FrameId frame, Eigen::MatrixXd* J) const {
+  J->setZero(3, skeleton_->num_dofs());
+  AddAngularJacobian(frame, *J);
+}
+
+void Kinematics::ComputeMassSums() const {
+  if (mass_sums_valid_) return;
+  const std::vector<Segment>& segs = skeleton_->segments();
+  const int n = static_cast<int>(segs.size());
+  subtree_mc_.assign(n, Eigen::Vector3d::Zero());
+  subtree_m_.assign(n, 0.0);
+  for (int s = n - 1; s >= 0; --s) {
+    if (segs[s].mass > 0.0) {
+      subtree_m_[s] += segs[s].mass;
+      subtree_mc_[s] += segs[s].mass * (p_WS_[s] + R_WS_[s] * segs[s].p_SC);
+    }
+    const int p = segs[s].parent;
+    if (p >= 0) {
+      subtree_m_[p] += subtree_m_[s];
+      subtree_mc_[p] += subtree_mc_[s];
+    }
+  }
+  mass_sums_valid_ = true;
+}
+
+Eigen::Vector3d Kinematics::CenterOfMass() const { return CenterOfMass(skeleton_->root_frame()); }
+
+Eigen::Vector3d Kinematics::CenterOfMass(FrameId root) const {
+  ComputeMassSums();
+  const int r = skeleton_->frame(root).segment;
+  if (!(subtree_m_[r] > 0.0)) return p_WS_[r];
+  return subtree_mc_[r] / subtree_m_[r];
+}
+
+void Kinematics::CenterOfMassJacobian(Eigen::MatrixXd* J) const {
+  CenterOfMassJacobian(skeleton_->root_frame(), J);
+}
+
+void Kinematics::CenterOfMassJacobian(FrameId root, Eigen::MatrixXd* J) const {
+  ComputeMassSums();
+  J->setZero(3, skeleton_->num_dofs());
+  const std::vector<Segment>& segs = skeleton_->segments();
+  const int r = skeleton_->frame(root).segment;
+  const double M = subtree_m_[r];
+  if (!(M > 0.0)) return;
+  auto add = [&](int s, double m, const Eigen::Vector3d& mc) {
+    const Segment& seg = segs[s];
+    const double k = seg.multiplier / M;
+    if (seg.motion == Segment::Motion::kRotation) {
+      J->col(seg.dof) += k * axis_W_[s].cross(mc - m * p_WS_[s]);
+    } else {
+      J->col(seg.dof) += (k * m) * axis_W_[s];
+    }
+  };
+  // Motions inside the subtree move their own sub-subtree's mass.
+  for (int s = r; s < r + segs[r].subtree_size; ++s) {
+    if (segs[s].dof >= 0 && subtree_m_[s] > 0.0) add(s, subtree_m_[s], subtree_mc_[s]);
+  }
+  // Motions above the subtree root move all of it.
+  for (int s = segs[r].motion_parent; s >= 0; s = segs[s].motion_parent) {
+    add(s, M, subtree_mc_[r]);
+  }
+}
+
+}  // namespace ikopt

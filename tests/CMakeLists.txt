@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers (model fixtures, finite-difference checker).
+add_library(ikopt_test_support STATIC support/test_support.cc)
+target_include_directories(ikopt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(ikopt_test_support PUBLIC ikopt::ikopt GTest::gtest ${orocos_kdl_LIBRARIES}
+  urdfdom::urdfdom_model)
+target_compile_definitions(ikopt_test_support PUBLIC
+  IKOPT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  IKOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  IKOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# One executable per *_test.cc file (one suite per module concept).
+file(GLOB IKOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${IKOPT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ikopt_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_options(${name} PRIVATE ${IKOPT_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+# Extra CTest entries (install + link test, CLI tests) live in their own file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)

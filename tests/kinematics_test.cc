@@ -1,0 +1,179 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Forward kinematics against Orocos KDL on the real URDFs, and every analytic Jacobian (frame,
+// point, centre of mass) against central finite differences.
+#include "skeleton/kinematics.h"
+
+#include <gtest/gtest.h>
+
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <random>
+
+#include "tests/support/test_support.h"
+
+namespace ikopt {
+namespace {
+
+using testing::DataPath;
+
+struct ChainCase {
+  std::string file;
+  bool floating;
+  std::string base, tip;
+};
+
+// Every chain listed in ../shared/models/README.md (tests/data/MODELS.md).
+std::vector<ChainCase> Chains() {
+  return {{"panda/panda.urdf", false, "panda_link0", "panda_link8"},
+          {"panda/panda.urdf", false, "panda_link0", "panda_hand"},
+          {"panda/panda.urdf", false, "panda_link0", "panda_hand_tcp"},
+          {"ur5e/ur5e.urdf", false, "base_link", "tool0"},
+          {"ur5e/ur5e.urdf", false, "base_link", "flange"},
+          {"ur5e/ur5e.urdf", false, "world", "tool0"},
+          {"iiwa14/iiwa14_no_collision.urdf", false, "base", "iiwa_link_7"},
+          {"iiwa14/iiwa14_no_collision.urdf", false, "base", "iiwa_link_ee"},
+          {"iiwa14/iiwa14_no_collision.urdf", false, "iiwa_link_0", "iiwa_link_7"},
+          {"atlas/atlas_minimal_contact.urdf", true, "pelvis", "l_hand"},
+          {"atlas/atlas_minimal_contact.urdf", true, "pelvis", "r_hand"},
+          {"atlas/atlas_minimal_contact.urdf", true, "pelvis", "l_foot"},
+          {"atlas/atlas_minimal_contact.urdf", true, "pelvis", "r_foot"},
+          {"atlas/atlas_minimal_contact.urdf", true, "pelvis", "head"},
+          {"atlas/atlas_minimal_contact.urdf", true, "utorso", "l_hand"}};
+}
+
+TEST(Kinematics, ForwardKinematicsMatchesKdlOnEveryListedChain) {
+  std::mt19937_64 rng(42);
+  for (const ChainCase& c : Chains()) {
+    SCOPED_TRACE(c.file + " " + c.base + " -> " + c.tip);
+    const Skeleton sk = testing::LoadModel(c.file, c.floating);
+    Kinematics kin(sk);
+    const auto kdl = testing::MakeKdlChain(DataPath(c.file), c.base, c.tip);
+    KDL::ChainFkSolverPos_recursive fk(kdl.chain);
+    const FrameId base = sk.GetFrame(c.base), tip = sk.GetFrame(c.tip);
+    std::vector<int> dof_of_kdl;
+    for (const auto& n : kdl.joint_names) dof_of_kdl.push_back(sk.GetDof(n));
+    EXPECT_EQ(sk.DofsBetween(base, tip).size(), kdl.joint_names.size());
+    double worst_p = 0, worst_r = 0;
+    for (int trial = 0; trial < 1000; ++trial) {
+      const Eigen::VectorXd q = testing::RandomConfiguration(sk, rng);
+      kin.Update(q);
+      const Eigen::Isometry3d X_BT = kin.FramePose(base).inverse() * kin.FramePose(tip);
+      KDL::JntArray qk(kdl.chain.getNrOfJoints());
+      for (size_t i = 0; i < dof_of_kdl.size(); ++i) qk(i) = q[dof_of_kdl[i]];
+      KDL::Frame F;
+      ASSERT_GE(fk.JntToCart(qk, F), 0);
+      Eigen::Matrix3d R;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) R(r, k) = F.M(r, k);
+      const Eigen::Vector3d p(F.p.x(), F.p.y(), F.p.z());
+      worst_p = std::max(worst_p, (X_BT.translation() - p).norm());
+      worst_r = std::max(worst_r, Eigen::AngleAxisd(X_BT.linear().transpose() * R).angle());
+    }
+    EXPECT_LT(worst_p, 1e-12);
+    EXPECT_LT(worst_r, 1e-12);
+  }
+}
+
+TEST(Kinematics, PandaTipAtZeroMatchesPublishedPosition) {
+  const Skeleton sk = testing::LoadModel("panda/panda.urdf");
+  Kinematics kin(sk);
+  kin.Update(sk.ZeroConfiguration());
+  const Eigen::Vector3d p = kin.FramePosition(sk.GetFrame("panda_hand_tcp"));
+  EXPECT_NEAR(p.x(), 0.088, 1e-4);
+  EXPECT_NEAR(p.y(), 0.0, 1e-4);
+  EXPECT_NEAR(p.z(), 0.8226, 1e-4);
+}
+
+// Checks the frame, point and centre-of-mass Jacobians of every frame of `sk`.
+void CheckJacobians(const Skeleton& sk, int trials, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Kinematics kin(sk), kin_fd(sk);
+  const Eigen::Vector3d p_F(0.03, -0.02, 0.05);
+  for (int t = 0; t < trials; ++t) {
+    const Eigen::VectorXd q = testing::RandomConfiguration(sk, rng);
+    kin.Update(q);
+    for (int f = 0; f < sk.num_frames(); ++f) {
+      const FrameId F{f};
+      SCOPED_TRACE(sk.frame(F).name);
+      Eigen::MatrixXd J;
+      kin.FrameJacobian(F, &J);
+      // Linear rows: derivative of the origin; angular rows: ω from dR Rᵀ.
+      const Eigen::Matrix3d R0 = kin.FrameRotation(F);
+      auto pose_fd = [&](const Eigen::VectorXd& x) {
+        kin_fd.Update(x);
+        Eigen::VectorXd out(6);
+        out.head<3>() = kin_fd.FramePosition(F);
+        const Eigen::AngleAxisd aa(kin_fd.FrameRotation(F) * R0.transpose());
+        out.tail<3>() = aa.angle() * aa.axis();
+        return out;
+      };
+      EXPECT_LT(testing::RelativeError(J, testing::NumericJacobian(pose_fd, q)), 1e-6);
+      Eigen::MatrixXd Jp;
+      kin.PointJacobian(F, p_F, &Jp);
+      auto point_fd = [&](const Eigen::VectorXd& x) {
+        kin_fd.Update(x);
+        return Eigen::VectorXd(kin_fd.PointPosition(F, p_F));
+      };
+      EXPECT_LT(testing::RelativeError(Jp, testing::NumericJacobian(point_fd, q)), 1e-6);
+      if (sk.frame(F).is_link && sk.SubtreeMass(F) > 0) {
+        Eigen::MatrixXd Jc;
+        kin.CenterOfMassJacobian(F, &Jc);
+        auto com_fd = [&](const Eigen::VectorXd& x) {
+          kin_fd.Update(x);
+          return Eigen::VectorXd(kin_fd.CenterOfMass(F));
+        };
+        EXPECT_LT(testing::RelativeError(Jc, testing::NumericJacobian(com_fd, q)), 1e-6);
+      }
+    }
+  }
+}
+
+TEST(Kinematics, JacobiansMatchFiniteDifferencesOnRealModels) {
+  for (const auto& m : testing::RealModels()) {
+    SCOPED_TRACE(m.name);
+    const Skeleton sk = testing::LoadModel(m.path.substr(std::string(IKOPT_TEST_DATA_DIR).size() + 1),
+                                           m.floating_base);
+    CheckJacobians(sk, m.name == "atlas" ? 20 : 100, 7);
+  }
+}
+
+TEST(Kinematics, JacobiansMatchFiniteDifferencesOnMixedJointTypes) {
+  const Skeleton sk = testing::MixedJointSkeleton();
+  CheckJacobians(sk, 100, 11);
+}
+
+TEST(Kinematics, MimicFollowerMovesWithLeader) {
+  const Skeleton sk = testing::MixedJointSkeleton();
+  const JointInfo& j = sk.joint(sk.GetJoint("grip_mimic"));
+  ASSERT_TRUE(j.mimic_leader.has_value());
+  EXPECT_EQ(j.num_dofs, 0);
+  EXPECT_FALSE(sk.FindDof("grip_mimic").has_value());
+  Kinematics kin(sk);
+  Eigen::VectorXd q = sk.ZeroConfiguration();
+  kin.Update(q);
+  const Eigen::Vector3d a0 = kin.FramePosition(sk.GetFrame("finger_b"));
+  q[sk.GetDof("grip")] = 0.02;
+  kin.Update(q);
+  const Eigen::Vector3d a1 = kin.FramePosition(sk.GetFrame("finger_b"));
+  EXPECT_NEAR((a1 - a0).norm(), 1.5 * 0.02, 1e-12);
+}
+
+TEST(Kinematics, FloatingBaseAndBallNamesAndSizes) {
+  const Skeleton sk = testing::MixedJointSkeleton();
+  // 6 floating + slide + spin + 3 ball + elbow + grip = 13.
+  EXPECT_EQ(sk.num_dofs(), 13);
+  EXPECT_TRUE(sk.FindDof("root_x").has_value());
+  EXPECT_TRUE(sk.FindDof("shoulder_Zrotation").has_value());
+  EXPECT_TRUE(std::isinf(sk.lower_limits()[sk.GetDof("spin")]));
+}
+
+TEST(Kinematics, AtlasTreeHasThirtySixDofsAndSubtreeMass) {
+  const Skeleton sk = testing::LoadModel("atlas/atlas_minimal_contact.urdf", true);
+  EXPECT_EQ(sk.num_dofs(), 36);
+  EXPECT_GT(sk.TotalMass(), 100.0);
+  EXPECT_LT(sk.SubtreeMass(sk.GetFrame("l_uglut")), sk.TotalMass());
+  EXPECT_EQ(sk.DofsBetween(sk.GetFrame("pelvis"), sk.GetFrame("l_hand")).size(), 10u);
+}
+
+}  // namespace
+}  // namespace ikopt
