@@ -116,6 +116,22 @@ void Kinematics::AddPointJacobian(FrameId frame, const Eigen::Vector3d& p_W,
   }
 }
 
+void Kinematics::AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
+                                  Eigen::Ref<Eigen::MatrixXd> J) const {
+  const std::vector<Segment>& segs = skeleton_->segments();
+  int s = skeleton_->frame(frame).segment;
+  if (segs[s].dof < 0) s = segs[s].motion_parent;
+  for (; s >= 0; s = segs[s].motion_parent) {
+    const Segment& seg = segs[s];
+    if (seg.motion == Segment::Motion::kRotation) {
+      J.col(seg.dof).head<3>() += seg.multiplier * axis_W_[s].cross(p_W - p_WS_[s]);
+      J.col(seg.dof).tail<3>() += seg.multiplier * axis_W_[s];
+    } else {
+      J.col(seg.dof).head<3>() += seg.multiplier * axis_W_[s];
+    }
+  }
+}
+
 void Kinematics::AddAngularJacobian(FrameId frame, Eigen::Ref<Eigen::MatrixXd> J,
                                     double scale) const {
   const std::vector<Segment>& segs = skeleton_->segments();
@@ -144,8 +160,7 @@ void Kinematics::AddDirectionJacobian(FrameId frame, const Eigen::Vector3d& v_W,
 
 void Kinematics::FrameJacobian(FrameId frame, Eigen::MatrixXd* J) const {
   J->setZero(6, skeleton_->num_dofs());
-  AddPointJacobian(frame, FramePosition(frame), J->topRows<3>());
-  AddAngularJacobian(frame, J->bottomRows<3>());
+  AddFrameJacobian(frame, FramePosition(frame), *J);
 }
 
 void Kinematics::PointJacobian(FrameId frame, const Eigen::Vector3d& p_F,

@@ -59,6 +59,10 @@ class Kinematics {
   /// position-like goal; only supporting columns are touched.
   void AddPointJacobian(FrameId frame, const Eigen::Vector3d& p_W,
                         Eigen::Ref<Eigen::MatrixXd> J, double scale = 1.0) const;
+  /// Adds the 6 × n frame Jacobian [d p/dq; ω] of a point rigidly attached to frame F, currently
+  /// at world position p_W, to J in a single walk up the tree.
+  void AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
+                        Eigen::Ref<Eigen::MatrixXd> J) const;
   /// Adds scale × (angular Jacobian of frame F) to J (3 × n).
   void AddAngularJacobian(FrameId frame, Eigen::Ref<Eigen::MatrixXd> J, double scale = 1.0) const;
   /// Adds scale × d(R_WF v_F)/dq to J (3 × n) for a vector v_F fixed in frame F, i.e.

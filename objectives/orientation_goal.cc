@@ -1,0 +1,34 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "objectives/orientation_goal.h"
+
+#include "objectives/check.h"
+#include "objectives/so3.h"
+
+namespace ikopt {
+
+OrientationGoal::OrientationGoal(const Skeleton& skeleton, FrameId frame,
+                                 const Eigen::Matrix3d& R_WG)
+    : frame_(frame), R_WG_(R_WG) {
+  CheckFrame(skeleton, frame, "orientation.frame");
+  check::Rotation(R_WG, "orientation.target");
+}
+
+void OrientationGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
+                               Eigen::Ref<Eigen::MatrixXd>* J) const {
+  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame_);
+  const Eigen::Vector3d phi = so3::Log(R_WG_.transpose() * R_WF);
+  r = phi;
+  if (J) {
+    kin.AddAngularJacobian(frame_, *J);
+    const Eigen::Matrix3d M = so3::RightJacobianInverse(phi) * R_WF.transpose();
+    *J = (M * *J).eval();
+  }
+}
+
+GoalError OrientationGoal::ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const {
+  GoalError e;
+  e.rotation = r.norm();
+  return e;
+}
+
+}  // namespace ikopt

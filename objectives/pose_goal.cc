@@ -1,0 +1,46 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "objectives/pose_goal.h"
+
+#include "objectives/check.h"
+#include "objectives/so3.h"
+
+namespace ikopt {
+
+PoseGoal::PoseGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Isometry3d& X_WT,
+                   double length_scale, const Eigen::Isometry3d& X_FE)
+    : frame_(frame), X_WT_(X_WT), X_FE_(X_FE), L_(length_scale) {
+  CheckFrame(skeleton, frame, "pose.frame");
+  check::Finite(X_WT.translation(), "pose.target.position");
+  check::Rotation(X_WT.linear(), "pose.target.orientation");
+  check::Finite(X_FE.translation(), "pose.offset.position");
+  check::Rotation(X_FE.linear(), "pose.offset.orientation");
+  check::Positive(length_scale, "pose.length_scale");
+  has_offset_ = !X_FE.isApprox(Eigen::Isometry3d::Identity(), 0.0);
+}
+
+void PoseGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
+                        Eigen::Ref<Eigen::MatrixXd>* J) const {
+  Eigen::Matrix3d R_WE = kin.FrameRotation(frame_);
+  Eigen::Vector3d p_WE = kin.FramePosition(frame_);
+  if (has_offset_) {
+    p_WE += R_WE * X_FE_.translation();
+    R_WE = R_WE * X_FE_.linear();
+  }
+  const Eigen::Vector3d phi = so3::Log(X_WT_.linear().transpose() * R_WE);
+  r.head<3>() = p_WE - X_WT_.translation();
+  r.tail<3>() = L_ * phi;
+  if (J) {
+    kin.AddFrameJacobian(frame_, p_WE, *J);
+    const Eigen::Matrix3d M = L_ * so3::RightJacobianInverse(phi) * R_WE.transpose();
+    J->bottomRows<3>() = (M * J->bottomRows<3>()).eval();
+  }
+}
+
+GoalError PoseGoal::ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const {
+  GoalError e;
+  e.position = r.head<3>().norm();
+  e.rotation = r.tail<3>().norm() / L_;
+  return e;
+}
+
+}  // namespace ikopt

@@ -1,0 +1,136 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "solver/lm_solver.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace ikopt {
+
+std::string LmSolver::Unsupported(const ProblemEvaluator& ev) const {
+  if (!ev.problem().linear_constraints().empty()) {
+    return "lm: linear constraints are not supported by the lean LM path; use --solver nlopt "
+           "(or default, which routes constrained problems to nlopt)";
+  }
+  if (ev.num_hard_residuals() > 0) {
+    return "lm: hard goals (nonlinear constraints) need --solver nlopt";
+  }
+  return "";
+}
+
+LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
+                                const LocalBudget& budget) {
+  LocalOutcome out;
+  const int k = ev.num_variables();
+  const Eigen::VectorXd& lo = ev.lower();
+  const Eigen::VectorXd& hi = ev.upper();
+  const SolverOptions& opt = ev.options();
+  const int eval_start = ev.evaluations();
+  auto evals_left = [&] {
+    return budget.max_evaluations <= 0 || ev.evaluations() - eval_start < budget.max_evaluations;
+  };
+  x_ = x0;
+  out.x = x_;
+  if (!ev.Evaluate(x_, &r_, &J_)) {
+    out.stop = LocalOutcome::Stop::kNumerical;
+    out.message = "lm: non-finite residual or Jacobian at the start point";
+    return out;
+  }
+  if (k == 0 || ev.GoalsMet(r_)) {
+    out.stop = k == 0 ? LocalOutcome::Stop::kStationary : LocalOutcome::Stop::kGoalsMet;
+    return out;
+  }
+  double cost = 0.5 * r_.squaredNorm();
+  H_.noalias() = J_.transpose() * J_;
+  g_.noalias() = J_.transpose() * r_;
+  double mu = 1e-3 * std::max(H_.diagonal().maxCoeff(), 1e-12);
+  double nu = 2.0;
+  std::vector<int> free_idx;
+  free_idx.reserve(k);
+  for (int it = 0; it < budget.max_iterations; ++it) {
+    out.iterations = it + 1;
+    if (budget.TimeUp()) {
+      out.stop = LocalOutcome::Stop::kTime;
+      out.x = x_;
+      return out;
+    }
+    // Active set and projected gradient.
+    free_idx.clear();
+    double pg = 0.0;
+    for (int i = 0; i < k; ++i) {
+      const bool at_lo = x_[i] <= lo[i] && g_[i] > 0.0;
+      const bool at_hi = x_[i] >= hi[i] && g_[i] < 0.0;
+      if (!at_lo && !at_hi) {
+        free_idx.push_back(i);
+        pg = std::max(pg, std::abs(g_[i]));
+      }
+    }
+    if (pg <= opt.gradient_tolerance) {
+      out.stop = LocalOutcome::Stop::kStationary;
+      break;
+    }
+    const int nf = static_cast<int>(free_idx.size());
+    A_.resize(nf, nf);
+    delta_.resize(nf);
+    for (int a = 0; a < nf; ++a) {
+      for (int b = 0; b < nf; ++b) A_(a, b) = H_(free_idx[a], free_idx[b]);
+      A_(a, a) += mu;
+      delta_[a] = -g_[free_idx[a]];
+    }
+    Eigen::LLT<Eigen::MatrixXd> llt(A_);
+    if (llt.info() != Eigen::Success) {
+      mu *= nu;
+      nu *= 2.0;
+      continue;
+    }
+    llt.solveInPlace(delta_);
+    x_try_ = x_;
+    for (int a = 0; a < nf; ++a) {
+      const int i = free_idx[a];
+      x_try_[i] = std::min(hi[i], std::max(lo[i], x_[i] + delta_[a]));
+    }
+    const Eigen::VectorXd d = x_try_ - x_;
+    const double dn = d.norm();
+    if (dn <= opt.step_tolerance * (x_.norm() + opt.step_tolerance)) {
+      out.stop = LocalOutcome::Stop::kStationary;
+      break;
+    }
+    if (!evals_left()) {
+      out.stop = LocalOutcome::Stop::kIterations;
+      break;
+    }
+    const bool finite = ev.Evaluate(x_try_, &r_try_, &J_try_);
+    const double cost_try = finite ? 0.5 * r_try_.squaredNorm() : INFINITY;
+    const double pred = -(g_.dot(d) + 0.5 * d.dot(H_ * d));
+    const double rho = pred > 0.0 ? (cost - cost_try) / pred : -1.0;
+    if (finite && cost_try < cost && rho > 0.0) {
+      x_.swap(x_try_);
+      r_.swap(r_try_);
+      J_.swap(J_try_);
+      cost = cost_try;
+      if (ev.GoalsMet(r_)) {
+        out.stop = LocalOutcome::Stop::kGoalsMet;
+        out.x = x_;
+        return out;
+      }
+      H_.noalias() = J_.transpose() * J_;
+      g_.noalias() = J_.transpose() * r_;
+      const double t = 2.0 * rho - 1.0;
+      mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
+      nu = 2.0;
+    } else {
+      mu *= nu;
+      nu *= 2.0;
+      if (mu > 1e12 * std::max(1.0, H_.diagonal().maxCoeff())) {
+        out.stop = LocalOutcome::Stop::kStationary;
+        break;
+      }
+    }
+    if (it + 1 == budget.max_iterations) out.stop = LocalOutcome::Stop::kIterations;
+  }
+  if (budget.max_iterations == 0) out.stop = LocalOutcome::Stop::kIterations;
+  out.x = x_;
+  return out;
+}
+
+}  // namespace ikopt

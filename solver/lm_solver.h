@@ -1,0 +1,40 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// LmSolver ("lm"): the lean path for small dense problems. A projected Levenberg–Marquardt
+// method with an active set, written for ~7–40 variables where a full ceres::Solve set-up
+// (~35 µs) would dominate a ~0.5 µs kinematics pass.
+//
+// One iteration at x (bounds l ≤ x ≤ u, stacked residual r, Jacobian J, g = Jᵀr, H = JᵀJ):
+//   1. active set A = { i : x_i = l_i and g_i > 0, or x_i = u_i and g_i < 0 } (the bound is
+//      binding: the descent direction points out of the box); free set F = the rest;
+//   2. solve (H_FF + μ I) δ_F = −g_F by Cholesky, δ_A = 0;
+//   3. trial x' = P(x + δ), P the projection onto the box (a bound-constrained step: the
+//      trial point is feasible by construction, nothing is clamped after acceptance);
+//   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ dᵀHd), d = x' − x; accept if ρ > 0 and
+//      update μ as Nielsen (μ ← μ max(⅓, 1 − (2ρ − 1)³)); else μ ← μ ν, ν ← 2ν.
+// Stops when every goal is within tolerance, at a stationary point (projected gradient or
+// step below tolerance, or μ beyond 1e12 relative: no descent possible), or at the budget.
+// Linear constraints and hard goals are not supported (Unsupported() says so; "default" routes
+// such problems to NLopt SLSQP).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "solver/local_solver.h"
+
+namespace ikopt {
+
+class LmSolver final : public LocalSolver {
+ public:
+  std::string name() const override { return "lm"; }
+  std::string Unsupported(const ProblemEvaluator& ev) const override;
+  LocalOutcome Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
+                        const LocalBudget& budget) override;
+
+ private:
+  // Scratch kept between attempts (no allocation in the loop once sized).
+  Eigen::VectorXd r_, r_try_, g_, delta_, x_, x_try_;
+  Eigen::MatrixXd J_, J_try_, H_, A_;
+};
+
+}  // namespace ikopt

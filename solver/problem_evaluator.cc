@@ -1,0 +1,204 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "solver/problem_evaluator.h"
+
+#include <cmath>
+
+namespace ikopt {
+
+ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& options)
+    : problem_(&problem), options_(&options), kin_(problem.skeleton()) {
+  const Skeleton& sk = problem.skeleton();
+  const int n = sk.num_dofs();
+  const JointBounds& b = problem.bounds();
+  if (problem.seed().size() != n) {
+    error_ = "seed: has " + std::to_string(problem.seed().size()) + " values, the skeleton " +
+             std::to_string(n) + " DOF";
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(problem.seed()[i])) {
+      error_ = "seed: value of '" + sk.dof_name(i) + "' is not finite";
+      return;
+    }
+    if (std::isnan(b.lower()[i]) || std::isnan(b.upper()[i]) || b.lower()[i] > b.upper()[i]) {
+      error_ = "bounds of '" + sk.dof_name(i) + "': NaN or lower > upper";
+      return;
+    }
+  }
+  auto positive_or_zero = [](double x) { return std::isfinite(x) && x >= 0.0; };
+  if (!positive_or_zero(options.position_tolerance) ||
+      !positive_or_zero(options.rotation_tolerance) ||
+      !positive_or_zero(options.other_tolerance) ||
+      !positive_or_zero(options.constraint_tolerance)) {
+    error_ = "options: tolerances must be finite and >= 0";
+    return;
+  }
+  if (options.max_iterations < 0 || options.max_evaluations < 0 || options.max_restarts < 0 ||
+      options.num_solutions < 1 || !(options.time_limit_s >= 0.0)) {
+    error_ = "options: negative budget (max_iterations, max_evaluations, max_restarts, "
+             "time_limit_s) or num_solutions < 1";
+    return;
+  }
+  q_fixed_ = problem.seed();
+  for (int i = 0; i < n; ++i) {
+    if (b.is_locked(i)) {
+      q_fixed_[i] = b.lower()[i];
+      all_free_ = false;
+    } else {
+      free_.push_back(i);
+    }
+  }
+  lower_.resize(free_.size());
+  upper_.resize(free_.size());
+  for (size_t k = 0; k < free_.size(); ++k) {
+    lower_[k] = b.lower()[free_[k]];
+    upper_[k] = b.upper()[free_[k]];
+  }
+  for (const Term& t : problem.terms()) {
+    Compiled c;
+    c.term = &t;
+    c.size = t.objective->num_residuals();
+    c.sqrt_w = std::sqrt(t.weight);
+    c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
+    c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
+    if (t.hard) {
+      c.row = m_hard_;
+      m_hard_ += c.size;
+      hard_.push_back(c);
+    } else {
+      c.row = m_;
+      m_ += c.size;
+      soft_.push_back(c);
+    }
+  }
+  if (!all_free_) J_full_.resize(m_, n);
+}
+
+Eigen::VectorXd ProblemEvaluator::Full(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  if (all_free_) return x;
+  Eigen::VectorXd q = q_fixed_;
+  for (size_t k = 0; k < free_.size(); ++k) q[free_[k]] = x[k];
+  return q;
+}
+
+Eigen::VectorXd ProblemEvaluator::Reduce(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (all_free_) return q;
+  Eigen::VectorXd x(free_.size());
+  for (size_t k = 0; k < free_.size(); ++k) x[k] = q[free_[k]];
+  return x;
+}
+
+bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
+                                Eigen::MatrixXd* J) {
+  ++evaluations_;
+  if (all_free_) {
+    kin_.Update(x);
+  } else {
+    kin_.Update(Full(x));
+  }
+  r->resize(m_);
+  Eigen::MatrixXd* Jt = nullptr;
+  if (J) {
+    Jt = all_free_ ? J : &J_full_;
+    Jt->setZero(m_, skeleton().num_dofs());
+  }
+  for (const Compiled& c : soft_) {
+    auto rs = r->segment(c.row, c.size);
+    if (Jt) {
+      Eigen::Ref<Eigen::MatrixXd> Jb = Jt->middleRows(c.row, c.size);
+      c.term->objective->Evaluate(kin_, rs, &Jb);
+      if (c.sqrt_w != 1.0) Jb *= c.sqrt_w;
+    } else {
+      c.term->objective->Evaluate(kin_, rs, nullptr);
+    }
+    if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
+  }
+  if (J && !all_free_) {
+    J->resize(m_, free_.size());
+    for (size_t k = 0; k < free_.size(); ++k) J->col(k) = J_full_.col(free_[k]);
+  }
+  if (!r->allFinite()) return false;
+  if (J && !J->allFinite()) return false;
+  return true;
+}
+
+bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                    Eigen::VectorXd* c, Eigen::MatrixXd* Jc) {
+  kin_.Update(Full(x));
+  c->resize(m_hard_);
+  Eigen::MatrixXd Jf;
+  if (Jc) Jf.setZero(m_hard_, skeleton().num_dofs());
+  for (const Compiled& h : hard_) {
+    auto cs = c->segment(h.row, h.size);
+    if (Jc) {
+      Eigen::Ref<Eigen::MatrixXd> Jb = Jf.middleRows(h.row, h.size);
+      h.term->objective->Evaluate(kin_, cs, &Jb);
+    } else {
+      h.term->objective->Evaluate(kin_, cs, nullptr);
+    }
+  }
+  if (Jc) {
+    Jc->resize(m_hard_, free_.size());
+    for (size_t k = 0; k < free_.size(); ++k) Jc->col(k) = Jf.col(free_[k]);
+  }
+  return c->allFinite() && (!Jc || Jc->allFinite());
+}
+
+bool ProblemEvaluator::Within(const Compiled& c,
+                              const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const {
+  if (c.term->objective->is_preference()) return true;
+  const GoalError e = c.term->objective->ErrorOf(r_unweighted);
+  if (c.term->hard) {
+    return r_unweighted.size() == 0 ||
+           r_unweighted.cwiseAbs().maxCoeff() <= c.term->hard_tolerance;
+  }
+  return e.position <= c.pos_tol && e.rotation <= c.rot_tol &&
+         e.other <= options_->other_tolerance;
+}
+
+bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
+  for (const Compiled& c : soft_) {
+    if (c.term->objective->is_preference()) continue;
+    if (c.sqrt_w == 0.0) continue;  // a zero-weight goal is switched off
+    if (!Within(c, r.segment(c.row, c.size) / c.sqrt_w)) return false;
+  }
+  return true;
+}
+
+void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
+  kin_.Update(q);
+  result->terms.clear();
+  result->cost = 0.0;
+  for (const Term& t : problem_->terms()) {
+    TermReport rep;
+    rep.name = t.name;
+    rep.type = t.objective->type();
+    rep.weight = t.weight;
+    rep.hard = t.hard;
+    rep.preference = t.objective->is_preference();
+    EvaluateObjective(*t.objective, kin_, &rep.residual, nullptr);
+    rep.cost = t.weight * rep.residual.squaredNorm();
+    rep.error = t.objective->ErrorOf(rep.residual);
+    Compiled c{&t, 0, 0, std::sqrt(t.weight),
+               t.position_tolerance >= 0 ? t.position_tolerance : options_->position_tolerance,
+               t.rotation_tolerance >= 0 ? t.rotation_tolerance : options_->rotation_tolerance};
+    rep.satisfied = (t.weight == 0.0 && !t.hard) || Within(c, rep.residual);
+    if (!t.hard) result->cost += rep.cost;
+    result->terms.push_back(std::move(rep));
+  }
+  result->max_constraint_violation = std::max(problem_->bounds().Violation(q),
+                                              problem_->linear_constraints().MaxViolation(q));
+}
+
+bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q) {
+  SolveResult tmp;
+  Report(q, &tmp);
+  if (problem_->bounds().Violation(q) > 0.0) return false;
+  if (problem_->linear_constraints().MaxViolation(q) > options_->constraint_tolerance) return false;
+  for (const TermReport& t : tmp.terms) {
+    if (!t.satisfied) return false;
+  }
+  return true;
+}
+
+}  // namespace ikopt

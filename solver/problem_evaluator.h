@@ -1,0 +1,87 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// ProblemEvaluator: the compiled form of a Problem that every backend works on.
+//
+// Variables: x ∈ R^k are the free DOF (locked DOF, lower == upper, removed and held exactly);
+// θ = Full(x) puts them back. Stacked residual of the soft terms:
+//   r(x) = [√w₁ r₁(θ); √w₂ r₂(θ); …],   cost = ½|r|²  (= ½ G(θ)),   J = ∂r/∂x (m × k),
+// one forward-kinematics pass per evaluation shared by all terms. Hard terms are evaluated
+// separately (constraints for NLopt).
+//
+// Thread-safety: one evaluator per thread (it owns a Kinematics workspace and scratch).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "solver/problem.h"
+#include "solver/solve_result.h"
+#include "solver/solver_options.h"
+
+namespace ikopt {
+
+class ProblemEvaluator {
+ public:
+  /// Compiles the problem. Never throws; check error() (names the field at fault) before use.
+  ProblemEvaluator(const Problem& problem, const SolverOptions& options);
+
+  const std::string& error() const { return error_; }
+  const Problem& problem() const { return *problem_; }
+  const SolverOptions& options() const { return *options_; }
+  const Skeleton& skeleton() const { return problem_->skeleton(); }
+
+  int num_variables() const { return static_cast<int>(free_.size()); }
+  int num_residuals() const { return m_; }
+  int num_hard_residuals() const { return m_hard_; }
+  const Eigen::VectorXd& lower() const { return lower_; }  ///< bounds of x
+  const Eigen::VectorXd& upper() const { return upper_; }
+  const std::vector<int>& free_dofs() const { return free_; }
+
+  /// θ from x (locked DOF at their value).
+  Eigen::VectorXd Full(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// x from θ.
+  Eigen::VectorXd Reduce(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Stacked weighted residual r (size m) and, if J != nullptr, J (m × k). Returns false if a
+  /// term produced a non-finite value (numerical failure). Counts one evaluation.
+  bool Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
+                Eigen::MatrixXd* J);
+  /// Hard-term residuals c (size num_hard_residuals) and their Jacobian (× k).
+  bool EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* c,
+                    Eigen::MatrixXd* Jc);
+  /// True if every non-preference soft term of the last-evaluated stacked residual r is within
+  /// its tolerance (hard terms and linear constraints are checked by the driver).
+  bool GoalsMet(const Eigen::VectorXd& r) const;
+  /// Full report at θ: per-term residuals, costs, errors, satisfaction; constraint violation.
+  void Report(const Eigen::VectorXd& q, SolveResult* result);
+  /// True if θ satisfies every goal, hard term, bound and linear constraint.
+  bool Feasible(const Eigen::VectorXd& q);
+
+  int evaluations() const { return evaluations_; }
+
+ private:
+  struct Compiled {
+    const Term* term;
+    int row;    // first row in r (soft) or c (hard)
+    int size;
+    double sqrt_w;
+    double pos_tol, rot_tol;
+  };
+  bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
+
+  const Problem* problem_;
+  const SolverOptions* options_;
+  std::string error_;
+  Kinematics kin_;
+  std::vector<Compiled> soft_, hard_;
+  std::vector<int> free_;
+  bool all_free_ = true;
+  Eigen::VectorXd q_fixed_;  // θ with the locked DOF set
+  Eigen::VectorXd lower_, upper_;
+  int m_ = 0, m_hard_ = 0;
+  Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked
+  int evaluations_ = 0;
+};
+
+}  // namespace ikopt

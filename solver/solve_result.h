@@ -1,0 +1,57 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// SolveResult: the honest answer of a solve. Success is re-checked by ikopt against the
+// tolerances and the bounds, never taken from a backend's return code.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "objectives/objective.h"
+
+namespace ikopt {
+
+enum class SolveStatus {
+  kConverged,         ///< every goal within tolerance, every constraint held
+  kBestEffort,        ///< attempts reached stationary points without meeting the goals
+                      ///< (unreachable or conflicting goals): the closest pose found
+  kIterationLimit,    ///< iteration/evaluation budget ran out while still progressing
+  kTimeLimit,         ///< the optional wall-clock limit ran out
+  kInvalidInput,      ///< the problem or options are malformed (message names the field)
+  kNumericalFailure,  ///< a backend failed numerically (NaN guarded, message says where)
+};
+
+const char* SolveStatusName(SolveStatus status);
+
+/// Per-term report at the returned θ.
+struct TermReport {
+  std::string name;
+  std::string type;
+  double weight = 1.0;
+  bool hard = false;
+  bool preference = false;
+  Eigen::VectorXd residual;  ///< unweighted
+  double cost = 0.0;         ///< weight · |r|²
+  GoalError error;
+  bool satisfied = false;    ///< within tolerance (preferences: always true)
+};
+
+struct [[nodiscard]] SolveResult {
+  Eigen::VectorXd q;  ///< full configuration (num_dofs), within the bounds
+  SolveStatus status = SolveStatus::kInvalidInput;
+  std::string message;
+  double cost = 0.0;  ///< Σ weight · |r|² over soft terms at q
+  std::vector<TermReport> terms;
+  double max_constraint_violation = 0.0;  ///< bounds and linear constraints
+  int iterations = 0;
+  int evaluations = 0;
+  int restarts = 0;  ///< attempts after the first
+  double time_s = 0.0;
+  /// With SolverOptions::num_solutions > 1: distinct converged solutions (q is the first).
+  std::vector<Eigen::VectorXd> solutions;
+
+  bool converged() const { return status == SolveStatus::kConverged; }
+};
+
+}  // namespace ikopt

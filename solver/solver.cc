@@ -1,0 +1,257 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// The shared restart driver: seeds, modes, budgets, the success re-check, the SolveResult.
+#include "solver/solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <random>
+
+#include "solver/backends.h"
+
+namespace ikopt {
+
+const char* SolveModeName(SolveMode mode) {
+  switch (mode) {
+    case SolveMode::kSpeed: return "speed";
+    case SolveMode::kDistance: return "distance";
+    case SolveMode::kBest: return "best";
+  }
+  return "unknown";
+}
+
+const char* SolveStatusName(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kBestEffort: return "best-effort";
+    case SolveStatus::kIterationLimit: return "iteration-limit";
+    case SolveStatus::kTimeLimit: return "time-limit";
+    case SolveStatus::kInvalidInput: return "invalid-input";
+    case SolveStatus::kNumericalFailure: return "numerical-failure";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// Random start within the bounds; unbounded DOF draw around the seed (±π rad, ±1 m).
+Eigen::VectorXd RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x_seed,
+                            std::mt19937_64& rng) {
+  Eigen::VectorXd x(ev.num_variables());
+  for (int k = 0; k < x.size(); ++k) {
+    const double span = ev.skeleton().dof_is_translation(ev.free_dofs()[k]) ? 1.0 : M_PI;
+    double lo = ev.lower()[k], hi = ev.upper()[k];
+    if (!std::isfinite(lo)) lo = std::isfinite(hi) ? std::min(hi, x_seed[k]) - span : x_seed[k] - span;
+    if (!std::isfinite(hi)) hi = std::max(lo, x_seed[k]) + span;
+    // uniform_real_distribution is implementation-defined; build it from raw bits instead so
+    // results are identical across standard libraries.
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    x[k] = lo + u * (hi - lo);
+  }
+  return x;
+}
+
+bool Constrained(const Problem& p) {
+  if (!p.linear_constraints().empty()) return true;
+  for (const Term& t : p.terms()) {
+    if (t.hard) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Solver::Solver(std::unique_ptr<LocalSolver> local) : local_(std::move(local)) {}
+
+std::string Solver::name() const { return is_default_ ? "default" : local_->name(); }
+
+SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  SolveResult result;
+  auto finish = [&](SolveResult&& r) {
+    r.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return std::move(r);
+  };
+  try {
+    ProblemEvaluator ev(problem, options);
+    result.q = problem.seed();
+    if (!ev.error().empty()) {
+      result.status = SolveStatus::kInvalidInput;
+      result.message = ev.error();
+      return finish(std::move(result));
+    }
+    LocalSolver* ls = local_.get();
+    if (is_default_ && fallback_ && Constrained(problem)) ls = fallback_.get();
+    if (const std::string why = ls->Unsupported(ev); !why.empty()) {
+      result.status = SolveStatus::kInvalidInput;
+      result.message = why;
+      return finish(std::move(result));
+    }
+    std::string notes;
+    const Eigen::VectorXd x_raw = ev.Reduce(problem.seed());
+    const Eigen::VectorXd x_seed = x_raw.cwiseMax(ev.lower()).cwiseMin(ev.upper());
+    if (x_seed != x_raw) notes = "seed was outside the bounds and was projected onto them; ";
+
+    ls->Prepare(ev);
+    std::mt19937_64 rng(options.seed);
+    LocalBudget budget;
+    budget.max_iterations = options.max_iterations;
+    if (options.time_limit_s > 0.0) {
+      budget.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options.time_limit_s));
+    }
+
+    struct Candidate {
+      Eigen::VectorXd q;
+      double cost = std::numeric_limits<double>::infinity();
+      LocalOutcome::Stop stop = LocalOutcome::Stop::kNumerical;
+      std::string message;
+    };
+    Candidate best_any;            // lowest cost over all attempts (for best-effort)
+    std::vector<Candidate> solved;  // distinct feasible solutions, in order found
+    bool time_up = false, out_of_evals = false;
+    int numerical = 0, attempts = 0;
+    LocalOutcome::Stop last_stop = LocalOutcome::Stop::kStationary;
+    SolveResult probe;
+    for (int a = 0; a <= options.max_restarts; ++a) {
+      if (budget.TimeUp() && a > 0) {
+        time_up = true;
+        break;
+      }
+      if (options.max_evaluations > 0) {
+        const int left = options.max_evaluations - ev.evaluations();
+        if (left <= 0) {
+          out_of_evals = true;
+          break;
+        }
+        budget.max_evaluations = left;
+      }
+      const Eigen::VectorXd x0 = a == 0 ? x_seed : RandomStart(ev, x_seed, rng);
+      LocalOutcome out = ls->Minimize(ev, x0, budget);
+      ++attempts;
+      result.iterations += out.iterations;
+      last_stop = out.stop;
+      if (out.stop == LocalOutcome::Stop::kNumerical || out.x.size() != ev.num_variables() ||
+          !out.x.allFinite()) {
+        ++numerical;
+        if (best_any.message.empty()) best_any.message = out.message;
+        continue;
+      }
+      Candidate c;
+      c.q = ev.Full(out.x);
+      c.stop = out.stop;
+      c.message = out.message;
+      const bool feasible = ev.Feasible(c.q);
+      ev.Report(c.q, &probe);
+      c.cost = probe.cost;
+      if (!(c.cost >= best_any.cost)) best_any = c;
+      if (feasible) {
+        bool distinct = true;
+        for (const Candidate& s : solved) {
+          if ((s.q - c.q).cwiseAbs().maxCoeff() < options.distinct_tolerance) distinct = false;
+        }
+        if (distinct) solved.push_back(c);
+        if (options.mode == SolveMode::kSpeed &&
+            static_cast<int>(solved.size()) >= options.num_solutions) {
+          break;
+        }
+      }
+      if (out.stop == LocalOutcome::Stop::kTime) {
+        time_up = true;
+        break;
+      }
+    }
+    result.restarts = std::max(0, attempts - 1);
+    result.evaluations = ev.evaluations();
+
+    if (!solved.empty()) {
+      size_t pick = 0;
+      const Eigen::VectorXd& q_seed = problem.seed();
+      for (size_t i = 1; i < solved.size(); ++i) {
+        if (options.mode == SolveMode::kDistance &&
+            (solved[i].q - q_seed).norm() < (solved[pick].q - q_seed).norm()) {
+          pick = i;
+        }
+        if (options.mode == SolveMode::kBest && solved[i].cost < solved[pick].cost) pick = i;
+      }
+      if (options.mode == SolveMode::kDistance) {
+        std::stable_sort(solved.begin(), solved.end(), [&](const Candidate& x, const Candidate& y) {
+          return (x.q - q_seed).norm() < (y.q - q_seed).norm();
+        });
+        pick = 0;
+      } else if (options.mode == SolveMode::kBest) {
+        std::stable_sort(solved.begin(), solved.end(),
+                         [](const Candidate& x, const Candidate& y) { return x.cost < y.cost; });
+        pick = 0;
+      }
+      result.q = solved[pick].q;
+      result.status = SolveStatus::kConverged;
+      for (size_t i = 0; i < solved.size() && static_cast<int>(i) < options.num_solutions; ++i) {
+        result.solutions.push_back(solved[i].q);
+      }
+      result.message = notes + "converged after " + std::to_string(attempts) + " attempt(s)";
+    } else if (best_any.q.size() == 0) {
+      result.q = problem.seed();
+      result.status = time_up ? SolveStatus::kTimeLimit : SolveStatus::kNumericalFailure;
+      result.message = notes + (time_up ? "time limit before any attempt finished"
+                                        : "every attempt failed numerically: " + best_any.message);
+      if (numerical == 0 && !time_up) {
+        result.status = SolveStatus::kIterationLimit;
+        result.message = notes + "no attempt could run within the budget";
+      }
+      result.q = ev.Full(x_seed);
+    } else {
+      result.q = best_any.q;
+      if (time_up) {
+        result.status = SolveStatus::kTimeLimit;
+        result.message = notes + "time limit reached; closest pose found returned";
+      } else if (best_any.stop == LocalOutcome::Stop::kIterations || out_of_evals ||
+                 (last_stop == LocalOutcome::Stop::kIterations &&
+                  best_any.stop != LocalOutcome::Stop::kStationary)) {
+        result.status = SolveStatus::kIterationLimit;
+        result.message = notes + "iteration/evaluation budget used up before the goals were met";
+      } else {
+        result.status = SolveStatus::kBestEffort;
+        result.message = notes + "goals not met after " + std::to_string(attempts) +
+                         " attempt(s) (unreachable or conflicting): closest pose found";
+      }
+      if (!best_any.message.empty()) result.message += " [" + best_any.message + "]";
+    }
+    ev.Report(result.q, &result);
+    if (result.status == SolveStatus::kConverged) {
+      result.solutions.front() = result.q;
+    }
+    return finish(std::move(result));
+  } catch (const std::exception& e) {
+    result.status = SolveStatus::kNumericalFailure;
+    result.message = std::string("internal error: ") + e.what();
+  } catch (...) {
+    result.status = SolveStatus::kNumericalFailure;
+    result.message = "internal error (unknown exception)";
+  }
+  if (result.q.size() != problem.skeleton().num_dofs()) result.q = problem.seed();
+  return finish(std::move(result));
+}
+
+std::unique_ptr<Solver> MakeSolver(const std::string& name) {
+  if (name == "default") {
+    auto s = std::make_unique<Solver>(MakeLocalSolver("lm"));
+    s->fallback_ = MakeLocalSolver("nlopt");
+    s->is_default_ = true;
+    return s;
+  }
+  auto local = MakeLocalSolver(name);
+  if (!local) return nullptr;
+  return std::make_unique<Solver>(std::move(local));
+}
+
+std::vector<std::string> SolverNames() {
+  std::vector<std::string> names = {"default"};
+  for (const std::string& n : LocalSolverNames()) names.push_back(n);
+  return names;
+}
+
+}  // namespace ikopt

@@ -1,0 +1,50 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Solver: a backend behind one interface. Solve() never throws and never aborts; it returns
+// an honest SolveResult (status re-checked against tolerances and bounds by ikopt).
+//
+// Thread-safety: a Solver object is used by one thread at a time (it keeps scratch between
+// solves); many solvers may share one Skeleton and one Problem.
+//
+// Names (MakeSolver):
+//   "default"       the recommended backend: "lm" when the problem has no linear constraints
+//                   and no hard goals, else "nlopt" (SLSQP)
+//   "lm"            lean projected Levenberg–Marquardt, dense, small problems (solver/lm_solver.h)
+//   "ceres", "ceres-dogleg"                       Ceres Solver trust region (solver/ceres_solver.h)
+//   "nlopt", "nlopt-slsqp", "nlopt-lbfgs", "nlopt-mma", "nlopt-ccsaq"          (solver/nlopt_solver.h)
+//   Jacobian-method baselines: "jt", "pinv", "dls", "dls-adaptive", "sdls"     (solver/jacobian_methods.h)
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/local_solver.h"
+#include "solver/problem.h"
+#include "solver/solve_result.h"
+#include "solver/solver_options.h"
+
+namespace ikopt {
+
+class Solver {
+ public:
+  /// Wraps a local solver in the shared restart driver.
+  explicit Solver(std::unique_ptr<LocalSolver> local);
+  virtual ~Solver() = default;
+  std::string name() const;
+  /// Solves. Never throws.
+  [[nodiscard]] SolveResult Solve(const Problem& problem, const SolverOptions& options);
+
+ private:
+  std::unique_ptr<LocalSolver> local_;
+  std::unique_ptr<LocalSolver> fallback_;  // "default": nlopt for constrained problems
+  bool is_default_ = false;
+  friend std::unique_ptr<Solver> MakeSolver(const std::string& name);
+};
+
+/// Creates a solver by name (see above). Returns nullptr for an unknown name.
+std::unique_ptr<Solver> MakeSolver(const std::string& name);
+/// Every name MakeSolver accepts, "default" first.
+std::vector<std::string> SolverNames();
+
+}  // namespace ikopt
