@@ -1,0 +1,53 @@
+# Runs the `ikopt` program once and checks what it did (cmake -P script, used by
+# tests/extra_tests.cmake).
+#   -DIKOPT=<path to the ikopt binary>
+#   -DARGS=<arguments separated by '|'>; the token @INPUT@ is replaced by INPUT_FILE
+#   -DINPUT_FILE=<path> -DINPUT_TEXT=<text>  optional: write TEXT to FILE before running
+#   -DEXPECT_RC=<exit code>                   default 0
+#   -DSTDOUT_REGEX=<regex>                    optional: stdout must match
+#   -DSTDERR_ONE_LINE=<regex>                 optional: stderr must be exactly one line matching
+#   -DOUT_FILE=<path> -DOUT_REGEX=<regex>     optional: a file the run writes must match
+cmake_minimum_required(VERSION 3.16)
+if(NOT DEFINED EXPECT_RC)
+  set(EXPECT_RC 0)
+endif()
+if(DEFINED INPUT_FILE AND DEFINED INPUT_TEXT)
+  file(WRITE "${INPUT_FILE}" "${INPUT_TEXT}")
+endif()
+if(DEFINED OUT_FILE)
+  file(REMOVE "${OUT_FILE}")
+endif()
+string(REPLACE "|" ";" args "${ARGS}")
+if(DEFINED INPUT_FILE)
+  string(REPLACE "@INPUT@" "${INPUT_FILE}" args "${args}")
+endif()
+
+execute_process(COMMAND "${IKOPT}" ${args}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "ikopt ${args}\n--- exit code: ${rc}\n--- stdout:\n${out}--- stderr:\n${err}---")
+
+if(NOT rc STREQUAL "${EXPECT_RC}")
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}")
+endif()
+if(DEFINED STDOUT_REGEX AND NOT out MATCHES "${STDOUT_REGEX}")
+  message(FATAL_ERROR "stdout does not match: ${STDOUT_REGEX}")
+endif()
+if(DEFINED STDERR_ONE_LINE)
+  string(REGEX MATCHALL "\n" breaks "${err}")
+  list(LENGTH breaks n)
+  if(NOT n EQUAL 1 OR NOT err MATCHES "\n$")
+    message(FATAL_ERROR "stderr is not exactly one line (${n} line breaks)")
+  endif()
+  if(NOT err MATCHES "${STDERR_ONE_LINE}")
+    message(FATAL_ERROR "stderr does not match: ${STDERR_ONE_LINE}")
+  endif()
+endif()
+if(DEFINED OUT_FILE)
+  if(NOT EXISTS "${OUT_FILE}")
+    message(FATAL_ERROR "${OUT_FILE} was not written")
+  endif()
+  file(READ "${OUT_FILE}" written)
+  if(DEFINED OUT_REGEX AND NOT written MATCHES "${OUT_REGEX}")
+    message(FATAL_ERROR "${OUT_FILE} does not match: ${OUT_REGEX}")
+  endif()
+endif()

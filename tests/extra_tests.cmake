@@ -1,0 +1,60 @@
+# Extra CTest entries, included by tests/CMakeLists.txt: the `ikopt` program's contract and the
+# install + link test. Each group is self-contained; append new groups at the end.
+
+# ---- the ikopt program (tools/) -------------------------------------------------------------
+# Each entry runs the built binary through tests/cli_test.cmake, which checks the exit code,
+# stdout, and that an error is exactly ONE line on stderr.
+if(TARGET ikopt_cli)
+  set(_cli_check ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+  set(_cli_tmp ${CMAKE_CURRENT_BINARY_DIR}/cli_test_files)
+  file(MAKE_DIRECTORY ${_cli_tmp})
+  # ikopt_cli_test(<name> ARGS a|b|c [EXPECT_RC n] [STDOUT_REGEX re] [STDERR_ONE_LINE re]
+  #                [INPUT_TEXT text] [OUT_FILE f] [OUT_REGEX re])
+  function(ikopt_cli_test name)
+    cmake_parse_arguments(T "" "ARGS;EXPECT_RC;STDOUT_REGEX;STDERR_ONE_LINE;INPUT_TEXT;OUT_FILE;OUT_REGEX" "" ${ARGN})
+    set(defs -DIKOPT=$<TARGET_FILE:ikopt_cli> "-DARGS=${T_ARGS}")
+    foreach(k EXPECT_RC STDOUT_REGEX STDERR_ONE_LINE OUT_FILE OUT_REGEX)
+      if(DEFINED T_${k})
+        list(APPEND defs "-D${k}=${T_${k}}")
+      endif()
+    endforeach()
+    if(DEFINED T_INPUT_TEXT)
+      list(APPEND defs "-DINPUT_FILE=${_cli_tmp}/${name}.input" "-DINPUT_TEXT=${T_INPUT_TEXT}")
+    endif()
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${_cli_check}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 120)
+  endfunction()
+
+  # info on the embedded default: the tree, 8 DOF (7 arm + 1 finger; the second finger is a
+  # mimic), the 7-DOF arm chain ending at panda_hand_tcp.
+  ikopt_cli_test(cli.info_default ARGS info
+    STDOUT_REGEX "total DOF: +8\n.*panda_joint1 +revolute +panda_link0 -> panda_link1 +0 +-2.8973 +2.8973 +rad.*panda_finger_joint2 +prismatic.*mimic.*panda_hand_tcp +\\(link\\) +7 DOF")
+  ikopt_cli_test(cli.info_floating_base ARGS info|--model|tests/data/atlas/atlas_minimal_contact.urdf|--floating-base
+    STDOUT_REGEX "total DOF: +36\n.*floating_base +floating +world -> pelvis +0 floating_base_x +-inf +inf +m")
+  ikopt_cli_test(cli.info_missing_model ARGS info|--model|missing.urdf EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --model missing.urdf: cannot open file\n$")
+  ikopt_cli_test(cli.info_not_a_urdf ARGS info|--model|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT "<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/><child link='b'/></joint></robot>"
+    STDERR_ONE_LINE "^ikopt: --model .*info_not_a_urdf.input: .+\n$")
+  ikopt_cli_test(cli.info_help ARGS info|--help STDOUT_REGEX "--model.*--floating-base")
+  ikopt_cli_test(cli.unknown_option ARGS info|--frobnicate EXPECT_RC 2
+    STDERR_ONE_LINE "^ikopt: .*--frobnicate.*\n$")
+  ikopt_cli_test(cli.no_subcommand ARGS "" EXPECT_RC 2 STDERR_ONE_LINE "^ikopt: .*subcommand.*\n$")
+endif()
+
+# ---- install + link test (examples/link_as_backend) -----------------------------------------
+# Installs this build into a scratch prefix, builds the example against it with
+# find_package(ikopt CONFIG REQUIRED) and runs it (exit 0 only if the solve converged).
+if(TARGET ikopt)
+  set(_install_flags "")
+  if(IKOPT_SANITIZE)
+    set(_install_flags "-fsanitize=${IKOPT_SANITIZE}")
+  endif()
+  add_test(NAME install.link_as_backend
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
+      -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${_install_flags}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(install.link_as_backend PROPERTIES LABELS install TIMEOUT 600)
+endif()

@@ -1,0 +1,42 @@
+# Install + link test (cmake -P script, used by tests/extra_tests.cmake): installs the built
+# ikopt into a fresh prefix, configures and builds examples/link_as_backend against it with
+# find_package(ikopt CONFIG REQUIRED), and runs the example (exit 0 only if it converged).
+#   -DBUILD_DIR=<ikopt build tree> -DSOURCE_DIR=<ikopt source tree> -DWORK_DIR=<scratch dir>
+#   -DCONFIG=<build type> -DCXX=<C++ compiler> -DCXX_FLAGS=<extra flags, e.g. sanitizers>
+cmake_minimum_required(VERSION 3.16)
+set(prefix "${WORK_DIR}/prefix")
+set(example_build "${WORK_DIR}/example-build")
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${what}: exit ${rc}\n${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (exit code ${rc})")
+  endif()
+endfunction()
+
+run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}" --config "${CONFIG}")
+# The headers keep the tree's include paths under include/ikopt/<module>/.
+foreach(h solver/solver.h io/urdf_loader.h objectives/pose_goal.h skeleton/skeleton.h)
+  if(NOT EXISTS "${prefix}/include/ikopt/${h}")
+    message(FATAL_ERROR "installed header missing: include/ikopt/${h}")
+  endif()
+endforeach()
+# No installed header may include a backend (Ceres, NLopt) or nlohmann_json.
+file(GLOB_RECURSE headers "${prefix}/include/ikopt/*.h")
+foreach(h ${headers})
+  file(STRINGS "${h}" bad REGEX "#include [<\"](ceres/|nlopt|nlohmann/)")
+  if(bad)
+    message(FATAL_ERROR "installed header ${h} includes a private dependency: ${bad}")
+  endif()
+endforeach()
+
+run("configure example" "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/examples/link_as_backend"
+  -B "${example_build}" "-DCMAKE_PREFIX_PATH=${prefix}" "-DCMAKE_BUILD_TYPE=${CONFIG}"
+  "-DCMAKE_CXX_COMPILER=${CXX}" "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
+run("build example" "${CMAKE_COMMAND}" --build "${example_build}" --config "${CONFIG}")
+run("run example (default model)" "${example_build}/link_as_backend")
+run("run example (UR5e URDF)" "${example_build}/link_as_backend"
+  "${SOURCE_DIR}/tests/data/ur5e/ur5e.urdf" tool0)

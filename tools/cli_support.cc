@@ -1,0 +1,130 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "tools/cli_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "io/default_model.h"
+#include "io/urdf_loader.h"
+
+namespace ikopt::cli {
+
+std::string OneLine(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\r') continue;
+    if (c == '\n') {
+      // Trailing line breaks vanish; inner ones become "; ".
+      if (i + 1 < text.size()) out += "; ";
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
+
+namespace {
+
+int PrintError(const std::string& message, int code) {
+  std::cerr << "ikopt: " << OneLine(message) << '\n';
+  return code;
+}
+
+}  // namespace
+
+int RunApp(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    return 0;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // prints the help of the selected subcommand to stdout, returns 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return PrintError(std::string(e.what()) + " (see 'ikopt --help')", kExitUsage);
+  } catch (const CommandError& e) {
+    return PrintError(e.what(), e.exit_code());
+  } catch (const std::exception& e) {
+    return PrintError(std::string("internal error: ") + e.what(), kExitFailure);
+  } catch (...) {
+    return PrintError("internal error (unknown exception)", kExitFailure);
+  }
+}
+
+void AddModelOptions(CLI::App& command, ModelOptions* options) {
+  command.add_option("--model", options->path,
+                     "URDF file of the model (default: the embedded Franka Panda)");
+  command.add_flag("--floating-base", options->floating_base,
+                   "add a floating joint (x, y, z, rz, ry, rx; unbounded) above the URDF root, "
+                   "as a humanoid needs");
+}
+
+std::shared_ptr<const Skeleton> LoadModel(const ModelOptions& options) {
+  UrdfOptions urdf;
+  urdf.floating_base = options.floating_base;
+  if (options.path.empty()) return std::make_shared<const Skeleton>(LoadDefaultModel(urdf));
+  Expected<Skeleton> sk = LoadUrdfFile(options.path, urdf);
+  if (!sk.ok()) {
+    // The loader's messages start with the path ("foo.urdf: cannot open file").
+    throw CommandError("--model " + sk.error());
+  }
+  return std::make_shared<const Skeleton>(std::move(sk).value());
+}
+
+std::string ModelLabel(const ModelOptions& options) {
+  std::string label = options.path.empty() ? std::string(DefaultModelName()) : options.path;
+  if (options.floating_base) label += " + floating base";
+  return label;
+}
+
+std::string FormatNumber(double x, int precision) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (std::isnan(x)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*g", precision, x);
+  return buf;
+}
+
+std::string FormatFixed(double x, int decimals) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (std::isnan(x)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, x);
+  std::string out = buf;
+  // A tiny negative value prints as "-0.000": drop the sign, it carries no information.
+  if (out[0] == '-' && out.find_first_not_of("-0.") == std::string::npos) out.erase(0, 1);
+  return out;
+}
+
+void TextTable::Print(std::ostream& out, const std::string& indent) const {
+  std::vector<size_t> width(header_.size(), 0);
+  auto measure = [&](const std::vector<std::string>& row) {
+    for (size_t c = 0; c < row.size() && c < width.size(); ++c) {
+      width[c] = std::max(width[c], row[c].size());
+    }
+  };
+  measure(header_);
+  for (const auto& row : rows_) measure(row);
+  auto print = [&](const std::vector<std::string>& row) {
+    std::string line = indent;
+    for (size_t c = 0; c < width.size(); ++c) {
+      const std::string cell = c < row.size() ? row[c] : "";
+      line += cell;
+      if (c + 1 < width.size()) line += std::string(width[c] - cell.size() + 2, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
+  };
+  print(header_);
+  std::vector<std::string> rule;
+  for (size_t w : width) rule.push_back(std::string(w, '-'));
+  print(rule);
+  for (const auto& row : rows_) print(row);
+}
+
+}  // namespace ikopt::cli

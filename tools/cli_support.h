@@ -1,0 +1,77 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Helpers shared by the subcommands of the `ikopt` program: the error type, the model options
+// every command takes (--model, --floating-base), number formatting and a plain-text table.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "skeleton/skeleton.h"
+
+namespace ikopt::cli {
+
+/// Exit codes of the program (also listed in `ikopt --help`).
+inline constexpr int kExitFailure = 1;       ///< bad input (file, model, goal file) or failure
+inline constexpr int kExitUsage = 2;         ///< bad command line (unknown option, missing value)
+inline constexpr int kExitNotConverged = 3;  ///< `solve` ran but did not converge
+
+/// Thrown by a command's callback: main prints "ikopt: <message>" as one line on stderr and
+/// exits with exit_code(). The message names the option or file at fault.
+class CommandError : public std::runtime_error {
+ public:
+  explicit CommandError(const std::string& message, int exit_code = kExitFailure)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+/// Parses argv and runs the selected subcommand's callback. --help prints to stdout and
+/// returns 0; every error becomes one line "ikopt: ..." on stderr and a non-zero code.
+/// Never throws.
+int RunApp(CLI::App& app, int argc, char** argv);
+
+/// The model options shared by the commands.
+struct ModelOptions {
+  std::string path;            ///< URDF file; empty: the embedded default model
+  bool floating_base = false;  ///< add a floating joint above the URDF root
+};
+
+/// Adds --model FILE and --floating-base to a subcommand, writing into *options (which must
+/// outlive the app).
+void AddModelOptions(CLI::App& command, ModelOptions* options);
+
+/// Loads the model chosen by the options. Throws CommandError("--model FILE: <loader error>").
+std::shared_ptr<const Skeleton> LoadModel(const ModelOptions& options);
+
+/// "panda (embedded, data/panda/panda.urdf)" or the file path, plus " + floating base".
+std::string ModelLabel(const ModelOptions& options);
+
+/// x with `precision` significant digits ("%.*g"), "inf" / "-inf" for infinities.
+std::string FormatNumber(double x, int precision = 6);
+/// x with a fixed number of decimals, "inf" / "-inf" for infinities.
+std::string FormatFixed(double x, int decimals);
+
+/// Replaces line breaks by "; " so that an error message stays on one line.
+std::string OneLine(const std::string& text);
+
+/// A plain-text table: left-aligned columns separated by two spaces; the header row is
+/// underlined with dashes.
+class TextTable {
+ public:
+  explicit TextTable(std::vector<std::string> header) : header_(std::move(header)) {}
+  void AddRow(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  void Print(std::ostream& out, const std::string& indent = "") const;
+
+ private:
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+}  // namespace ikopt::cli

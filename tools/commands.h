@@ -1,0 +1,22 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// The subcommands of the `ikopt` program. Each lives in its own file tools/<name>_command.cc
+// (globbed by tools/CMakeLists.txt) and registers itself on the app with one function:
+//
+//   void Add<Name>Command(CLI::App& app);   // adds the subcommand, its options and callback
+//
+// A command's callback runs inside app.parse() (tools/main.cc). It reports bad input or a
+// failure by throwing cli::CommandError (tools/cli_support.h); main prints its message as ONE
+// line on stderr ("ikopt: --model foo.urdf: cannot open file") and exits with its code.
+// To add a command: write tools/<name>_command.cc defining Add<Name>Command, declare it
+// below, and add one line to the list in tools/main.cc.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ikopt::cli {
+
+/// `ikopt info`: the kinematic tree of a model (tools/info_command.cc).
+void AddInfoCommand(CLI::App& app);
+
+}  // namespace ikopt::cli
