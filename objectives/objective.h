@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "skeleton/kinematics.h"
 
@@ -57,6 +58,10 @@ class Objective {
   /// Preference terms (posture, smoothness, joint-limit avoidance) are minimised but never
   /// required for a solve to count as converged.
   virtual bool is_preference() const { return false; }
+  /// Appends the frames whose pose this term reads and returns true; returning false (the
+  /// default) means the term may read any frame (e.g. the centre of mass). The solvers use it
+  /// to run forward kinematics only over the segments that some term needs.
+  virtual bool AppendFrames(std::vector<FrameId>* /*frames*/) const { return false; }
 };
 
 using ObjectivePtr = std::shared_ptr<const Objective>;

@@ -21,6 +21,10 @@ class OrientationGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
+  bool AppendFrames(std::vector<FrameId>* frames) const override {
+    frames->push_back(frame_);
+    return true;
+  }
 
  private:
   FrameId frame_;

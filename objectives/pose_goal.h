@@ -25,6 +25,10 @@ class PoseGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
+  bool AppendFrames(std::vector<FrameId>* frames) const override {
+    frames->push_back(frame_);
+    return true;
+  }
 
   FrameId frame() const { return frame_; }
   const Eigen::Isometry3d& target() const { return X_WT_; }

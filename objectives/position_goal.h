@@ -21,6 +21,10 @@ class PositionGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
+  bool AppendFrames(std::vector<FrameId>* frames) const override {
+    frames->push_back(frame_);
+    return true;
+  }
 
   FrameId frame() const { return frame_; }
   const Eigen::Vector3d& target() const { return p_WT_; }

@@ -7,23 +7,23 @@
 namespace ikopt {
 namespace {
 
-// Rotation by angle about a unit axis (Rodrigues), with a fast path for coordinate axes.
+// Rotation by angle about a unit axis (Rodrigues); coordinate axes take the fast path in Update.
 inline Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& a, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
   Eigen::Matrix3d R;
-  if (a.x() == 1.0 && a.y() == 0.0 && a.z() == 0.0) {
-    R << 1, 0, 0, 0, c, -s, 0, s, c;
-  } else if (a.y() == 1.0 && a.x() == 0.0 && a.z() == 0.0) {
-    R << c, 0, s, 0, 1, 0, -s, 0, c;
-  } else if (a.z() == 1.0 && a.x() == 0.0 && a.y() == 0.0) {
-    R << c, -s, 0, s, c, 0, 0, 0, 1;
-  } else {
-    const double t = 1.0 - c;
-    R << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
-        t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
-        t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
-  }
+  R << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
+      t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
+      t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
   return R;
+}
+
+inline void SinCos(double x, double* s, double* c) {
+#if defined(__GLIBC__)
+  ::sincos(x, s, c);  // one call for both (glibc)
+#else
+  *s = std::sin(x);
+  *c = std::cos(x);
+#endif
 }
 
 }  // namespace
@@ -33,8 +33,36 @@ Kinematics::Kinematics(const Skeleton& skeleton)
       q_(Eigen::VectorXd::Zero(skeleton.num_dofs())),
       R_WS_(skeleton.num_segments(), Eigen::Matrix3d::Identity()),
       p_WS_(skeleton.num_segments(), Eigen::Vector3d::Zero()),
-      axis_W_(skeleton.num_segments(), Eigen::Vector3d::UnitZ()) {
+      axis_W_(skeleton.num_segments(), Eigen::Vector3d::UnitZ()),
+      shape_(skeleton.num_segments()) {
+  for (int s = 0; s < skeleton.num_segments(); ++s) {
+    const Segment& seg = skeleton.segment(s);
+    shape_[s].identity_placement = seg.R_PJ == Eigen::Matrix3d::Identity();
+    for (int k = 0; k < 3; ++k) {
+      if (seg.axis == Eigen::Vector3d::Unit(k)) shape_[s].axis = k, shape_[s].axis_sign = 1.0;
+      if (seg.axis == -Eigen::Vector3d::Unit(k)) shape_[s].axis = k, shape_[s].axis_sign = -1.0;
+    }
+  }
+  SetActiveFrames({});
   Update(q_);
+}
+
+void Kinematics::SetActiveFrames(const std::vector<FrameId>& frames) {
+  const int n = skeleton_->num_segments();
+  active_.clear();
+  if (frames.empty()) {
+    for (int s = 0; s < n; ++s) active_.push_back(s);
+    return;
+  }
+  std::vector<char> need(n, 0);
+  for (FrameId f : frames) {
+    for (int s = skeleton_->frame(f).segment; s >= 0 && !need[s]; s = skeleton_->segment(s).parent) {
+      need[s] = 1;
+    }
+  }
+  for (int s = 0; s < n; ++s) {
+    if (need[s]) active_.push_back(s);
+  }
 }
 
 void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -42,34 +70,48 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   q_ = q;
   mass_sums_valid_ = false;
   const std::vector<Segment>& segs = skeleton_->segments();
-  const int n = static_cast<int>(segs.size());
-  for (int s = 0; s < n; ++s) {
+  for (const int s : active_) {
     const Segment& seg = segs[s];
-    Eigen::Matrix3d R;
-    Eigen::Vector3d p;
+    const SegmentShape shape = shape_[s];
+    Eigen::Matrix3d& R = R_WS_[s];
+    Eigen::Vector3d& p = p_WS_[s];
     if (seg.parent < 0) {
       R = seg.R_PJ;
       p = seg.p_PJ;
     } else {
       const Eigen::Matrix3d& Rp = R_WS_[seg.parent];
-      R.noalias() = Rp * seg.R_PJ;
+      if (shape.identity_placement) {
+        R = Rp;
+      } else {
+        R.noalias() = Rp * seg.R_PJ;
+      }
       p.noalias() = Rp * seg.p_PJ;
       p += p_WS_[seg.parent];
     }
-    if (seg.dof >= 0) {
-      const double v = seg.multiplier * q_[seg.dof] + seg.offset;
-      if (seg.motion == Segment::Motion::kRotation) {
-        axis_W_[s].noalias() = R * seg.axis;
-        R_WS_[s].noalias() = R * AxisRotation(seg.axis, v);
-      } else {
-        axis_W_[s].noalias() = R * seg.axis;
-        p += v * axis_W_[s];
-        R_WS_[s] = R;
-      }
-    } else {
-      R_WS_[s] = R;
+    if (seg.dof < 0) continue;
+    const double v = seg.multiplier * q_[seg.dof] + seg.offset;
+    if (seg.motion == Segment::Motion::kTranslation) {
+      axis_W_[s].noalias() = R * seg.axis;
+      p += v * axis_W_[s];
+      continue;
     }
-    p_WS_[s] = p;
+    if (shape.axis >= 0) {
+      // Rotation about a coordinate axis k of the segment frame: only the two other columns
+      // of R change (R · R_k(v)), the axis column is the world axis.
+      // A rotation about −e_k by v is a rotation about +e_k by −v.
+      const int k = shape.axis, a = (k + 1) % 3, b = (k + 2) % 3;
+      double c, sn;
+      SinCos(v, &sn, &c);
+      sn *= shape.axis_sign;
+      const Eigen::Vector3d ca = R.col(a), cb = R.col(b);
+      R.col(a) = c * ca + sn * cb;
+      R.col(b) = c * cb - sn * ca;
+      axis_W_[s] = shape.axis_sign * R.col(k);
+    } else {
+      axis_W_[s].noalias() = R * seg.axis;
+      const Eigen::Matrix3d Rj = R * AxisRotation(seg.axis, v);
+      R = Rj;
+    }
   }
 }
 

@@ -37,6 +37,10 @@ class Kinematics {
 
   /// Forward kinematics at q (size num_dofs()). Precondition: q finite (checked in debug).
   void Update(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// Restricts Update() to the segments that move the given frames (their ancestors); frames
+  /// elsewhere in the tree then hold stale poses and must not be read (nor the centre of
+  /// mass). An empty list restores the full pass.
+  void SetActiveFrames(const std::vector<FrameId>& frames);
   /// Configuration of the last Update().
   const Eigen::VectorXd& q() const { return q_; }
 
@@ -89,6 +93,14 @@ class Kinematics {
   std::vector<Eigen::Matrix3d> R_WS_;
   std::vector<Eigen::Vector3d> p_WS_;
   std::vector<Eigen::Vector3d> axis_W_;  // world motion axis of each segment
+  // Per-segment shortcuts computed once from the skeleton (not state).
+  struct SegmentShape {
+    bool identity_placement = false;  // R_PJ == I
+    int axis = -1;                    // motion axis is ±e_axis, else -1
+    double axis_sign = 1.0;
+  };
+  std::vector<SegmentShape> shape_;
+  std::vector<int> active_;  // segments Update() computes, ascending (pre-order)
   // Centre-of-mass sums per segment subtree (computed lazily, invalidated by Update()).
   mutable bool mass_sums_valid_ = false;
   mutable std::vector<Eigen::Vector3d> subtree_mc_;  // Σ m_k c_k over subtree

@@ -6,6 +6,27 @@
 #include <cmath>
 
 namespace ikopt {
+namespace {
+
+// H = JᵀJ and g = Jᵀr with plain loops over the columns: for the small dense Jacobians of
+// this path (m, k ≲ 50) this beats Eigen's general product kernels by avoiding their packing.
+void NormalEquations(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::MatrixXd* H,
+                     Eigen::VectorXd* g) {
+  const int k = static_cast<int>(J.cols());
+  H->resize(k, k);
+  g->resize(k);
+  for (int a = 0; a < k; ++a) {
+    const auto ca = J.col(a);
+    (*g)[a] = ca.dot(r);
+    for (int b = 0; b <= a; ++b) {
+      const double h = ca.dot(J.col(b));
+      (*H)(a, b) = h;
+      (*H)(b, a) = h;
+    }
+  }
+}
+
+}  // namespace
 
 std::string LmSolver::Unsupported(const ProblemEvaluator& ev) const {
   if (!ev.problem().linear_constraints().empty()) {
@@ -41,11 +62,11 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     return out;
   }
   double cost = 0.5 * r_.squaredNorm();
-  H_.noalias() = J_.transpose() * J_;
-  g_.noalias() = J_.transpose() * r_;
-  double mu = 1e-3 * std::max(H_.diagonal().maxCoeff(), 1e-12);
+  NormalEquations(J_, r_, &H_, &g_);
   double nu = 2.0;
-  std::vector<int> free_idx;
+  int stalls = 0;
+  double mu = 1e-3 * std::max(H_.diagonal().maxCoeff(), 1e-12);
+  std::vector<int>& free_idx = free_idx_;
   free_idx.reserve(k);
   for (int it = 0; it < budget.max_iterations; ++it) {
     out.iterations = it + 1;
@@ -77,20 +98,20 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       A_(a, a) += mu;
       delta_[a] = -g_[free_idx[a]];
     }
-    Eigen::LLT<Eigen::MatrixXd> llt(A_);
-    if (llt.info() != Eigen::Success) {
+    llt_.compute(A_);
+    if (llt_.info() != Eigen::Success) {
       mu *= nu;
       nu *= 2.0;
       continue;
     }
-    llt.solveInPlace(delta_);
+    llt_.solveInPlace(delta_);
     x_try_ = x_;
     for (int a = 0; a < nf; ++a) {
       const int i = free_idx[a];
       x_try_[i] = std::min(hi[i], std::max(lo[i], x_[i] + delta_[a]));
     }
-    const Eigen::VectorXd d = x_try_ - x_;
-    const double dn = d.norm();
+    d_ = x_try_ - x_;
+    const double dn = d_.norm();
     if (dn <= opt.step_tolerance * (x_.norm() + opt.step_tolerance)) {
       out.stop = LocalOutcome::Stop::kStationary;
       break;
@@ -101,9 +122,14 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     }
     const bool finite = ev.Evaluate(x_try_, &r_try_, &J_try_);
     const double cost_try = finite ? 0.5 * r_try_.squaredNorm() : INFINITY;
-    const double pred = -(g_.dot(d) + 0.5 * d.dot(H_ * d));
+    Hd_.noalias() = H_.lazyProduct(d_);
+    const double pred = -(g_.dot(d_) + 0.5 * d_.dot(Hd_));
     const double rho = pred > 0.0 ? (cost - cost_try) / pred : -1.0;
     if (finite && cost_try < cost && rho > 0.0) {
+      // Stall test: several accepted steps in a row that each remove less than a fraction of
+      // the cost mean a local minimum with positive cost (goals unmet): give the attempt up
+      // so that the driver restarts, instead of crawling into the minimum.
+      stalls = (cost - cost_try) < opt.stall_ratio * cost ? stalls + 1 : 0;
       x_.swap(x_try_);
       r_.swap(r_try_);
       J_.swap(J_try_);
@@ -113,11 +139,15 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         out.x = x_;
         return out;
       }
-      H_.noalias() = J_.transpose() * J_;
-      g_.noalias() = J_.transpose() * r_;
+      NormalEquations(J_, r_, &H_, &g_);
       const double t = 2.0 * rho - 1.0;
       mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
       nu = 2.0;
+      if (opt.stall_steps > 0 && stalls >= opt.stall_steps) {
+        out.stop = LocalOutcome::Stop::kStationary;
+        out.message = "lm: stalled at a local minimum";
+        break;
+      }
     } else {
       mu *= nu;
       nu *= 2.0;

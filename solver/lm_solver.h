@@ -12,13 +12,16 @@
 //      trial point is feasible by construction, nothing is clamped after acceptance);
 //   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ dᵀHd), d = x' − x; accept if ρ > 0 and
 //      update μ as Nielsen (μ ← μ max(⅓, 1 − (2ρ − 1)³)); else μ ← μ ν, ν ← 2ν.
-// Stops when every goal is within tolerance, at a stationary point (projected gradient or
+// Stops when every goal is within tolerance, when stalled (SolverOptions::stall_ratio/steps: a
+// local minimum with goals unmet is left early so that a restart can find the global one), (projected gradient or
 // step below tolerance, or μ beyond 1e12 relative: no descent possible), or at the budget.
 // Linear constraints and hard goals are not supported (Unsupported() says so; "default" routes
 // such problems to NLopt SLSQP).
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <vector>
 
 #include "solver/local_solver.h"
 
@@ -33,8 +36,10 @@ class LmSolver final : public LocalSolver {
 
  private:
   // Scratch kept between attempts (no allocation in the loop once sized).
-  Eigen::VectorXd r_, r_try_, g_, delta_, x_, x_try_;
+  Eigen::VectorXd r_, r_try_, g_, delta_, x_, x_try_, d_, Hd_;
   Eigen::MatrixXd J_, J_try_, H_, A_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  std::vector<int> free_idx_;
 };
 
 }  // namespace ikopt

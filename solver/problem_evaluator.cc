@@ -72,6 +72,11 @@ ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& 
     }
   }
   if (!all_free_) J_full_.resize(m_, n);
+  // Forward kinematics only over the segments some term reads (all if any term needs more).
+  std::vector<FrameId> frames;
+  bool known = true;
+  for (const Term& t : problem.terms()) known = known && t.objective->AppendFrames(&frames);
+  if (known && !frames.empty()) kin_.SetActiveFrames(frames);
 }
 
 Eigen::VectorXd ProblemEvaluator::Full(const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -160,7 +165,12 @@ bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
   for (const Compiled& c : soft_) {
     if (c.term->objective->is_preference()) continue;
     if (c.sqrt_w == 0.0) continue;  // a zero-weight goal is switched off
-    if (!Within(c, r.segment(c.row, c.size) / c.sqrt_w)) return false;
+    if (c.sqrt_w == 1.0) {
+      if (!Within(c, r.segment(c.row, c.size))) return false;
+    } else {
+      scratch_ = r.segment(c.row, c.size) / c.sqrt_w;
+      if (!Within(c, scratch_)) return false;
+    }
   }
   return true;
 }
@@ -190,8 +200,9 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
                                               problem_->linear_constraints().MaxViolation(q));
 }
 
-bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q) {
-  SolveResult tmp;
+bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q, SolveResult* report) {
+  SolveResult local;
+  SolveResult& tmp = report ? *report : local;
   Report(q, &tmp);
   if (problem_->bounds().Violation(q) > 0.0) return false;
   if (problem_->linear_constraints().MaxViolation(q) > options_->constraint_tolerance) return false;

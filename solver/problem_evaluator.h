@@ -55,8 +55,9 @@ class ProblemEvaluator {
   bool GoalsMet(const Eigen::VectorXd& r) const;
   /// Full report at θ: per-term residuals, costs, errors, satisfaction; constraint violation.
   void Report(const Eigen::VectorXd& q, SolveResult* result);
-  /// True if θ satisfies every goal, hard term, bound and linear constraint.
-  bool Feasible(const Eigen::VectorXd& q);
+  /// True if θ satisfies every goal, hard term, bound and linear constraint. If report is
+  /// given, it receives Report(q).
+  bool Feasible(const Eigen::VectorXd& q, SolveResult* report = nullptr);
 
   int evaluations() const { return evaluations_; }
 
@@ -82,6 +83,7 @@ class ProblemEvaluator {
   int m_ = 0, m_hard_ = 0;
   Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked
   int evaluations_ = 0;
+  mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)
 };
 
 }  // namespace ikopt

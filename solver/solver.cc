@@ -144,8 +144,7 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
       c.q = ev.Full(out.x);
       c.stop = out.stop;
       c.message = out.message;
-      const bool feasible = ev.Feasible(c.q);
-      ev.Report(c.q, &probe);
+      const bool feasible = ev.Feasible(c.q, &probe);
       c.cost = probe.cost;
       if (!(c.cost >= best_any.cost)) best_any = c;
       if (feasible) {
