@@ -8,22 +8,17 @@
 namespace ikopt {
 namespace {
 
-// H = JᵀJ and g = Jᵀr with plain loops over the columns: for the small dense Jacobians of
-// this path (m, k ≲ 50) this beats Eigen's general product kernels by avoiding their packing.
-void NormalEquations(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::MatrixXd* H,
-                     Eigen::VectorXd* g) {
+// g = Jᵀr and the squared column norms diag(JᵀJ), with plain loops over the columns.
+void Gradient(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::VectorXd* g,
+              double* max_diag) {
   const int k = static_cast<int>(J.cols());
-  H->resize(k, k);
   g->resize(k);
+  double md = 0.0;
   for (int a = 0; a < k; ++a) {
-    const auto ca = J.col(a);
-    (*g)[a] = ca.dot(r);
-    for (int b = 0; b <= a; ++b) {
-      const double h = ca.dot(J.col(b));
-      (*H)(a, b) = h;
-      (*H)(b, a) = h;
-    }
+    (*g)[a] = J.col(a).dot(r);
+    md = std::max(md, J.col(a).squaredNorm());
   }
+  *max_diag = md;
 }
 
 }  // namespace
@@ -62,15 +57,17 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     return out;
   }
   double cost = 0.5 * r_.squaredNorm();
-  NormalEquations(J_, r_, &H_, &g_);
-  double nu = 2.0;
-  int stalls = 0;
+  double max_diag = 0.0;
+  Gradient(J_, r_, &g_, &max_diag);
   // Initial damping 0.1 · max diag(JᵀJ): more cautious than the textbook 1e-3. Measured on the
   // TRAC-IK protocol (mid-limit seed, 3 arms × 2000 targets) it halves the iterations from
   // singular seeds (UR5e's q = 0: first-attempt success 40% → 83%) and costs nothing elsewhere.
-  double mu = 0.1 * std::max(H_.diagonal().maxCoeff(), 1e-12);
+  double mu = 0.1 * std::max(max_diag, 1e-12);
+  double nu = 2.0;
+  int stalls = 0;
   std::vector<int>& free_idx = free_idx_;
   free_idx.reserve(k);
+  const int m = static_cast<int>(r_.size());
   for (int it = 0; it < budget.max_iterations; ++it) {
     out.iterations = it + 1;
     if (budget.TimeUp()) {
@@ -93,21 +90,41 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       out.stop = LocalOutcome::Stop::kStationary;
       break;
     }
+    // Step on the free variables: δ_F = −(J_Fᵀ J_F + μ I)⁻¹ J_Fᵀ r. With fewer residuals than
+    // free variables the identical step is δ_F = −J_Fᵀ (J_F J_Fᵀ + μ I)⁻¹ r, an m × m system:
+    // big skeletons with a few effector goals never form a k × k matrix.
     const int nf = static_cast<int>(free_idx.size());
-    A_.resize(nf, nf);
     delta_.resize(nf);
-    for (int a = 0; a < nf; ++a) {
-      for (int b = 0; b < nf; ++b) A_(a, b) = H_(free_idx[a], free_idx[b]);
-      A_(a, a) += mu;
-      delta_[a] = -g_[free_idx[a]];
+    bool factored;
+    if (2 * m < nf) {  // clearly fewer residuals: the m × m form
+      JF_.resize(m, nf);
+      for (int a = 0; a < nf; ++a) JF_.col(a) = J_.col(free_idx[a]);
+      A_.resize(m, m);
+      A_.triangularView<Eigen::Lower>() = JF_ * JF_.transpose();
+      A_.diagonal().array() += mu;
+      llt_.compute(A_);
+      factored = llt_.info() == Eigen::Success;
+      if (factored) {
+        y_ = llt_.solve(r_);
+        delta_.noalias() = -JF_.transpose() * y_;
+      }
+    } else {
+      A_.resize(nf, nf);
+      for (int a = 0; a < nf; ++a) {
+        const auto ca = J_.col(free_idx[a]);
+        for (int b = 0; b <= a; ++b) A_(a, b) = ca.dot(J_.col(free_idx[b]));
+        A_(a, a) += mu;
+        delta_[a] = -g_[free_idx[a]];
+      }
+      llt_.compute(A_);  // reads the lower triangle
+      factored = llt_.info() == Eigen::Success;
+      if (factored) llt_.solveInPlace(delta_);
     }
-    llt_.compute(A_);
-    if (llt_.info() != Eigen::Success) {
+    if (!factored || !delta_.allFinite()) {
       mu *= nu;
       nu *= 2.0;
       continue;
     }
-    llt_.solveInPlace(delta_);
     x_try_ = x_;
     for (int a = 0; a < nf; ++a) {
       const int i = free_idx[a];
@@ -125,8 +142,9 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     }
     const bool finite = ev.Evaluate(x_try_, &r_try_, &J_try_);
     const double cost_try = finite ? 0.5 * r_try_.squaredNorm() : INFINITY;
-    Hd_.noalias() = H_.lazyProduct(d_);
-    const double pred = -(g_.dot(d_) + 0.5 * d_.dot(Hd_));
+    // Predicted reduction of the linear model: −(gᵀd + ½|J d|²).
+    Jd_.noalias() = J_ * d_;
+    const double pred = -(g_.dot(d_) + 0.5 * Jd_.squaredNorm());
     const double rho = pred > 0.0 ? (cost - cost_try) / pred : -1.0;
     if (finite && cost_try < cost && rho > 0.0) {
       // Stall test: several accepted steps in a row that each remove less than a fraction of
@@ -142,7 +160,7 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         out.x = x_;
         return out;
       }
-      NormalEquations(J_, r_, &H_, &g_);
+      Gradient(J_, r_, &g_, &max_diag);
       const double t = 2.0 * rho - 1.0;
       mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
       nu = 2.0;
@@ -154,7 +172,7 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     } else {
       mu *= nu;
       nu *= 2.0;
-      if (mu > 1e12 * std::max(1.0, H_.diagonal().maxCoeff())) {
+      if (mu > 1e12 * std::max(1.0, max_diag)) {
         out.stop = LocalOutcome::Stop::kStationary;
         break;
       }

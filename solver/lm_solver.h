@@ -7,10 +7,12 @@
 // One iteration at x (bounds l ≤ x ≤ u, stacked residual r, Jacobian J, g = Jᵀr, H = JᵀJ):
 //   1. active set A = { i : x_i = l_i and g_i > 0, or x_i = u_i and g_i < 0 } (the bound is
 //      binding: the descent direction points out of the box); free set F = the rest;
-//   2. solve (H_FF + μ I) δ_F = −g_F by Cholesky, δ_A = 0;
+//   2. solve (H_FF + μ I) δ_F = −g_F by Cholesky, δ_A = 0 — or, when there are fewer residuals
+//      m than free variables, the identical δ_F = −J_Fᵀ (J_F J_Fᵀ + μ I)⁻¹ r (m × m): memory
+//      and time O(m²k), so a 10 000-DOF chain with one effector goal stays cheap;
 //   3. trial x' = P(x + δ), P the projection onto the box (a bound-constrained step: the
 //      trial point is feasible by construction, nothing is clamped after acceptance);
-//   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ dᵀHd), d = x' − x; accept if ρ > 0 and
+//   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ |J d|²), d = x' − x; accept if ρ > 0 and
 //      update μ as Nielsen (μ ← μ max(⅓, 1 − (2ρ − 1)³)); else μ ← μ ν, ν ← 2ν.
 // Stops when every goal is within tolerance, when stalled (SolverOptions::stall_ratio/steps: a
 // local minimum with goals unmet is left early so that a restart can find the global one), (projected gradient or
@@ -36,8 +38,8 @@ class LmSolver final : public LocalSolver {
 
  private:
   // Scratch kept between attempts (no allocation in the loop once sized).
-  Eigen::VectorXd r_, r_try_, g_, delta_, x_, x_try_, d_, Hd_;
-  Eigen::MatrixXd J_, J_try_, H_, A_;
+  Eigen::VectorXd r_, r_try_, g_, delta_, x_, x_try_, d_, Jd_, y_;
+  Eigen::MatrixXd J_, J_try_, JF_, A_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   std::vector<int> free_idx_;
 };
