@@ -1,1 +1,14 @@
+# ---- the solve-rate harness (TRAC-IK protocol, KDL side by side) --------------------------
+# Always built when the program or the tests are: `ikopt bench` and tests/bench_harness_test
+# link it. KDL lives here only, never in the library.
+find_package(orocos_kdl REQUIRED)
+add_library(ikopt_bench STATIC harness.cc kdl_solvers.cc)
+target_include_directories(ikopt_bench PUBLIC ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(ikopt_bench PUBLIC ikopt::ikopt nlohmann_json::nlohmann_json
+  PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model console_bridge::console_bridge)
+target_compile_options(ikopt_bench PRIVATE ${IKOPT_WARNINGS})
 
+# ---- benchmarks (Google Benchmark and the scaling study) ----------------------------------
+if(NOT IKOPT_BUILD_BENCH)
+  return()
+endif()

@@ -24,3 +24,8 @@ endforeach()
 
 # Extra CTest entries (install + link test, CLI tests) live in their own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)
+
+# The bench harness test links the harness library (bench/CMakeLists.txt).
+if(TARGET bench_harness_test)
+  target_link_libraries(bench_harness_test PRIVATE ikopt_bench)
+endif()

@@ -11,5 +11,6 @@ target_link_libraries(ikopt_cli PRIVATE ikopt::ikopt CLI11::CLI11 nlohmann_json:
 target_compile_options(ikopt_cli PRIVATE ${IKOPT_WARNINGS})
 # A command needing more (e.g. the bench harness) adds its library here:
 #   target_link_libraries(ikopt_cli PRIVATE <library>)
+target_link_libraries(ikopt_cli PRIVATE ikopt_bench)  # `ikopt bench` (bench/harness.h)
 
 install(TARGETS ikopt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

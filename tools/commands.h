@@ -19,4 +19,8 @@ namespace ikopt::cli {
 /// `ikopt info`: the kinematic tree of a model (tools/info_command.cc).
 void AddInfoCommand(CLI::App& app);
 
+/// `ikopt bench`: solve rate and time, TRAC-IK protocol, KDL side by side
+/// (tools/bench_command.cc, bench/harness.h).
+void AddBenchCommand(CLI::App& app);
+
 }  // namespace ikopt::cli

@@ -1,0 +1,148 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// The solve-rate harness behind `ikopt bench`: the TRAC-IK protocol (Beeson & Ames 2015), with
+// ikopt's solvers and Orocos KDL's side by side.
+//
+// Protocol. N configurations q_i drawn uniformly within the limits of the chain's DOF (seeded
+// std::mt19937_64, from raw bits so that every standard library draws the same); target
+// X_BT,i = FK of the tip in the base frame at q_i; every solve starts from the mid-point of the
+// limits; success = |p_BE − p_BT| < eps (m) AND angle(R_BTᵀ R_BE) < eps (rad), judged by the
+// harness itself with ikopt's FK (checked against KDL's in the tests) on the returned joint
+// values, whatever the solver claims; one solve is capped at `timeout_s`; times are wall-clock
+// (std::chrono::steady_clock) around the solve call only, and the mean counts failures.
+//
+// For ikopt's solvers the problem is one PoseGoal on the tip frame (length scale 1) with the
+// target in the world frame, every DOF not between base and tip locked at its mid-limit value
+// (JointBounds::Lock), tolerances = eps, options.time_limit_s = timeout_s and restarts until
+// the time cap (max_restarts large). The KDL solvers (bench/kdl_solvers.h) get the same target
+// in the base frame, the same seed and the same cap.
+//
+// Per solver: solved, solve rate, mean / median / p99 time (µs, over every solve), the largest
+// position and rotation errors among the successes, and the number of answers outside the
+// model's joint limits (0 for ikopt's, by construction; reported as they are for the others).
+//
+// Thread-safety: RunBench is single-threaded and uses only its own state.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "io/expected.h"
+#include "io/svg.h"
+
+namespace ikopt::bench {
+
+/// What to run.
+struct BenchOptions {
+  std::string model_path;      ///< URDF file; empty: the embedded default model (Panda)
+  bool floating_base = false;  ///< add a floating joint above the URDF root (Atlas)
+  std::string base, tip;       ///< chain; empty: panda_link0 / panda_link8 when the model has them
+  int trials = 1000;           ///< N > 0
+  /// Solver names: ikopt's (SolverNames()) and the KDL ones; "default" = ikopt's default solver;
+  /// "all" = every one. The default solver is always run (added first if not named).
+  std::vector<std::string> solvers = {"default", "kdl-nr-jl", "kdl-lma", "kdl-rr"};
+  double timeout_s = 0.005;  ///< cap of one solve (> 0)
+  double eps = 1e-5;         ///< strict success threshold, m and rad (> 0)
+  std::uint64_t seed = 0;    ///< seed of the random configurations (and of restarts)
+  bool keep_answers = true;  ///< keep the joint values of every solve (for --dump)
+};
+
+/// Every solver `--solvers all` runs: SolverNames() then KdlSolverNames().
+std::vector<std::string> AllSolverNames();
+/// Expands "all", checks every name and puts "default" first (added if absent); duplicates are
+/// dropped. Throws std::invalid_argument naming "--solvers" and the unknown name.
+std::vector<std::string> ResolveSolverNames(const std::vector<std::string>& requested);
+
+/// One solve.
+struct SolveRecord {
+  int trial = 0;
+  bool success = false;
+  double time_us = 0.0;
+  double position_error = 0.0;  ///< m
+  double rotation_error = 0.0;  ///< rad
+  bool outside_limits = false;  ///< some joint value outside the model's limits
+  Eigen::VectorXd q;            ///< returned chain joint values (chain DOF order), if kept
+};
+
+/// The summary of one solver.
+struct SolverReport {
+  std::string solver;
+  bool is_default = false;
+  int solved = 0;
+  double solve_rate = 0.0;  ///< solved / trials
+  double mean_us = 0.0, median_us = 0.0, p99_us = 0.0;
+  double max_pos_err = 0.0;  ///< m, over successes (0 if none)
+  double max_rot_err = 0.0;  ///< rad, over successes
+  int limit_violations = 0;  ///< answers outside the joint limits
+  std::vector<SolveRecord> records;
+};
+
+struct BenchReport {
+  std::string model;  ///< the model's name (URDF robot name)
+  std::string base, tip;
+  int dof = 0;  ///< chain DOF
+  int trials = 0;
+  double eps = 0.0, timeout_s = 0.0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> joint_names;    ///< chain DOF names, in chain order
+  std::vector<Eigen::Isometry3d> targets;  ///< X_BT per trial
+  std::vector<SolverReport> results;
+};
+
+/// Runs the protocol. Bad options and models come back as errors naming the option or file.
+/// `progress` (optional) receives one line per solver as it finishes.
+Expected<BenchReport> RunBench(const BenchOptions& options, std::ostream* progress = nullptr);
+
+/// The summary statistics of a set of records (fills every SolverReport field but solver,
+/// is_default, records). Exposed for tests.
+void Summarize(const std::vector<SolveRecord>& records, SolverReport* report);
+
+/// JSON as docs/DESIGN.md specifies: {"model", "dof", "trials", "results": [{"solver", "solved",
+/// "solve_rate", "mean_us", "median_us", "p99_us", "max_pos_err", "max_rot_err",
+/// "limit_violations", "default"}]}.
+nlohmann::ordered_json ToJson(const BenchReport& report);
+/// A readable table (one row per solver) with a header line naming model, chain, N, eps, cap.
+std::string ToTable(const BenchReport& report);
+/// The per-solver summary as CSV (same columns as the JSON results).
+std::string ToSummaryCsv(const BenchReport& report);
+/// One row per solve: solver,trial,success,x,y,z,qx,qy,qz,qw,<joint names...> (target pose in
+/// the base frame, metres; returned joint values). Needs keep_answers.
+std::string ToDumpCsv(const BenchReport& report);
+/// Bars of solve rate and mean time per solver, and the share of trials solved within a time t
+/// against t (log scale) per solver.
+std::string ToSvg(const BenchReport& report);
+
+// ---- plotting helpers (also used by the scaling study) ----------------------------------
+
+/// One data series of a line plot.
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x, y;
+  bool markers = true;
+};
+
+/// Axes of a plot panel.
+struct PlotAxes {
+  std::string title, x_label, y_label;
+  bool log_x = false, log_y = false;
+  /// Ranges; NaN = from the data (log axes round to decades).
+  double x_min = NAN, x_max = NAN, y_min = NAN, y_max = NAN;
+};
+
+/// Draws a line plot with axes, ticks, grid and a legend into the rectangle (x, y, w, h) of svg.
+/// Non-positive values on a log axis are skipped.
+void DrawLinePlot(SvgWriter* svg, double x, double y, double w, double h, const PlotAxes& axes,
+                  const std::vector<PlotSeries>& series);
+/// Horizontal bar chart: one bar per label, value labels printed at the bar ends.
+void DrawBarChart(SvgWriter* svg, double x, double y, double w, double h, const std::string& title,
+                  const std::vector<std::string>& labels, const std::vector<double>& values,
+                  const std::string& value_format, bool log_scale = false);
+/// Colour of series i (a fixed palette).
+std::string PlotColor(int i);
+
+}  // namespace ikopt::bench

@@ -1,0 +1,304 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// The bench harness (TRAC-IK protocol): JSON fields and consistency, the dump and summary CSV,
+// solver-name resolution, the statistics, KDL's chain and FK against ours, the SVG report.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "bench/harness.h"
+#include "bench/kdl_solvers.h"
+#include "io/default_model.h"
+#include "io/urdf_loader.h"
+#include "skeleton/kinematics.h"
+#include "solver/solver.h"
+#include "tests/support/test_support.h"
+
+namespace ikopt::bench {
+namespace {
+
+int Count(const std::string& s, const std::string& what) {
+  int n = 0;
+  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + what.size())) ++n;
+  return n;
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+TEST(BenchHarness, ResolvesSolverNames) {
+  EXPECT_EQ(ResolveSolverNames({"kdl-lma"}), (std::vector<std::string>{"default", "kdl-lma"}));
+  EXPECT_EQ(ResolveSolverNames({"kdl-rr", "default", "kdl-rr"}),
+            (std::vector<std::string>{"default", "kdl-rr"}));
+  const auto all = ResolveSolverNames({"all"});
+  EXPECT_EQ(all.front(), "default");
+  for (const std::string& n : SolverNames()) {
+    EXPECT_EQ(std::count(all.begin(), all.end(), n), 1) << n;
+  }
+  for (const char* n : {"kdl-nr-jl", "kdl-lma", "kdl-rr", "lm", "jt", "sdls"}) {
+    EXPECT_EQ(std::count(all.begin(), all.end(), std::string(n)), 1) << n;
+  }
+  try {
+    ResolveSolverNames({"default", "nope"});
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--solvers"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("nope"), std::string::npos);
+  }
+}
+
+TEST(BenchHarness, SummarizesTimesAndErrors) {
+  std::vector<SolveRecord> recs(100);
+  for (int i = 0; i < 100; ++i) {
+    recs[i].trial = i;
+    recs[i].time_us = 100.0 - i;   // 1..100
+    recs[i].success = i % 4 != 0;  // 75 successes
+    recs[i].position_error = recs[i].success ? 1e-7 * i : 1.0;
+    recs[i].rotation_error = recs[i].success ? 2e-7 * i : 1.0;
+    recs[i].outside_limits = i < 3;
+  }
+  SolverReport r;
+  Summarize(recs, &r);
+  EXPECT_EQ(r.solved, 75);
+  EXPECT_DOUBLE_EQ(r.solve_rate, 0.75);
+  EXPECT_DOUBLE_EQ(r.mean_us, 50.5);
+  EXPECT_DOUBLE_EQ(r.median_us, 50.5);
+  EXPECT_DOUBLE_EQ(r.p99_us, 99.0);
+  EXPECT_DOUBLE_EQ(r.max_pos_err, 1e-7 * 99);
+  EXPECT_DOUBLE_EQ(r.max_rot_err, 2e-7 * 99);
+  EXPECT_EQ(r.limit_violations, 3);
+}
+
+TEST(BenchHarness, KdlChainAndFkMatchOursOnThePanda) {
+  const std::string path = testing::DataPath("panda/panda.urdf");
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  auto model = KdlChainModel::FromUrdf(ss.str(), path, "panda_link0", "panda_link8");
+  ASSERT_TRUE(model.ok()) << model.error();
+  const Skeleton sk = testing::LoadModel("panda/panda.urdf");
+  const auto dofs = sk.DofsBetween(sk.GetFrame("panda_link0"), sk.GetFrame("panda_link8"));
+  ASSERT_EQ(model->num_joints(), static_cast<int>(dofs.size()));
+  for (int k = 0; k < model->num_joints(); ++k) {
+    EXPECT_EQ(model->joint_names()[k], sk.dof_name(dofs[k]));
+    EXPECT_EQ(model->lower()[k], sk.lower_limits()[dofs[k]]);
+    EXPECT_EQ(model->upper()[k], sk.upper_limits()[dofs[k]]);
+  }
+  Kinematics kin(sk);
+  std::mt19937_64 rng(3);
+  double worst = 0.0;
+  for (int t = 0; t < 200; ++t) {
+    const Eigen::VectorXd q = testing::RandomConfiguration(sk, rng);
+    Eigen::VectorXd qc(dofs.size());
+    for (size_t k = 0; k < dofs.size(); ++k) qc[k] = q[dofs[k]];
+    kin.Update(q);
+    const Eigen::Isometry3d X_ours = kin.FramePose(sk.GetFrame("panda_link0")).inverse() *
+                                     kin.FramePose(sk.GetFrame("panda_link8"));
+    const Eigen::Isometry3d X_kdl = model->Fk(qc);
+    worst = std::max(worst, (X_ours.matrix() - X_kdl.matrix()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-12);
+  // Errors name the link at fault.
+  auto bad = KdlChainModel::FromUrdf(ss.str(), path, "panda_link0", "no_such_link");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("no_such_link"), std::string::npos);
+  auto reversed = KdlChainModel::FromUrdf(ss.str(), path, "panda_link8", "panda_link0");
+  ASSERT_FALSE(reversed.ok());
+  EXPECT_NE(reversed.error().find("ancestor"), std::string::npos);
+}
+
+TEST(BenchHarness, KdlSolversReachAnEasyTarget) {
+  auto model = KdlChainModel::FromUrdf(DefaultModelUrdf(), "default", "panda_link0", "panda_link8");
+  ASSERT_TRUE(model.ok()) << model.error();
+  Eigen::VectorXd mid = 0.5 * (model->lower() + model->upper());
+  Eigen::VectorXd q_target = mid;
+  q_target += 0.1 * Eigen::VectorXd::Ones(mid.size());
+  const Eigen::Isometry3d X_BT = model->Fk(q_target);
+  for (KdlMethod m : {KdlMethod::kNrJl, KdlMethod::kLma, KdlMethod::kNrJlRestarts}) {
+    SCOPED_TRACE(KdlMethodName(m));
+    KdlSolver solver(*model, m, 1e-5, 0.05, 1);
+    const Eigen::VectorXd q = solver.Solve(X_BT, mid);
+    EXPECT_TRUE(solver.last_converged());
+    const Eigen::Isometry3d X = model->Fk(q);
+    EXPECT_LT((X.translation() - X_BT.translation()).norm(), 1e-5);
+    EXPECT_LT(Eigen::AngleAxisd(X_BT.linear().transpose() * X.linear()).angle(), 1e-5);
+  }
+  EXPECT_THROW(KdlSolver(*model, KdlMethod::kLma, 0.0, 0.005), std::invalid_argument);
+}
+
+class BenchRunTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    BenchOptions o;
+    o.trials = 40;
+    o.solvers = {"lm", "dls", "kdl-nr-jl", "kdl-lma", "kdl-rr"};
+    o.timeout_s = 0.002;
+    o.seed = 11;
+    auto r = RunBench(o);
+    ASSERT_TRUE(r.ok()) << r.error();
+    report_ = new BenchReport(std::move(r).value());
+  }
+  static void TearDownTestSuite() {
+    delete report_;
+    report_ = nullptr;
+  }
+  static BenchReport* report_;
+};
+BenchReport* BenchRunTest::report_ = nullptr;
+
+TEST_F(BenchRunTest, JsonHasTheDocumentedFieldsWithConsistentValues) {
+  ASSERT_NE(report_, nullptr);
+  const nlohmann::ordered_json j = ToJson(*report_);
+  EXPECT_EQ(j["model"], "panda");
+  EXPECT_EQ(j["dof"], 7);
+  EXPECT_EQ(j["trials"], 40);
+  ASSERT_TRUE(j["results"].is_array());
+  ASSERT_EQ(j["results"].size(), 6u);  // default added first
+  int defaults = 0;
+  const std::vector<std::string> fields = {
+      "solver", "solved",      "solve_rate",  "mean_us",          "median_us",
+      "p99_us", "max_pos_err", "max_rot_err", "limit_violations", "default"};
+  for (const auto& e : j["results"]) {
+    std::vector<std::string> keys;
+    for (auto it = e.begin(); it != e.end(); ++it) keys.push_back(it.key());
+    EXPECT_EQ(keys, fields);
+    const int solved = e["solved"];
+    EXPECT_GE(solved, 0);
+    EXPECT_LE(solved, 40);
+    const double rate = e["solve_rate"];
+    EXPECT_GE(rate, 0.0);
+    EXPECT_LE(rate, 1.0);
+    EXPECT_DOUBLE_EQ(rate, solved / 40.0);
+    EXPECT_LE(static_cast<double>(e["median_us"]), static_cast<double>(e["p99_us"]));
+    EXPECT_GT(static_cast<double>(e["mean_us"]), 0.0);
+    EXPECT_LT(static_cast<double>(e["max_pos_err"]), 1e-5);
+    EXPECT_LT(static_cast<double>(e["max_rot_err"]), 1e-5);
+    if (e["default"].get<bool>()) {
+      ++defaults;
+      EXPECT_EQ(e["solver"], "default");
+    }
+    const std::string name = e["solver"];
+    if (name == "default" || name == "lm" || name == "dls" || name == "kdl-nr-jl" ||
+        name == "kdl-rr") {
+      EXPECT_EQ(e["limit_violations"], 0) << name;  // bounds or clamping keep them inside
+    }
+  }
+  EXPECT_EQ(defaults, 1);
+  // Our default solver does solve most of these (a real check that success is not vacuous).
+  EXPECT_GE(static_cast<int>(j["results"][0]["solved"]), 36);
+}
+
+TEST_F(BenchRunTest, SuccessesAreCheckedAgainstTheTargetsWithKdlFk) {
+  ASSERT_NE(report_, nullptr);
+  auto model = KdlChainModel::FromUrdf(DefaultModelUrdf(), "default", "panda_link0", "panda_link8");
+  ASSERT_TRUE(model.ok());
+  for (const SolverReport& s : report_->results) {
+    for (const SolveRecord& rec : s.records) {
+      ASSERT_EQ(rec.q.size(), 7);
+      const Eigen::Isometry3d X = model->Fk(rec.q);
+      const Eigen::Isometry3d& T = report_->targets[rec.trial];
+      const double dp = (X.translation() - T.translation()).norm();
+      const double dr = Eigen::AngleAxisd(T.linear().transpose() * X.linear()).angle();
+      EXPECT_NEAR(dp, rec.position_error, 1e-12);
+      EXPECT_NEAR(dr, rec.rotation_error, 1e-9);
+      EXPECT_EQ(rec.success, dp < 1e-5 && dr < 1e-5) << s.solver << " trial " << rec.trial;
+    }
+  }
+}
+
+TEST_F(BenchRunTest, DumpCsvHasOneRowPerSolveAndNamedColumns) {
+  ASSERT_NE(report_, nullptr);
+  std::stringstream ss(ToDumpCsv(*report_));
+  std::string line;
+  ASSERT_TRUE(std::getline(ss, line));
+  const auto head = Split(line);
+  ASSERT_EQ(head.size(), 17u);
+  EXPECT_EQ(head[0], "solver");
+  EXPECT_EQ(head[9], "qw");
+  EXPECT_EQ(head[10], "panda_joint1");
+  EXPECT_EQ(head[16], "panda_joint7");
+  int rows = 0;
+  while (std::getline(ss, line)) {
+    const auto cells = Split(line);
+    ASSERT_EQ(cells.size(), 17u) << line;
+    // The quaternion is unit.
+    const double qn = std::hypot(std::hypot(std::stod(cells[6]), std::stod(cells[7])),
+                                 std::hypot(std::stod(cells[8]), std::stod(cells[9])));
+    EXPECT_NEAR(qn, 1.0, 1e-9);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 6 * 40);
+  const std::string summary = ToSummaryCsv(*report_);
+  EXPECT_EQ(Count(summary, "\n"), 7);
+  EXPECT_EQ(Count(summary, ",true\n"), 1);
+}
+
+TEST_F(BenchRunTest, TableAndSvgNameEverySolver) {
+  ASSERT_NE(report_, nullptr);
+  const std::string table = ToTable(*report_);
+  const std::string svg = ToSvg(*report_);
+  for (const SolverReport& s : report_->results) {
+    EXPECT_NE(table.find(s.solver), std::string::npos);
+    EXPECT_NE(svg.find(">" + s.solver + "<"), std::string::npos) << s.solver;
+  }
+  EXPECT_EQ(Count(svg, "<svg"), 1);
+  EXPECT_EQ(Count(svg, "</svg>"), 1);
+  EXPECT_EQ(Count(svg, "<text"), Count(svg, "</text>"));
+  EXPECT_EQ(Count(svg, "<g"), Count(svg, "</g>"));
+  EXPECT_GE(Count(svg, "<polyline"), 1);
+}
+
+TEST(BenchHarness, BadOptionsAreErrorsNamingTheOption) {
+  BenchOptions o;
+  o.trials = 0;
+  auto r = RunBench(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("--trials"), std::string::npos);
+  o = {};
+  o.trials = 2;
+  o.tip = "nope";
+  r = RunBench(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("--tip"), std::string::npos);
+  o = {};
+  o.trials = 2;
+  o.solvers = {"bogus"};
+  r = RunBench(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("bogus"), std::string::npos);
+  o = {};
+  o.trials = 2;
+  o.model_path = "/nonexistent.urdf";
+  r = RunBench(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("--model"), std::string::npos);
+}
+
+TEST(BenchHarness, FloatingBaseTreeChainLocksTheRest) {
+  // Atlas left leg, pelvis -> l_foot with a floating base: 6 DOF, ours solves and stays in
+  // the limits.
+  BenchOptions o;
+  o.model_path = testing::DataPath("atlas/atlas_minimal_contact.urdf");
+  o.floating_base = true;
+  o.base = "pelvis";
+  o.tip = "l_foot";
+  o.trials = 10;
+  o.solvers = {"default", "kdl-lma"};
+  o.timeout_s = 0.005;
+  auto r = RunBench(o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r->dof, 6);
+  EXPECT_EQ(r->results[0].limit_violations, 0);
+  EXPECT_GE(r->results[0].solved, 8);
+}
+
+}  // namespace
+}  // namespace ikopt::bench

@@ -1,0 +1,104 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// `ikopt bench [--model FILE] [--floating-base] [--base LINK --tip LINK] [--trials N]
+//              [--solvers a,b,...] [--timeout-ms T] [--eps E] [--seed S] [--json FILE]
+//              [--csv FILE] [--svg FILE] [--dump FILE.csv] [--quiet]`
+// The TRAC-IK protocol, ikopt's solvers and KDL's side by side (bench/harness.h).
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/harness.h"
+#include "tools/cli_support.h"
+#include "tools/commands.h"
+
+namespace ikopt::cli {
+namespace {
+
+struct BenchArgs {
+  ModelOptions model;
+  std::string base, tip;
+  int trials = 1000;
+  std::string solvers = "default,kdl-nr-jl,kdl-lma,kdl-rr";
+  double timeout_ms = 5.0;
+  double eps = 1e-5;
+  std::uint64_t seed = 0;
+  std::string json, csv, svg, dump;
+  bool quiet = false;
+};
+
+void WriteText(const std::string& path, const std::string& option, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw CommandError(option + " " + path + ": cannot open for writing");
+  f << text;
+  f.close();
+  if (!f) throw CommandError(option + " " + path + ": write failed");
+}
+
+void RunBenchCommand(const BenchArgs& a) {
+  bench::BenchOptions o;
+  o.model_path = a.model.path;
+  o.floating_base = a.model.floating_base;
+  o.base = a.base;
+  o.tip = a.tip;
+  o.trials = a.trials;
+  o.solvers.clear();
+  std::stringstream ss(a.solvers);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    if (!name.empty()) o.solvers.push_back(name);
+  }
+  o.timeout_s = a.timeout_ms * 1e-3;
+  o.eps = a.eps;
+  o.seed = a.seed;
+  o.keep_answers = !a.dump.empty();
+  auto report = bench::RunBench(o, a.quiet ? nullptr : &std::cerr);
+  if (!report.ok()) throw CommandError(OneLine(report.error()));
+  std::cout << bench::ToTable(*report);
+  if (!a.json.empty()) WriteText(a.json, "--json", bench::ToJson(*report).dump(2) + "\n");
+  if (!a.csv.empty()) WriteText(a.csv, "--csv", bench::ToSummaryCsv(*report));
+  if (!a.svg.empty()) WriteText(a.svg, "--svg", bench::ToSvg(*report));
+  if (!a.dump.empty()) WriteText(a.dump, "--dump", bench::ToDumpCsv(*report));
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench",
+      "Solve rate and time on the TRAC-IK protocol: N random configurations within the limits, "
+      "target = FK of the tip in the base frame, every solve from the mid-limit seed, success = "
+      "position and rotation error both < eps; ikopt's solvers and KDL's side by side");
+  AddModelOptions(*cmd, &args->model);
+  cmd->add_option("--base", args->base,
+                  "base link of the chain (default panda_link0 when the model has it)");
+  cmd->add_option("--tip", args->tip,
+                  "tip link of the chain (default panda_link8 when the model has it)");
+  cmd->add_option("--trials", args->trials, "number of random targets N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--solvers", args->solvers,
+                  "comma-separated solver names; 'default' = ikopt's default solver (always "
+                  "run), 'all' = every ikopt solver plus kdl-nr-jl, kdl-lma, kdl-rr")
+      ->capture_default_str();
+  cmd->add_option("--timeout-ms", args->timeout_ms, "cap of one solve, ms")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--eps", args->eps, "success threshold, m and rad")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the random configurations and restarts")
+      ->capture_default_str();
+  cmd->add_option("--json", args->json, "write the summary as JSON");
+  cmd->add_option("--csv", args->csv, "write the summary as CSV (one row per solver)");
+  cmd->add_option("--svg", args->svg, "write bar charts and solve-time curves as SVG");
+  cmd->add_option("--dump", args->dump,
+                  "write one CSV row per solve: solver,trial,success,x,y,z,qx,qy,qz,qw,<joints>");
+  cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  cmd->callback([args] { RunBenchCommand(*args); });
+}
+
+}  // namespace ikopt::cli
