@@ -12,3 +12,14 @@ target_compile_options(ikopt_bench PRIVATE ${IKOPT_WARNINGS})
 if(NOT IKOPT_BUILD_BENCH)
   return()
 endif()
+
+if(NOT benchmark_FOUND)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Kinematics: FK and FK + frame Jacobians (Panda, Atlas, a 100-DOF chain).
+add_executable(kinematics_benchmark kinematics_benchmark.cc)
+target_link_libraries(kinematics_benchmark PRIVATE ikopt::ikopt benchmark::benchmark)
+target_compile_definitions(kinematics_benchmark PRIVATE
+  IKOPT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_options(kinematics_benchmark PRIVATE ${IKOPT_WARNINGS})
