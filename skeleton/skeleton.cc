@@ -30,6 +30,11 @@ Eigen::Vector3d UnitAxis(const Eigen::Vector3d& axis, const std::string& where) 
 
 void CheckLimits(double lower, double upper, const std::string& where) {
   if (std::isnan(lower) || std::isnan(upper)) Fail(where + ": limit is NaN");
+  // [+inf, +inf] or [-inf, -inf] would pass "lower <= upper" yet hold no finite value.
+  if (lower == std::numeric_limits<double>::infinity() ||
+      upper == -std::numeric_limits<double>::infinity()) {
+    Fail(where + ": lower limit +inf or upper limit -inf (empty range)");
+  }
   if (lower > upper) {
     Fail(where + ": lower limit " + std::to_string(lower) + " > upper limit " +
          std::to_string(upper));

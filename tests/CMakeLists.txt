@@ -13,13 +13,20 @@ target_compile_definitions(ikopt_test_support PUBLIC
   IKOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # One executable per *_test.cc file (one suite per module concept).
+# Suites that exercise threads carry the CTest label `threads` instead of `unit`: the "tsan"
+# preset builds and runs only those (ctest -L threads).
+set(IKOPT_THREAD_TESTS threads_test batch_test determinism_test)
 file(GLOB IKOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${IKOPT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ikopt_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_options(${name} PRIVATE ${IKOPT_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  set(_label unit)
+  if(name IN_LIST IKOPT_THREAD_TESTS)
+    set(_label threads)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${_label})
 endforeach()
 
 # Extra CTest entries (install + link test, CLI tests) live in their own file.

@@ -1,0 +1,130 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// A 10 000-DOF serial chain: it builds, its forward kinematics and Jacobians are right, and a
+// reachable position goal is solved within a memory bound.
+//
+// Scalability note (docs/robustness.md): the lean LM ("lm", and "default", which picks it for
+// unconstrained problems) forms the dense k × k normal equations: at k = 10 000 that is two
+// 800 MB matrices (H and its free-set copy) and an O(k³) Cholesky per iteration, so it is not
+// used here. The damped-least-squares baseline ("dls") only factors the m × m matrix J Jᵀ
+// (m = 3 residuals), so each iteration is O(m k) time and memory; that is the backend this test
+// solves with.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "objectives/position_goal.h"
+#include "skeleton/kinematics.h"
+#include "skeleton/skeleton.h"
+#include "solver/problem.h"
+#include "solver/solver.h"
+#include "tests/support/test_support.h"
+
+namespace ikopt {
+namespace {
+
+constexpr int kDofs = 10000;
+constexpr double kLinkLength = 0.001;  // m: the stretched chain is 10 m long
+
+// Peak resident set size of this process so far, bytes (Linux reports ru_maxrss in KiB).
+long PeakRssBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss * 1024L;
+}
+
+// Links l0..lN, joint j_i from l_i to l_{i+1}, each 1 mm beyond the previous one along x,
+// rotating alternately about z and y (a 3-D chain), limits ±π.
+Skeleton LongChain(int n) {
+  SkeletonBuilder b("chain" + std::to_string(n));
+  for (int i = 0; i <= n; ++i) b.AddLink("l" + std::to_string(i));
+  for (int i = 0; i < n; ++i) {
+    JointSpec js;
+    js.name = "j" + std::to_string(i);
+    js.type = JointType::kRevolute;
+    js.parent_link = "l" + std::to_string(i);
+    js.child_link = "l" + std::to_string(i + 1);
+    js.X_PJ.translation() = Eigen::Vector3d(i == 0 ? 0.0 : kLinkLength, 0, 0);
+    js.axis = i % 2 == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
+    js.lower = -M_PI;
+    js.upper = M_PI;
+    b.AddJoint(js);
+  }
+  b.AddFrame("tip", "l" + std::to_string(n),
+             Eigen::Isometry3d(Eigen::Translation3d(kLinkLength, 0, 0)));
+  return b.Build();
+}
+
+TEST(LargeChain, TenThousandDofBuildsEvaluatesAndSolvesWithinMemoryBound) {
+  const long rss_before = PeakRssBytes();
+  auto sk = std::make_shared<const Skeleton>(LongChain(kDofs));
+  ASSERT_EQ(sk->num_dofs(), kDofs);
+  const FrameId tip = sk->GetFrame("tip");
+  EXPECT_EQ(sk->SupportingDofs(tip).size(), static_cast<size_t>(kDofs));
+
+  // FK at zero: the stretched chain along x, kDofs links of 1 mm (the first joint at 0).
+  Kinematics kin(*sk);
+  kin.Update(sk->ZeroConfiguration());
+  EXPECT_NEAR((kin.FramePosition(tip) - Eigen::Vector3d(kDofs * kLinkLength, 0, 0)).norm(), 0.0,
+              1e-9);
+
+  // Jacobian at a curled configuration against central differences on a few columns (all
+  // 10 000 would cost 20 000 FK passes).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> small(-0.002, 0.002);
+  Eigen::VectorXd q_target(kDofs);
+  for (int i = 0; i < kDofs; ++i) q_target[i] = small(rng);
+  kin.Update(q_target);
+  const Eigen::Vector3d p_target = kin.FramePosition(tip);
+  Eigen::MatrixXd J;
+  kin.PointJacobian(tip, Eigen::Vector3d::Zero(), &J);
+  ASSERT_EQ(J.rows(), 3);
+  ASSERT_EQ(J.cols(), kDofs);
+  ASSERT_TRUE(J.allFinite());
+  const double h = 1e-6;
+  for (int col : {0, 1, 17, kDofs / 2, kDofs - 2, kDofs - 1}) {
+    Eigen::VectorXd q = q_target;
+    q[col] += h;
+    kin.Update(q);
+    const Eigen::Vector3d plus = kin.FramePosition(tip);
+    q[col] -= 2 * h;
+    kin.Update(q);
+    const Eigen::Vector3d minus = kin.FramePosition(tip);
+    const Eigen::Vector3d fd = (plus - minus) / (2 * h);
+    EXPECT_LT((J.col(col) - fd).norm(), 1e-6 * std::max(1.0, fd.norm())) << "column " << col;
+  }
+
+  // Solve: reach the curled chain's tip from the stretched (singular) seed.
+  Problem problem(sk);
+  problem.AddGoal(std::make_shared<PositionGoal>(*sk, tip, p_target), 1.0, "tip");
+  problem.set_seed(sk->ZeroConfiguration());
+  SolverOptions options;
+  options.max_iterations = 200;
+  options.max_restarts = 2;
+  options.position_tolerance = 1e-5;
+  auto solver = MakeSolver("dls");
+  ASSERT_NE(solver, nullptr);
+  const SolveResult result = solver->Solve(problem, options);
+  EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
+  ASSERT_EQ(result.q.size(), kDofs);
+  ASSERT_TRUE(result.q.allFinite());
+  kin.Update(result.q);
+  EXPECT_LT((kin.FramePosition(tip) - p_target).norm(), 1e-5);
+  EXPECT_LE(result.max_constraint_violation, 0.0);
+
+  // The memory bound: everything above is O(k) (the largest arrays are 3 × 10 000 Jacobians),
+  // so the growth of the peak RSS stays far below 1 GiB (measured: see docs/robustness.md).
+  const long growth = PeakRssBytes() - rss_before;
+  std::printf(
+      "[ measured ] 10000-DOF chain: peak RSS growth %.1f MiB, %d iterations, %d "
+      "evaluations\n",
+      growth / 1048576.0, result.iterations, result.evaluations);
+  EXPECT_LT(growth, 1L << 30);
+}
+
+}  // namespace
+}  // namespace ikopt
