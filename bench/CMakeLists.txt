@@ -2,7 +2,7 @@
 # Always built when the program or the tests are: `ikopt bench` and tests/bench_harness_test
 # link it. KDL lives here only, never in the library.
 find_package(orocos_kdl REQUIRED)
-add_library(ikopt_bench STATIC harness.cc kdl_solvers.cc)
+add_library(ikopt_bench STATIC harness.cc kdl_solvers.cc scaling.cc)
 target_include_directories(ikopt_bench PUBLIC ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(ikopt_bench PUBLIC ikopt::ikopt nlohmann_json::nlohmann_json
   PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model console_bridge::console_bridge)
@@ -23,3 +23,11 @@ target_link_libraries(kinematics_benchmark PRIVATE ikopt::ikopt benchmark::bench
 target_compile_definitions(kinematics_benchmark PRIVATE
   IKOPT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 target_compile_options(kinematics_benchmark PRIVATE ${IKOPT_WARNINGS})
+
+# The scaling study (bench/scaling.h): chains of 2..256 DOF, Atlas with 1..5 goals, Buss & Kim's
+# Y trees; writes JSON, Markdown and SVG (scripts/bench puts them into docs/).
+find_package(CLI11 REQUIRED)
+add_executable(scaling_study scaling_main.cc)
+target_link_libraries(scaling_study PRIVATE ikopt_bench CLI11::CLI11)
+target_compile_definitions(scaling_study PRIVATE IKOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(scaling_study PRIVATE ${IKOPT_WARNINGS})

@@ -11,6 +11,7 @@
 
 #include "bench/harness.h"
 #include "bench/kdl_solvers.h"
+#include "bench/scaling.h"
 #include "io/default_model.h"
 #include "io/urdf_loader.h"
 #include "skeleton/kinematics.h"
@@ -298,6 +299,44 @@ TEST(BenchHarness, FloatingBaseTreeChainLocksTheRest) {
   EXPECT_EQ(r->dof, 6);
   EXPECT_EQ(r->results[0].limit_violations, 0);
   EXPECT_GE(r->results[0].solved, 8);
+}
+
+TEST(ScalingStudy, FitsGrowthExponents) {
+  const std::vector<double> n = {2, 4, 8, 16, 32};
+  std::vector<double> cubic, flat;
+  for (double x : n) {
+    cubic.push_back(3.0 * x * x * x);
+    flat.push_back(7.0);
+  }
+  EXPECT_NEAR(FitGrowthExponent(n, cubic), 3.0, 1e-12);
+  EXPECT_NEAR(FitGrowthExponent(n, flat), 0.0, 1e-12);
+  // Non-positive or non-finite points are skipped; fewer than two points give NaN.
+  EXPECT_NEAR(FitGrowthExponent({1, 2, 4, 8}, {1, 4, NAN, 64}), 2.0, 1e-12);
+  EXPECT_TRUE(std::isnan(FitGrowthExponent({1, 2}, {1, 0})));
+}
+
+TEST(ScalingStudy, BuildsChainsAndYTrees) {
+  for (int n : {2, 7, 64}) {
+    const auto sk = MakeSpatialChain(n);
+    ASSERT_EQ(sk->num_dofs(), n);
+    Kinematics kin(*sk);
+    kin.Update(sk->ZeroConfiguration());
+    // Straight along x, total length 1 m.
+    EXPECT_LT((kin.FramePosition(sk->GetFrame("tip")) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);
+  }
+  EXPECT_THROW(MakeSpatialChain(0), std::invalid_argument);
+  const auto y = MakeYTree(1, 4), yy = MakeYTree(2, 4);
+  EXPECT_EQ(y->num_dofs(), 12);
+  EXPECT_EQ(yy->num_dofs(), 28);
+  EXPECT_TRUE(y->FindFrame("leaf1").has_value());
+  EXPECT_FALSE(y->FindFrame("leaf2").has_value());
+  EXPECT_TRUE(yy->FindFrame("leaf3").has_value());
+  // The two leaves of the Y are driven by the shared trunk and by their own branch only.
+  const auto a = y->SupportingDofs(y->GetFrame("leaf0"));
+  const auto b = y->SupportingDofs(y->GetFrame("leaf1"));
+  EXPECT_EQ(a.size(), 8u);
+  EXPECT_EQ(b.size(), 8u);
+  EXPECT_THROW(MakeYTree(3, 4), std::invalid_argument);
 }
 
 }  // namespace
