@@ -39,6 +39,20 @@ int PrintError(const std::string& message, int code) {
 
 int RunApp(CLI::App& app, int argc, char** argv) {
   try {
+    if (argc > 1 && argv[1][0] != '-') {
+      // CLI11 would say "A subcommand is required" for a misspelt command: name it instead.
+      std::string names;
+      bool known = false;
+      for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+        known = known || sub->get_name() == argv[1];
+      }
+      if (!known) {
+        return PrintError(std::string("unknown command '") + argv[1] + "' (commands: " + names +
+                              "; see 'ikopt --help')",
+                          kExitUsage);
+      }
+    }
     app.parse(argc, argv);
     return 0;
   } catch (const CLI::CallForHelp& e) {
@@ -46,7 +60,11 @@ int RunApp(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return PrintError(std::string(e.what()) + " (see 'ikopt --help')", kExitUsage);
+    // Point at the help of the subcommand being parsed, if any.
+    std::string help = "ikopt --help";
+    const std::vector<CLI::App*> selected = app.get_subcommands();
+    if (!selected.empty()) help = "ikopt " + selected.front()->get_name() + " --help";
+    return PrintError(std::string(e.what()) + " (see '" + help + "')", kExitUsage);
   } catch (const CommandError& e) {
     return PrintError(e.what(), e.exit_code());
   } catch (const std::exception& e) {
@@ -57,8 +75,10 @@ int RunApp(CLI::App& app, int argc, char** argv) {
 }
 
 void AddModelOptions(CLI::App& command, ModelOptions* options) {
-  command.add_option("--model", options->path,
-                     "URDF file of the model (default: the embedded Franka Panda)");
+  command
+      .add_option("--model", options->path,
+                  "URDF file of the model (default: the embedded Franka Panda)")
+      ->type_name("FILE");
   command.add_flag("--floating-base", options->floating_base,
                    "add a floating joint (x, y, z, rz, ry, rx; unbounded) above the URDF root, "
                    "as a humanoid needs");

@@ -102,8 +102,12 @@ void PrintInfo(const ModelOptions& options) {
 void AddInfoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "info",
-      "Print the kinematic tree of a model: joints with type, parent -> child, DOF index and "
-      "limits (rad/m), total DOF, mass and the leaf frames (end-effector candidates).");
+      "Print the kinematic tree of a model: joints, types, limits, DOF, mass, end-effector "
+      "candidates");
+  cmd->footer(
+      "Lists every joint in tree order with its type, parent -> child link, DOF index and limits\n"
+      "(rad for rotations, m for translations), the total DOF and mass, and the leaf frames\n"
+      "(end-effector candidates) with the DOF that move them and their position at mid-limits.");
   auto options = std::make_shared<ModelOptions>();
   AddModelOptions(*cmd, options.get());
   cmd->callback([options] { PrintInfo(*options); });
