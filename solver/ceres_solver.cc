@@ -417,7 +417,8 @@ LocalOutcome CeresSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
     }
     ceres::Solver::Summary summary;
     ceres::Solve(s.options, s.problem.get(), &summary);
-    out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+    // summary.iterations[0] is the evaluation at the start point, not a step.
+    out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
     const Eigen::Map<const Eigen::VectorXd> x_final(s.x.data(), k);
     out.x = x_final;
     if (s.callback.reason()) {

@@ -77,6 +77,31 @@ const char* ResultName(nlopt::result r) {
   }
 }
 
+// A linear constraint over locked joints only is decided by their values: "" if every such
+// constraint holds, else which one is violated.
+std::string LockedOnlyViolation(const ProblemEvaluator& ev, const std::string& solver) {
+  const Problem& problem = ev.problem();
+  for (const LinearConstraint& lc : problem.linear_constraints().all()) {
+    bool any_free = false;
+    double value = -lc.rhs;  // a·θ − b over the locked joints
+    for (size_t t = 0; t < lc.dofs.size(); ++t) {
+      if (lc.coeffs[t] == 0.0) continue;
+      if (problem.bounds().is_locked(lc.dofs[t])) {
+        value += lc.coeffs[t] * problem.bounds().lower()[lc.dofs[t]];
+      } else {
+        any_free = true;
+      }
+    }
+    const double violation =
+        lc.sense == LinearConstraint::Sense::kEqual ? std::abs(value) : std::max(0.0, value);
+    if (!any_free && violation > ev.options().constraint_tolerance) {
+      return solver + ": linear constraint '" + lc.name +
+             "' involves only locked joints and their values violate it";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 struct NloptSolver::Impl {
@@ -178,7 +203,7 @@ std::string NloptSolver::Unsupported(const ProblemEvaluator& ev) const {
   const bool hard = ev.num_hard_residuals() > 0;
   switch (algorithm_) {
     case NloptAlgorithm::kSlsqp:
-      return "";
+      return LockedOnlyViolation(ev, name_);
     case NloptAlgorithm::kLbfgs:
       if (!lc.empty()) {
         return name_ +
@@ -188,7 +213,7 @@ std::string NloptSolver::Unsupported(const ProblemEvaluator& ev) const {
       if (hard) {
         return name_ + ": L-BFGS takes bounds only, not hard goals; use --solver nlopt (SLSQP)";
       }
-      return "";
+      return LockedOnlyViolation(ev, name_);
     case NloptAlgorithm::kMma:
     case NloptAlgorithm::kCcsaq:
       if (lc.has_equalities()) {
@@ -196,7 +221,15 @@ std::string NloptSolver::Unsupported(const ProblemEvaluator& ev) const {
                " takes inequality constraints only, not linear equalities; use --solver nlopt "
                "(SLSQP)";
       }
-      return "";
+      if (hard) {
+        // Measured: a hard Panda position goal (|r| ≤ 1e-7 as two-sided pairs, a near
+        // equality) made MMA spend ~10 ms per evaluation in its dual subproblem and still
+        // miss the goal after 9000 evaluations, where SLSQP needs ~170 evaluations (1 ms).
+        return name_ + ": " + (algorithm_ == NloptAlgorithm::kMma ? "MMA" : "CCSAQ") +
+               " does not converge on hard goals (their |r| <= tol pairs are near equalities); "
+               "use --solver nlopt (SLSQP)";
+      }
+      return LockedOnlyViolation(ev, name_);
   }
   return "";
 }

@@ -14,8 +14,11 @@
 //              r_j − tol_j ≤ 0, −r_j − tol_j ≤ 0                   (hard goals)
 // (locked DOF folded into b). Algorithms and what each accepts (Unsupported() rejects the rest):
 //   "nlopt", "nlopt-slsqp"  LD_SLSQP  bounds, linear =/≤, hard goals     (the default of nlopt)
-//   "nlopt-mma"             LD_MMA    bounds, linear ≤, hard goals (inequality pairs)
-//   "nlopt-ccsaq"           LD_CCSAQ  bounds, linear ≤, hard goals (inequality pairs)
+//   "nlopt-mma"             LD_MMA    bounds, linear ≤
+//   "nlopt-ccsaq"           LD_CCSAQ  bounds, linear ≤
+// (MMA and CCSAQ could take the hard-goal pairs in principle, but those are near equalities
+// on which their conservative approximations crawl: measured ~10 ms per evaluation and no
+// convergence in 9000 evaluations on a Panda hard position goal, so they are refused.)
 //   "nlopt-lbfgs"           LD_LBFGS  bounds only
 // Stops (LocalOutcome::Stop): the objective callback force-stops NLopt at the first point where
 // every goal is within tolerance and every constraint holds (kGoalsMet; that point is
