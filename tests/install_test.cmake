@@ -24,10 +24,15 @@ foreach(h solver/solver.h io/urdf_loader.h objectives/pose_goal.h skeleton/skele
     message(FATAL_ERROR "installed header missing: include/ikopt/${h}")
   endif()
 endforeach()
-# No installed header may include a backend (Ceres, NLopt) or nlohmann_json.
-file(GLOB_RECURSE headers "${prefix}/include/ikopt/*.h")
+# No installed header may include a backend (Ceres, NLopt) or nlohmann_json, except the
+# explicitly opt-in headers documented as needing Ceres (listed here).
+set(opt_in_headers objectives/autodiff_goal.h)
+file(GLOB_RECURSE headers RELATIVE "${prefix}/include/ikopt" "${prefix}/include/ikopt/*.h")
 foreach(h ${headers})
-  file(STRINGS "${h}" bad REGEX "#include [<\"](ceres/|nlopt|nlohmann/)")
+  if(h IN_LIST opt_in_headers)
+    continue()
+  endif()
+  file(STRINGS "${prefix}/include/ikopt/${h}" bad REGEX "#include [<\"](ceres/|nlopt|nlohmann/)")
   if(bad)
     message(FATAL_ERROR "installed header ${h} includes a private dependency: ${bad}")
   endif()
