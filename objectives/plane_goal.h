@@ -1,0 +1,44 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// PlaneGoal: a point Q fixed in frame F (p_FQ) lies on the world plane {x : n̂·x = c}.
+//   r = n̂·p_WQ(θ) − c ∈ R¹ (m): the signed distance of Q from the plane (positive on the side
+//   n̂ points to).  J = n̂ᵀ ∂p_WQ/∂θ.
+// n̂ = n/|n| (W); c is the signed distance of the plane from the world origin along n̂ (m).
+// Smooth everywhere. Use: a pen tip on a table, a foot on the ground, a palm on a wall.
+// ErrorOf: position = |r| (m).
+//
+// Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
+#pragma once
+
+#include "objectives/objective.h"
+
+namespace ikopt {
+
+class PlaneGoal final : public Objective {
+ public:
+  /// Throws std::invalid_argument naming the field ("plane.frame", "plane.normal",
+  /// "plane.offset", "plane.point") on an unknown frame, a zero-length normal or NaN/Inf.
+  PlaneGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& n_W, double offset,
+            const Eigen::Vector3d& p_FQ = Eigen::Vector3d::Zero());
+
+  std::string type() const override { return "plane"; }
+  int num_residuals() const override { return 1; }
+  void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
+                Eigen::Ref<Eigen::MatrixXd>* J) const override;
+  GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
+  bool AppendFrames(std::vector<FrameId>* frames) const override {
+    frames->push_back(frame_);
+    return true;
+  }
+
+  FrameId frame() const { return frame_; }
+  const Eigen::Vector3d& normal() const { return n_W_; }
+  double offset() const { return c_; }
+
+ private:
+  FrameId frame_;
+  Eigen::Vector3d n_W_, p_FQ_;
+  double c_;
+};
+
+}  // namespace ikopt
