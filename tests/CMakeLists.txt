@@ -36,3 +36,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)
 if(TARGET bench_harness_test)
   target_link_libraries(bench_harness_test PRIVATE ikopt_bench)
 endif()
+
+# The goal registry (one factory per goal type): the conformance test and the goal benchmark.
+target_sources(ikopt_test_support PRIVATE support/goal_registry.cc)
+# The custom-goal adapter test includes objectives/autodiff_goal.h, which needs Ceres.
+if(TARGET objectives_autodiff_test)
+  target_link_libraries(objectives_autodiff_test PRIVATE Ceres::ceres)
+endif()
