@@ -86,6 +86,8 @@ endif()
 if(IKOPT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # Custom goals, built in-tree and run as a test (also builds against an installed ikopt).
+  add_subdirectory(examples/custom_objective)
 endif()
 # bench/ also holds the harness library (ikopt_bench) that `ikopt bench` and its tests link.
 if(IKOPT_BUILD_BENCH OR IKOPT_BUILD_TOOLS OR IKOPT_BUILD_TESTS)
