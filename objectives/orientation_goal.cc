@@ -21,7 +21,11 @@ void OrientationGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd
   if (J) {
     kin.AddAngularJacobian(frame_, *J);
     const Eigen::Matrix3d M = so3::RightJacobianInverse(phi) * R_WF.transpose();
-    *J = (M * *J).eval();
+    // Column by column: no m × n temporary on the heap in the hot path.
+    for (Eigen::Index j = 0; j < J->cols(); ++j) {
+      const Eigen::Vector3d w = J->col(j);
+      J->col(j) = M * w;
+    }
   }
 }
 

@@ -32,7 +32,11 @@ void PoseGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
   if (J) {
     kin.AddFrameJacobian(frame_, p_WE, *J);
     const Eigen::Matrix3d M = L_ * so3::RightJacobianInverse(phi) * R_WE.transpose();
-    J->bottomRows<3>() = (M * J->bottomRows<3>()).eval();
+    // Column by column: no 3 × n temporary on the heap in the hot path.
+    for (Eigen::Index j = 0; j < J->cols(); ++j) {
+      const Eigen::Vector3d w = J->col(j).tail<3>();
+      J->col(j).tail<3>() = M * w;
+    }
   }
 }
 
