@@ -31,3 +31,12 @@ add_executable(scaling_study scaling_main.cc)
 target_link_libraries(scaling_study PRIVATE ikopt_bench CLI11::CLI11)
 target_compile_definitions(scaling_study PRIVATE IKOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(scaling_study PRIVATE ${IKOPT_WARNINGS})
+
+# Goals: residual and residual + Jacobian of every goal type on Panda, instances from the same
+# registry as the conformance test (tests/support/goal_registry.cc, compiled in: it needs only
+# ikopt).
+add_executable(objectives_benchmark objectives_benchmark.cc
+  ${PROJECT_SOURCE_DIR}/tests/support/goal_registry.cc)
+target_include_directories(objectives_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(objectives_benchmark PRIVATE ikopt::ikopt benchmark::benchmark)
+target_compile_options(objectives_benchmark PRIVATE ${IKOPT_WARNINGS})
