@@ -40,3 +40,12 @@ add_executable(objectives_benchmark objectives_benchmark.cc
 target_include_directories(objectives_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(objectives_benchmark PRIVATE ikopt::ikopt benchmark::benchmark)
 target_compile_options(objectives_benchmark PRIVATE ${IKOPT_WARNINGS})
+
+# Solvers: one Panda pose solve per backend from a near seed, the mid-limit seed and an
+# already-solved seed; one local attempt of lm, ceres and (experiment) ceres::TinySolver.
+# Ceres is linked for the TinySolver header only (the library keeps Ceres private).
+add_executable(solver_benchmark solver_benchmark.cc)
+target_link_libraries(solver_benchmark PRIVATE ikopt::ikopt benchmark::benchmark Ceres::ceres)
+target_compile_definitions(solver_benchmark PRIVATE
+  IKOPT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_options(solver_benchmark PRIVATE ${IKOPT_WARNINGS})
