@@ -180,6 +180,8 @@ class StackCache {
   void Invalidate() {
     valid_ = false;
     goals_met_ = false;
+    evaluated_ = 0;
+    start_ok_ = true;
   }
   bool At(const double* x) {
     const int k = static_cast<int>(x_.size());
@@ -187,6 +189,7 @@ class StackCache {
     std::copy(x, x + k, x_.data());
     ok_ = ev_->Evaluate(x_, &r_, &J_);
     valid_ = true;
+    if (evaluated_++ == 0) start_ok_ = ok_;
     if (ok_ && !goals_met_ && ev_->GoalsMet(r_)) {
       goals_met_ = true;
       x_goal_ = x_;
@@ -196,13 +199,16 @@ class StackCache {
   const Eigen::VectorXd& r() const { return r_; }
   const Eigen::MatrixXd& J() const { return J_; }
   bool goals_met() const { return goals_met_; }
+  /// False if the first point evaluated since Invalidate() (the start point) was not finite.
+  bool start_ok() const { return start_ok_; }
   const Eigen::VectorXd& x_goal() const { return x_goal_; }
 
  private:
   ProblemEvaluator* ev_ = nullptr;
   Eigen::VectorXd x_, r_, x_goal_;
   Eigen::MatrixXd J_;
-  bool valid_ = false, ok_ = false, goals_met_ = false;
+  bool valid_ = false, ok_ = false, goals_met_ = false, start_ok_ = true;
+  int evaluated_ = 0;
 };
 
 // Rows [row, row + rows) of the stacked residual as one Ceres residual block over x.
@@ -442,8 +448,13 @@ LocalOutcome CeresSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
           out.stop = LocalOutcome::Stop::kNumerical;
           break;
       }
-      if (out.stop != LocalOutcome::Stop::kIterations)
+      if (out.stop != LocalOutcome::Stop::kIterations) {
         out.message = name() + ": " + summary.message;
+      }
+      if (!s.cache.start_ok()) {
+        out.stop = LocalOutcome::Stop::kNumerical;
+        out.message = name() + ": non-finite residual or Jacobian at the start point";
+      }
     }
     if (!out.x.allFinite()) {
       out.stop = LocalOutcome::Stop::kNumerical;

@@ -295,6 +295,42 @@ TEST_P(BackendTest, NonFiniteSeedIsInvalidInputNamingSeed) {
   EXPECT_NE(res.message.find("seed"), std::string::npos) << res.message;
 }
 
+// A goal that is not finite for θ₀ > 0.6 and wants θ₀ = 1: the way to its target crosses the
+// non-finite region. (Real goals never do this; backends must survive it anyway.)
+class NonFiniteRegionGoal final : public Objective {
+ public:
+  std::string type() const override { return "non-finite-region"; }
+  int num_residuals() const override { return 1; }
+  void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
+                Eigen::Ref<Eigen::MatrixXd>* J) const override {
+    const double t = kin.q()[0];
+    r[0] = t > 0.6 ? std::nan("") : t - 1.0;
+    if (J) (*J)(0, 0) += 1.0;
+  }
+};
+
+TEST_P(BackendTest, NonFiniteResidualsAreSurvived) {
+  auto solver = MakeBackend();
+  auto sk = PlanarArm();
+  Problem p(sk);
+  p.AddGoal(std::make_shared<NonFiniteRegionGoal>());
+  p.set_seed(Eigen::Vector2d(0.0, 0.0));
+  SolverOptions opt;
+  opt.max_restarts = 5;
+  const SolveResult res = solver->Solve(p, opt);
+  EXPECT_FALSE(res.converged());
+  EXPECT_TRUE(res.q.allFinite());
+  EXPECT_LE(res.q[0], 0.6) << res.message;  // never a point where the residual is not finite
+  EXPECT_TRUE(WithinLimits(*sk, res.q));
+  // Starting inside the region, with no restart to escape it: a numerical failure, said so.
+  p.set_seed(Eigen::Vector2d(0.9, 0.0));
+  opt.max_restarts = 0;
+  const SolveResult bad = solver->Solve(p, opt);
+  EXPECT_EQ(bad.status, SolveStatus::kNumericalFailure) << bad.message;
+  EXPECT_NE(bad.message.find("non-finite"), std::string::npos) << bad.message;
+  EXPECT_EQ(bad.q, p.seed());
+}
+
 TEST(Solver, LmRejectsLinearInequalityWithClearMessage) {
   auto sk = PlanarArm();
   Problem p(sk);
