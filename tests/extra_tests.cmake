@@ -41,6 +41,49 @@ if(TARGET ikopt_cli)
   ikopt_cli_test(cli.unknown_option ARGS info|--frobnicate EXPECT_RC 2
     STDERR_ONE_LINE "^ikopt: .*--frobnicate.*\n$")
   ikopt_cli_test(cli.no_subcommand ARGS "" EXPECT_RC 2 STDERR_ONE_LINE "^ikopt: .*subcommand.*\n$")
+  ikopt_cli_test(cli.unknown_command ARGS frob EXPECT_RC 2
+    STDERR_ONE_LINE "^ikopt: unknown command 'frob' \\(commands: info, .*solve.*\n$")
+
+  # solve: the shipped goal files converge on the embedded default and --out names every joint.
+  ikopt_cli_test(cli.solve_panda_reach
+    ARGS solve|--goals|data/goals/panda_reach.json|--out|${_cli_tmp}/panda_reach.out.json
+    STDOUT_REGEX "status: +converged.*reach +pose +1 .* yes\n.*rest +posture .* preference.*panda_joint1 +-?[0-9]"
+    OUT_FILE ${_cli_tmp}/panda_reach.out.json
+    OUT_REGEX "\"converged\": true.*\"joints\": {[^}]*\"panda_joint1\": -?[0-9][^}]*\"panda_joint7\": -?[0-9][^}]*\"panda_finger_joint1\"")
+  ikopt_cli_test(cli.solve_panda_reach_hard ARGS solve|--goals|data/goals/panda_reach_hard.json
+    STDOUT_REGEX "status: +converged.*reach +pose \\(hard\\) .* yes\n")
+  # A pose file (or a bare {"dof": value} object) seeds a solve; other DOF keep the file's seed.
+  ikopt_cli_test(cli.solve_seed ARGS solve|--goals|data/goals/panda_reach.json|--seed|@INPUT@
+    INPUT_TEXT [=[{"joints": {"panda_joint4": -1.2, "panda_joint2": 0.3}}]=]
+    STDOUT_REGEX "status: +converged")
+  ikopt_cli_test(cli.solve_seed_unknown_joint ARGS solve|--goals|data/goals/panda_reach.json|--seed|@INPUT@
+    INPUT_TEXT [=[{"joints": {"panda_joint9": 0.0}}]=] EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --seed .*solve_seed_unknown_joint.input.*panda_joint9.*\n$")
+  # An unreachable target: the closest pose is still printed, the exit code says "not converged".
+  ikopt_cli_test(cli.solve_unreachable ARGS solve|--goals|@INPUT@ EXPECT_RC 3
+    INPUT_TEXT [=[{"goals": [{"type": "position", "frame": "panda_hand_tcp", "target": [2.5, 0, 0.3]}], "solver": {"max_restarts": 3}}]=]
+    STDOUT_REGEX "status: +best-effort.*position#0 +position .* NO\n"
+    STDERR_ONE_LINE "^ikopt: solve did not converge: best-effort: .*\n$")
+  # Bad goal files and arguments fail cleanly: one line naming the option, the file and the field.
+  ikopt_cli_test(cli.solve_bad_json ARGS solve|--goals|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT "{\"goals\": [ {\"type\": \"position\", \n"
+    STDERR_ONE_LINE "^ikopt: --goals .*solve_bad_json.input.*\n$")
+  ikopt_cli_test(cli.solve_unknown_frame ARGS solve|--goals|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT [=[{"goals": [{"type": "position", "frame": "panda_hnd", "target": [0.5, 0, 0.3]}]}]=]
+    STDERR_ONE_LINE "^ikopt: --goals .*solve_unknown_frame.input:1: goals\\[0\\].frame: .*panda_hnd.*\n$")
+  ikopt_cli_test(cli.solve_bad_target ARGS solve|--goals|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT "{\"goals\": [\n  {\"type\": \"position\", \"frame\": \"panda_hand\",\n   \"target\": [0.5, 0]}\n]}"
+    STDERR_ONE_LINE "^ikopt: --goals .*solve_bad_target.input:3: goals\\[0\\].target: .*\n$")
+  ikopt_cli_test(cli.solve_missing_goals_file ARGS solve|--goals|missing.json EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --goals missing.json: .*\n$")
+  ikopt_cli_test(cli.solve_without_goals ARGS solve EXPECT_RC 2
+    STDERR_ONE_LINE "^ikopt: --goals is required.*\n$")
+  ikopt_cli_test(cli.solve_unknown_solver ARGS solve|--goals|data/goals/panda_reach.json|--solver|nope
+    EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --solver nope: unknown solver \\(known: default, lm.*\\)\n$")
+  ikopt_cli_test(cli.solve_out_unwritable
+    ARGS solve|--goals|data/goals/panda_reach.json|--out|${_cli_tmp}/no/such/dir/out.json
+    EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --out .*out.json.*\n$")
+  ikopt_cli_test(cli.solve_help ARGS solve|--help STDOUT_REGEX "--goals FILE.*--seed FILE.*--solver NAME.*--out FILE")
 endif()
 
 # ---- install + link test (examples/link_as_backend) -----------------------------------------

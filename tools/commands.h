@@ -18,6 +18,8 @@ namespace ikopt::cli {
 
 /// `ikopt info`: the kinematic tree of a model (tools/info_command.cc).
 void AddInfoCommand(CLI::App& app);
+/// `ikopt solve`: solves a goal file on a model (tools/solve_command.cc).
+void AddSolveCommand(CLI::App& app);
 
 /// `ikopt bench`: solve rate and time, TRAC-IK protocol, KDL side by side
 /// (tools/bench_command.cc, bench/harness.h).

@@ -1,0 +1,173 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// `ikopt solve [--model FILE] [--floating-base] --goals FILE.json [--seed FILE.json]
+//              [--solver NAME] [--out FILE.json]`: solves a goal file (docs/goals.md) on a model.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/goal_file.h"
+#include "solver/solver.h"
+#include "tools/cli_support.h"
+#include "tools/commands.h"
+
+namespace ikopt::cli {
+namespace {
+
+struct SolveOptions {
+  ModelOptions model;
+  std::string goals_path;
+  std::string seed_path;
+  std::string solver;  // empty: the goal file's "solver.name" (default "default")
+  std::string out_path;
+};
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+std::string FormatTime(double seconds) {
+  if (seconds < 1e-3) return FormatNumber(seconds * 1e6, 4) + " us";
+  if (seconds < 1.0) return FormatNumber(seconds * 1e3, 4) + " ms";
+  return FormatNumber(seconds, 4) + " s";
+}
+
+void PrintResult(const Skeleton& sk, const SolveResult& result) {
+  std::cout << "status:      " << SolveStatusName(result.status) << " (" << result.message << ")\n"
+            << "cost:        " << FormatNumber(result.cost) << "   (sum of weight * |r|^2)\n"
+            << "iterations:  " << result.iterations << "   evaluations: " << result.evaluations
+            << "   restarts: " << result.restarts << "   time: " << FormatTime(result.time_s)
+            << '\n'
+            << "constraint violation: " << FormatNumber(result.max_constraint_violation)
+            << " (bounds and linear constraints)\n\n";
+
+  std::cout << "terms (errors at the returned pose; preferences are minimised, never tested):\n";
+  TextTable terms({"term", "type", "weight", "|r|", "position err (m)", "rotation err (rad)",
+                   "other err", "satisfied"});
+  for (const TermReport& t : result.terms) {
+    std::string satisfied = t.satisfied ? "yes" : "NO";
+    if (t.preference) satisfied = "preference";
+    terms.AddRow({t.name, t.type + (t.hard ? " (hard)" : ""),
+                  t.hard ? "-" : FormatNumber(t.weight, 4), FormatNumber(t.residual.norm(), 3),
+                  FormatNumber(t.error.position, 3), FormatNumber(t.error.rotation, 3),
+                  FormatNumber(t.error.other, 3), satisfied});
+  }
+  terms.Print(std::cout, "  ");
+
+  std::cout << "\njoints (rad for rotations, m for translations):\n";
+  TextTable joints({"dof", "value", "lower", "upper", ""});
+  const Eigen::VectorXd& q = result.q;
+  for (int i = 0; i < sk.num_dofs() && i < q.size(); ++i) {
+    const double lo = sk.lower_limits()[i], hi = sk.upper_limits()[i];
+    std::string note;
+    if (q[i] == lo) note = "at lower limit";
+    if (q[i] == hi) note = "at upper limit";
+    joints.AddRow(
+        {sk.dof_name(i), FormatFixed(q[i], 6), FormatNumber(lo, 5), FormatNumber(hi, 5), note});
+  }
+  joints.Print(std::cout, "  ");
+
+  if (result.solutions.size() > 1) {
+    std::cout << "\n" << result.solutions.size() << " distinct solutions (the first is above):\n";
+    for (size_t k = 0; k < result.solutions.size(); ++k) {
+      std::ostringstream line;
+      line << "  #" << k + 1 << ":";
+      for (int i = 0; i < result.solutions[k].size(); ++i) {
+        line << ' ' << FormatFixed(result.solutions[k][i], 6);
+      }
+      std::cout << line.str() << '\n';
+    }
+  }
+}
+
+void RunSolve(const SolveOptions& opt) {
+  const std::shared_ptr<const Skeleton> model = LoadModel(opt.model);
+  const Skeleton& sk = *model;
+
+  Expected<GoalFile> read = ReadGoalFile(opt.goals_path, model);
+  if (!read.ok()) throw CommandError("--goals " + read.error());
+  GoalFile& file = read.value();
+
+  if (!opt.seed_path.empty()) {
+    Expected<Eigen::VectorXd> seed = ReadJointValuesFile(opt.seed_path, sk, file.problem.seed());
+    if (!seed.ok()) throw CommandError("--seed " + seed.error());
+    file.problem.set_seed(seed.value());
+  }
+
+  const std::string solver_name = opt.solver.empty() ? file.solver : opt.solver;
+  std::unique_ptr<Solver> solver = MakeSolver(solver_name);
+  if (!solver) {
+    const std::string where =
+        opt.solver.empty() ? "--goals " + opt.goals_path + ": solver.name" : "--solver";
+    throw CommandError(where + " " + solver_name +
+                       ": unknown solver (known: " + JoinNames(SolverNames()) + ")");
+  }
+
+  std::cout << "model:       " << ModelLabel(opt.model) << ", " << sk.num_dofs() << " DOF\n"
+            << "goals:       " << opt.goals_path << " (" << file.problem.terms().size()
+            << " terms)\n"
+            << "seed:        " << (opt.seed_path.empty() ? "goal file / mid-limits" : opt.seed_path)
+            << '\n'
+            << "solver:      " << solver_name << '\n';
+
+  const SolveResult result = solver->Solve(file.problem, file.options);
+  PrintResult(sk, result);
+
+  if (!opt.out_path.empty()) {
+    Expected<bool> written = WriteSolvedPoseFile(opt.out_path, sk, result, solver_name);
+    if (!written.ok()) throw CommandError("--out " + written.error());
+    std::cout << "\nwrote " << opt.out_path << '\n';
+  }
+
+  switch (result.status) {
+    case SolveStatus::kConverged:
+      return;
+    case SolveStatus::kInvalidInput:
+      throw CommandError("--goals " + opt.goals_path + ": invalid problem: " + result.message);
+    default:
+      throw CommandError(std::string("solve did not converge: ") + SolveStatusName(result.status) +
+                             ": " + result.message,
+                         kExitNotConverged);
+  }
+}
+
+}  // namespace
+
+void AddSolveCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "solve",
+      "Solve a goal file (JSON, docs/goals.md) on a model; print and optionally write the "
+      "result");
+  cmd->footer(
+      "Prints the status, cost, each term's error and satisfied flag, iterations, restarts, time\n"
+      "and every joint by name. --goals is required (there is no built-in goal set); an example\n"
+      "for the default model is data/goals/panda_reach.json.\n"
+      "Exit code: 0 converged; 3 the solve ran but did not converge (the closest pose found is\n"
+      "still printed and written to --out); 1 bad input (model, goal, seed file, solver name);\n"
+      "2 bad command line.");
+  auto opt = std::make_shared<SolveOptions>();
+  AddModelOptions(*cmd, &opt->model);
+  cmd->add_option("--goals", opt->goals_path, "goal file (JSON, docs/goals.md)")
+      ->required()
+      ->type_name("FILE");
+  cmd->add_option("--seed", opt->seed_path,
+                  "start configuration: a pose file written by --out, or {\"dof\": value, ...}; "
+                  "DOF not named keep the goal file's seed (default: mid-limits)")
+      ->type_name("FILE");
+  cmd->add_option("--solver", opt->solver,
+                  "backend, overriding the goal file's solver.name (default: \"default\"). "
+                  "Known: " +
+                      JoinNames(SolverNames()))
+      ->type_name("NAME");
+  cmd->add_option("--out", opt->out_path,
+                  "write the solved pose (JSON: status, joints by name, terms) to this file")
+      ->type_name("FILE");
+  cmd->callback([opt] { RunSolve(*opt); });
+}
+
+}  // namespace ikopt::cli
