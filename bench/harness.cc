@@ -28,7 +28,8 @@ std::vector<std::string> AllSolverNames() {
   return names;
 }
 
-std::vector<std::string> ResolveSolverNames(const std::vector<std::string>& requested) {
+std::vector<std::string> ResolveSolverNames(const std::vector<std::string>& requested,
+                                            const std::vector<std::string>& excluded) {
   const std::vector<std::string> all = AllSolverNames();
   std::vector<std::string> out = {"default"};
   auto add = [&](const std::string& n) {
@@ -47,6 +48,13 @@ std::vector<std::string> ResolveSolverNames(const std::vector<std::string>& requ
                                   ")");
     }
     add(n);
+  }
+  for (const std::string& n : excluded) {
+    if (n.empty() || n == "default") continue;
+    if (std::find(all.begin(), all.end(), n) == all.end()) {
+      throw std::invalid_argument("--exclude: unknown solver '" + n + "'");
+    }
+    out.erase(std::remove(out.begin(), out.end(), n), out.end());
   }
   return out;
 }
@@ -142,7 +150,7 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   if (!std::isfinite(o.eps) || !(o.eps > 0.0)) return E::Error("--eps: must be > 0");
   std::vector<std::string> names;
   try {
-    names = ResolveSolverNames(o.solvers);
+    names = ResolveSolverNames(o.solvers, o.exclude);
   } catch (const std::invalid_argument& e) {
     return E::Error(e.what());
   }
@@ -372,6 +380,22 @@ std::string ToTable(const BenchReport& r) {
   return out.str();
 }
 
+std::string ToMarkdown(const BenchReport& r) {
+  std::ostringstream md;
+  md << "#### " << r.model << ": " << r.base << " -> " << r.tip << " (" << r.dof << " DOF), "
+     << r.trials << " trials\n\n"
+     << "| solver | solved | rate | mean us | median us | p99 us | max pos err | max rot err | "
+        "outside limits |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const SolverReport& s : r.results) {
+    md << "| " << (s.is_default ? "**default** (" : "") << (s.is_default ? "ikopt)" : s.solver)
+       << " | " << s.solved << "/" << r.trials << " | " << Fmt("%.2f%%", 100.0 * s.solve_rate)
+       << " | " << Fmt("%.1f", s.mean_us) << " | " << Fmt("%.1f", s.median_us) << " | "
+       << Fmt("%.1f", s.p99_us) << " | " << Fmt("%.1e", s.max_pos_err) << " | "
+       << Fmt("%.1e", s.max_rot_err) << " | " << s.limit_violations << " |\n";
+  }
+  return md.str();
+}
+
 std::string ToSummaryCsv(const BenchReport& r) {
   std::ostringstream out;
   out << "solver,solved,solve_rate,mean_us,median_us,p99_us,max_pos_err,max_rot_err,"
@@ -536,6 +560,7 @@ void DrawLinePlot(SvgWriter* svg, double x, double y, double w, double h, const 
     SvgStyle st;
     st.stroke = PlotColor(static_cast<int>(s));
     st.stroke_width = 1.6;
+    if (s >= 8) st.dash = s >= 16 ? "2 2" : "6 3";  // tell repeated hues apart
     std::vector<Eigen::Vector2d> pts;
     for (size_t i = 0; i < p.x.size() && i < p.y.size(); ++i) {
       if (inside(p.x[i], p.y[i])) pts.emplace_back(X(p.x[i]), Y(p.y[i]));

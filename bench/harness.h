@@ -46,17 +46,20 @@ struct BenchOptions {
   /// Solver names: ikopt's (SolverNames()) and the KDL ones; "default" = ikopt's default solver;
   /// "all" = every one. The default solver is always run (added first if not named).
   std::vector<std::string> solvers = {"default", "kdl-nr-jl", "kdl-lma", "kdl-rr"};
-  double timeout_s = 0.005;  ///< cap of one solve (> 0)
-  double eps = 1e-5;         ///< strict success threshold, m and rad (> 0)
-  std::uint64_t seed = 0;    ///< seed of the random configurations (and of restarts)
-  bool keep_answers = true;  ///< keep the joint values of every solve (for --dump)
+  std::vector<std::string> exclude;  ///< names dropped from `solvers` (e.g. after "all")
+  double timeout_s = 0.005;          ///< cap of one solve (> 0)
+  double eps = 1e-5;                 ///< strict success threshold, m and rad (> 0)
+  std::uint64_t seed = 0;            ///< seed of the random configurations (and of restarts)
+  bool keep_answers = true;          ///< keep the joint values of every solve (for --dump)
 };
 
 /// Every solver `--solvers all` runs: SolverNames() then KdlSolverNames().
 std::vector<std::string> AllSolverNames();
-/// Expands "all", checks every name and puts "default" first (added if absent); duplicates are
-/// dropped. Throws std::invalid_argument naming "--solvers" and the unknown name.
-std::vector<std::string> ResolveSolverNames(const std::vector<std::string>& requested);
+/// Expands "all", checks every name, removes the names in `excluded` (never "default") and puts
+/// "default" first (added if absent); duplicates are dropped. Throws std::invalid_argument naming
+/// "--solvers" and the unknown name.
+std::vector<std::string> ResolveSolverNames(const std::vector<std::string>& requested,
+                                            const std::vector<std::string>& excluded = {});
 
 /// One solve.
 struct SolveRecord {
@@ -110,6 +113,9 @@ nlohmann::ordered_json ToJson(const BenchReport& report);
 std::string ToTable(const BenchReport& report);
 /// The per-solver summary as CSV (same columns as the JSON results).
 std::string ToSummaryCsv(const BenchReport& report);
+/// A Markdown table (one row per solver: N, solved, rate, mean / median / p99 µs, largest
+/// errors, answers outside the limits) under a "#### model: base -> tip" line.
+std::string ToMarkdown(const BenchReport& report);
 /// One row per solve: solver,trial,success,x,y,z,qx,qy,qz,qw,<joint names...> (target pose in
 /// the base frame, metres; returned joint values). Needs keep_answers.
 std::string ToDumpCsv(const BenchReport& report);

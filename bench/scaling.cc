@@ -70,6 +70,13 @@ std::vector<std::string> ScalingSolvers(const ScalingOptions& o) {
   return out;
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size();
+  return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+}
+
 // Times `trials` solves of problems made by make_problem(t) with solver `name`.
 ScalingPoint TimeSolves(const std::string& name, double n,
                         const std::vector<std::unique_ptr<Problem>>& problems,
@@ -82,18 +89,23 @@ ScalingPoint TimeSolves(const std::string& name, double n,
   SolverOptions so;
   so.time_limit_s = o.timeout_s;
   double total_us = 0.0, total_it = 0.0;
+  std::vector<double> times, per_it;
   for (size_t t = 0; t < problems.size(); ++t) {
     so.seed = o.seed + t;
     const auto t0 = Clock::now();
     const SolveResult r = solver->Solve(*problems[t], so);
     const auto t1 = Clock::now();
-    total_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    total_us += us;
     total_it += r.iterations;
+    times.push_back(us);
+    if (r.iterations > 0) per_it.push_back(us / r.iterations);
     if (r.converged()) ++p.solved;
   }
   p.mean_us = total_us / std::max(1, p.trials);
+  p.median_us = Median(times);
   p.mean_iterations = total_it / std::max(1, p.trials);
-  p.us_per_iteration = total_it > 0 ? total_us / total_it : NAN;
+  p.us_per_iteration = Median(per_it);
   return p;
 }
 
@@ -101,7 +113,7 @@ void Fit(ScalingSeries* s) {
   std::vector<double> x, ys, yi;
   for (const ScalingPoint& p : s->points) {
     x.push_back(p.n);
-    ys.push_back(p.mean_us);
+    ys.push_back(p.median_us);
     yi.push_back(p.us_per_iteration);
   }
   s->exponent_solve = FitGrowthExponent(x, ys);
@@ -355,6 +367,7 @@ nlohmann::ordered_json SeriesJson(const std::vector<ScalingSeries>& all, const c
       q["trials"] = p.trials;
       q["solved"] = p.solved;
       q["mean_us"] = p.mean_us;
+      q["median_us"] = p.median_us;
       q["mean_iterations"] = p.mean_iterations;
       q["us_per_iteration"] = std::isfinite(p.us_per_iteration)
                                   ? nlohmann::ordered_json(p.us_per_iteration)
@@ -384,7 +397,7 @@ std::vector<PlotSeries> Plot(const std::vector<ScalingSeries>& all, bool per_ite
     p.label = s.solver;
     for (const ScalingPoint& q : s.points) {
       p.x.push_back(q.n);
-      p.y.push_back(per_iteration ? q.us_per_iteration : q.mean_us);
+      p.y.push_back(per_iteration ? q.us_per_iteration : q.median_us);
     }
     out.push_back(std::move(p));
   }
@@ -405,7 +418,7 @@ std::string TwoPanels(const std::string& title, const std::vector<ScalingSeries>
   PlotAxes a;
   a.log_x = a.log_y = true;
   a.x_label = x_label;
-  a.title = "mean time per solve (us; failures at the cap included)";
+  a.title = "median time per solve (us)";
   a.y_label = "us per solve";
   DrawLinePlot(&svg, 0, 30, 980, 410, a, Plot(all, false));
   a.title = "time per iteration (us)";
@@ -489,7 +502,7 @@ std::string ToMarkdown(const ScalingReport& r) {
     for (const ScalingSeries& s : all) {
       md << "| " << s.solver << " |";
       for (const ScalingPoint& p : s.points) {
-        md << " " << Num("%.0f", p.mean_us) << " us, " << Num("%.2f", p.us_per_iteration)
+        md << " " << Num("%.0f", p.median_us) << " us, " << Num("%.2f", p.us_per_iteration)
            << " us/it, " << p.solved << "/" << p.trials << " |";
       }
       md << " " << Num("%.2f", s.exponent_solve) << " | " << Num("%.2f", s.exponent_iteration)
@@ -497,9 +510,10 @@ std::string ToMarkdown(const ScalingReport& r) {
     }
   };
   md << "### Chains of n revolute DOF\n\n"
-     << "Mean time per solve (failures at the " << Num("%g", r.options.timeout_s * 1e3)
-     << " ms cap included), time per iteration and solved/trials; growth exponent p of "
-        "time ~ c n^p (least squares in log-log).\n\n";
+     << "Median time per solve (a failure counts at the time it stopped, about the "
+     << Num("%g", r.options.timeout_s * 1e3)
+     << " ms cap), median time per iteration, solved/trials; growth exponent p of "
+        "time ~ c n^p (least squares in log-log over the sizes).\n\n";
   table(r.chains, "n");
   if (!r.atlas.empty()) {
     md << "\n### Atlas with k simultaneous pose goals\n\n"

@@ -6,7 +6,7 @@
 //     1/n m along x, joint axes cycling z, y, x; limits ±π/2), targets = FK of random
 //     configurations within the limits (reachable by construction); a position goal on the tip
 //     for n < 6, a pose goal for n ≥ 6; every solve from the mid-limit seed (the straight
-//     chain) with the shared restart driver and a time cap. Time per solve and per iteration
+//     chain) with the shared restart driver and a time cap. Median time per solve and per iteration
 //     against n per solver, and the growth exponent p of time ≈ c·nᵖ (least squares on
 //     log time against log n).
 //  2. The Atlas tree (floating base + 30 DOF) with k = 1..5 simultaneous pose goals (l_foot,
@@ -51,7 +51,7 @@ double FitGrowthExponent(const std::vector<double>& x, const std::vector<double>
 struct ScalingOptions {
   std::vector<std::string> solvers;  ///< empty: every ikopt solver but "default" (= "lm" here)
   std::vector<int> chain_sizes = {2, 4, 8, 16, 32, 64, 128, 256};
-  int trials = 10;          ///< targets per size / per goal count
+  int trials = 20;          ///< targets per size / per goal count
   double timeout_s = 0.02;  ///< cap of one solve
   std::uint64_t seed = 1;
   std::string atlas_path;  ///< Atlas URDF; empty: skip part 2
@@ -64,15 +64,18 @@ struct ScalingPoint {
   double n = 0;  ///< DOF (chains) or number of goals (Atlas)
   int dof = 0;   ///< variables of the problem
   int trials = 0, solved = 0;
-  double mean_us = 0.0;           ///< mean time per solve (failures included)
+  double mean_us = 0.0;  ///< mean time per solve (failures included)
+  /// Median time per solve: what the plots and fits use (robust to the preemptions of a
+  /// shared machine).
+  double median_us = 0.0;
   double mean_iterations = 0.0;   ///< mean iterations per solve (over all attempts)
-  double us_per_iteration = 0.0;  ///< Σ time / Σ iterations
+  double us_per_iteration = 0.0;  ///< median over solves of time / iterations
 };
 
 struct ScalingSeries {
   std::string solver;
   std::vector<ScalingPoint> points;
-  double exponent_solve = NAN;      ///< growth exponent of mean_us
+  double exponent_solve = NAN;      ///< growth exponent of median_us
   double exponent_iteration = NAN;  ///< growth exponent of us_per_iteration
 };
 

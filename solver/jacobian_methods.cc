@@ -100,7 +100,7 @@ void JacobianMethodSolver::Step(const Eigen::VectorXd& x, const Eigen::VectorXd&
     case JacobianMethod::kPseudoInverse:
     case JacobianMethod::kAdaptiveDamping:
     case JacobianMethod::kSelectiveDamping: {
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      const Eigen::BDCSVD<Eigen::MatrixXd> svd(J_, Eigen::ComputeThinU | Eigen::ComputeThinV);
       const Eigen::VectorXd& s = svd.singularValues();
       const Eigen::MatrixXd& U = svd.matrixU();
       const Eigen::MatrixXd& V = svd.matrixV();

@@ -47,6 +47,11 @@ TEST(BenchHarness, ResolvesSolverNames) {
   for (const char* n : {"kdl-nr-jl", "kdl-lma", "kdl-rr", "lm", "jt", "sdls"}) {
     EXPECT_EQ(std::count(all.begin(), all.end(), std::string(n)), 1) << n;
   }
+  const auto some = ResolveSolverNames({"all"}, {"jt", "kdl-rr", "default"});
+  EXPECT_EQ(some.size(), all.size() - 2);
+  EXPECT_EQ(std::count(some.begin(), some.end(), std::string("jt")), 0);
+  EXPECT_EQ(some.front(), "default");
+  EXPECT_THROW(ResolveSolverNames({"all"}, {"bogus"}), std::invalid_argument);
   try {
     ResolveSolverNames({"default", "nope"});
     FAIL() << "no throw";
@@ -237,6 +242,9 @@ TEST_F(BenchRunTest, DumpCsvHasOneRowPerSolveAndNamedColumns) {
     ++rows;
   }
   EXPECT_EQ(rows, 6 * 40);
+  const std::string md = ToMarkdown(*report_);
+  EXPECT_EQ(Count(md, "\n| "), 7);  // header + 6 solvers
+  EXPECT_EQ(Count(md, "**default**"), 1);
   const std::string summary = ToSummaryCsv(*report_);
   EXPECT_EQ(Count(summary, "\n"), 7);
   EXPECT_EQ(Count(summary, ",true\n"), 1);

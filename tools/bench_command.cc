@@ -2,7 +2,8 @@
 //
 // `ikopt bench [--model FILE] [--floating-base] [--base LINK --tip LINK] [--trials N]
 //              [--solvers a,b,...] [--timeout-ms T] [--eps E] [--seed S] [--json FILE]
-//              [--csv FILE] [--svg FILE] [--dump FILE.csv] [--quiet]`
+//              [--csv FILE] [--svg FILE] [--dump FILE.csv] [--exclude a,b,...]
+//              [--markdown FILE] [--quiet]`
 // The TRAC-IK protocol, ikopt's solvers and KDL's side by side (bench/harness.h).
 #include <fstream>
 #include <iostream>
@@ -25,7 +26,8 @@ struct BenchArgs {
   double timeout_ms = 5.0;
   double eps = 1e-5;
   std::uint64_t seed = 0;
-  std::string json, csv, svg, dump;
+  std::string exclude;
+  std::string json, csv, svg, dump, markdown;
   bool quiet = false;
 };
 
@@ -50,6 +52,10 @@ void RunBenchCommand(const BenchArgs& a) {
   while (std::getline(ss, name, ',')) {
     if (!name.empty()) o.solvers.push_back(name);
   }
+  std::stringstream ex(a.exclude);
+  while (std::getline(ex, name, ',')) {
+    if (!name.empty()) o.exclude.push_back(name);
+  }
   o.timeout_s = a.timeout_ms * 1e-3;
   o.eps = a.eps;
   o.seed = a.seed;
@@ -61,6 +67,7 @@ void RunBenchCommand(const BenchArgs& a) {
   if (!a.csv.empty()) WriteText(a.csv, "--csv", bench::ToSummaryCsv(*report));
   if (!a.svg.empty()) WriteText(a.svg, "--svg", bench::ToSvg(*report));
   if (!a.dump.empty()) WriteText(a.dump, "--dump", bench::ToDumpCsv(*report));
+  if (!a.markdown.empty()) WriteText(a.markdown, "--markdown", bench::ToMarkdown(*report));
 }
 
 }  // namespace
@@ -84,6 +91,8 @@ void AddBenchCommand(CLI::App& app) {
                   "comma-separated solver names; 'default' = ikopt's default solver (always "
                   "run), 'all' = every ikopt solver plus kdl-nr-jl, kdl-lma, kdl-rr")
       ->capture_default_str();
+  cmd->add_option("--exclude", args->exclude,
+                  "comma-separated solver names to leave out (e.g. after 'all'; never 'default')");
   cmd->add_option("--timeout-ms", args->timeout_ms, "cap of one solve, ms")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -97,6 +106,7 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--svg", args->svg, "write bar charts and solve-time curves as SVG");
   cmd->add_option("--dump", args->dump,
                   "write one CSV row per solve: solver,trial,success,x,y,z,qx,qy,qz,qw,<joints>");
+  cmd->add_option("--markdown", args->markdown, "write the summary as a Markdown table");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   cmd->callback([args] { RunBenchCommand(*args); });
 }
