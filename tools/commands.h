@@ -21,6 +21,10 @@ void AddInfoCommand(CLI::App& app);
 /// `ikopt solve`: solves a goal file on a model (tools/solve_command.cc).
 void AddSolveCommand(CLI::App& app);
 
+/// `ikopt animate`: edits a BVH clip frame by frame with whole-figure IK
+/// (tools/animate_command.cc, io/animation.h).
+void AddAnimateCommand(CLI::App& app);
+
 /// `ikopt bench`: solve rate and time, TRAC-IK protocol, KDL side by side
 /// (tools/bench_command.cc, bench/harness.h).
 void AddBenchCommand(CLI::App& app);

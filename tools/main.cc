@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   // One line per subcommand (tools/<name>_command.cc).
   ikopt::cli::AddInfoCommand(app);
   ikopt::cli::AddBenchCommand(app);
+  ikopt::cli::AddAnimateCommand(app);
   ikopt::cli::AddSolveCommand(app);
 
   return ikopt::cli::RunApp(app, argc, argv);

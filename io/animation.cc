@@ -1,0 +1,873 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "io/animation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <exception>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/bvh_mass.h"
+#include "objectives/aim_goal.h"
+#include "objectives/direction_goal.h"
+#include "objectives/position_goal.h"
+#include "objectives/posture_goal.h"
+#include "objectives/support_polygon_goal.h"
+#include "skeleton/kinematics.h"
+#include "solver/solver.h"
+
+namespace ikopt {
+
+const char* AnimationGoalKindName(AnimationGoal::Kind kind) {
+  switch (kind) {
+    case AnimationGoal::Kind::kFootLock:
+      return "foot_lock";
+    case AnimationGoal::Kind::kPosition:
+      return "position";
+    case AnimationGoal::Kind::kAim:
+      return "aim";
+    case AnimationGoal::Kind::kDirection:
+      return "direction";
+    case AnimationGoal::Kind::kBalance:
+      return "balance";
+    case AnimationGoal::Kind::kPosture:
+      return "posture";
+    case AnimationGoal::Kind::kSmoothness:
+      return "smoothness";
+  }
+  return "unknown";
+}
+
+AnimationSpec::AnimationSpec() {
+  solver_options.max_iterations = 25;
+  solver_options.step_tolerance = 1e-9;
+  solver_options.max_restarts = 0;
+  solver_options.stall_steps = 0;
+}
+
+int AnimationResult::num_converged() const {
+  int n = 0;
+  for (const AnimationFrameStats& f : frames) n += f.status == "converged" ? 1 : 0;
+  return n;
+}
+
+namespace {
+
+using Kind = AnimationGoal::Kind;
+
+double Smoothstep(double s) {
+  s = std::min(1.0, std::max(0.0, s));
+  return s * s * (3.0 - 2.0 * s);
+}
+
+// A 3-D point of a frame (its `point` offset) over every frame of the clip.
+struct Trajectory {
+  FrameId frame;
+  Eigen::Vector3d p_F = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> p_W;
+};
+
+// A goal resolved against the skeleton, with everything precomputed over the clip.
+struct Compiled {
+  const AnimationGoal* spec = nullptr;
+  std::string name;
+  FrameId frame;
+  int trajectory = -1;  // index into trajectories (point goals)
+  // foot_lock: the detected contacts, per frame the contact containing it (or −1), and per frame
+  // after a contact the contact being released (or −1) with the blend weight s.
+  std::vector<ContactInterval> contacts;
+  std::vector<int> contact_at, release_of;
+  std::vector<double> release_s;
+  std::vector<Eigen::Vector3d> lock;  // per contact: where it is locked (set online)
+  // This frame's target of a foot_lock (set by SolveFrame before the terms are built) and
+  // whether it is a lock (judged, full weight) or tracking/release (weight × track_weight).
+  std::optional<Eigen::Vector3d> target_now;
+  bool locked_now = false;
+  double pos_tol = 0.0, rot_tol = 0.0;
+  // balance
+  struct Foot {
+    std::vector<int> trajectories;
+    std::vector<int> lock_goal;  // per point: foot_lock goal index giving its target, or -1
+    double half_width = 0.05;
+    std::vector<bool> down;  // per frame: in contact
+  };
+  std::vector<Foot> feet;
+  // posture / smoothness
+  Eigen::VectorXd k;
+  bool any_k = false;
+  // DOF that move what the goal looks at (all DOF for balance); empty for preferences.
+  std::vector<int> dofs;
+};
+
+// Convex hull (counter-clockwise, no collinear points) of 2-D points: Andrew's monotone chain.
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end(),
+                        [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+                          return (a - b).norm() < 1e-9;
+                        }),
+            pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 1e-12) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 1e-12) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d& u = p[i];
+    const Eigen::Vector2d& v = p[(i + 1) % p.size()];
+    a += u.x() * v.y() - v.x() * u.y();
+  }
+  return 0.5 * a;
+}
+
+// Rotation of the rotation channels of clip joint j in frame t.
+Eigen::Matrix3d JointRotation(const BvhClip& clip, int j, int t) {
+  const BvhJoint& joint = clip.joints[j];
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  for (size_t k = 0; k < joint.channels.size(); ++k) {
+    const BvhChannel c = joint.channels[k];
+    if (IsBvhPositionChannel(c)) continue;
+    const double a = clip.motion(t, joint.first_channel + static_cast<int>(k));
+    R = R * Eigen::AngleAxisd(a, Eigen::Vector3d::Unit(BvhChannelAxis(c))).toRotationMatrix();
+  }
+  return R;
+}
+
+Eigen::Vector3d RootPosition(const BvhClip& clip, int j, int t) {
+  const BvhJoint& joint = clip.joints[j];
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < joint.channels.size(); ++k) {
+    const BvhChannel c = joint.channels[k];
+    if (IsBvhPositionChannel(c)) {
+      p[BvhChannelAxis(c)] = clip.motion(t, joint.first_channel + static_cast<int>(k));
+    }
+  }
+  return p;
+}
+
+// CPU time of the calling thread (excludes time the thread waited for a core), µs.
+double ThreadCpuMicroseconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+std::string Millimetres(double m) {
+  std::ostringstream s;
+  s.precision(3);
+  s << m * 1000.0 << " mm";
+  return s.str();
+}
+
+std::string Degrees(double rad) {
+  std::ostringstream s;
+  s.precision(3);
+  s << rad * 180.0 / M_PI << " deg";
+  return s.str();
+}
+
+class Animator {
+ public:
+  Animator(const BvhClip& clip, const AnimationSpec& spec, const AnimateOptions& options)
+      : clip_(clip), spec_(spec), options_(options) {}
+
+  Expected<AnimationResult> Run() {
+    using E = Expected<AnimationResult>;
+    const std::string src = spec_.source.empty() ? "goals" : spec_.source;
+    try {
+      ValidateBvhClip(clip_);
+    } catch (const std::exception& e) {
+      return E::Error("bvh: " + std::string(e.what()));
+    }
+    if (clip_.num_frames() == 0) return E::Error("bvh: the clip has no frames (Frames: 0)");
+    if (!(spec_.up.allFinite() && spec_.up.norm() > 1e-12)) {
+      return E::Error(src + ": up: must be a non-zero vector");
+    }
+    up_ = spec_.up.normalized();
+    const int n = clip_.num_frames();
+    first_ = spec_.first_frame.value_or(0);
+    last_ = spec_.last_frame.value_or(n - 1);
+    if (first_ < 0 || last_ >= n || first_ > last_) {
+      return E::Error(src + ": range: [" + std::to_string(first_) + ", " + std::to_string(last_) +
+                      "] is not within the clip's frames [0, " + std::to_string(n - 1) + "]");
+    }
+    try {
+      BvhMassOptions mass;
+      mass.total_mass_kg = spec_.body_mass_kg;
+      bvh_ = MakeBvhSkeletonWithMasses(clip_, mass);
+    } catch (const std::exception& e) {
+      return E::Error(src + ": " + e.what());
+    }
+    const Skeleton& sk = *bvh_.skeleton;
+    const std::string solver_name = options_.solver.empty() ? spec_.solver : options_.solver;
+    solver_ = MakeSolver(solver_name);
+    if (!solver_) return E::Error(src + ": solver: unknown solver '" + solver_name + "'");
+
+    // Source configurations.
+    qc_.resize(n);
+    for (int t = 0; t < n; ++t) qc_[t] = bvh_.FrameConfiguration(clip_, t);
+
+    // Bounds: the limits, then the locked channels.
+    base_bounds_ = std::make_unique<JointBounds>(sk);
+    if (options_.limits) {
+      try {
+        ApplyBvhLimits(*options_.limits, bvh_, base_bounds_.get());
+      } catch (const std::exception& e) {
+        return E::Error(std::string("limits: ") + e.what());
+      }
+    }
+    locked_.assign(sk.num_dofs(), false);
+    for (const std::string& name : spec_.locked_joints) {
+      if (const auto j = sk.FindJoint(name)) {
+        const JointInfo& ji = sk.joint(*j);
+        for (int k = 0; k < ji.num_dofs; ++k) locked_[ji.first_dof + k] = true;
+      } else if (const auto d = sk.FindDof(name)) {
+        locked_[*d] = true;
+      } else {
+        return E::Error(src + ": locked_joints: '" + name +
+                        "' is neither a joint nor a channel (<joint>_<channel>) of the BVH");
+      }
+    }
+    if (spec_.lock_static_channels) {
+      for (int c = 0; c < clip_.num_channels(); ++c) {
+        const auto col = clip_.motion.col(c);
+        if (col.maxCoeff() - col.minCoeff() <= 1e-9) locked_[bvh_.dof_of_channel[c]] = true;
+      }
+    }
+
+    // Goals.
+    for (size_t i = 0; i < spec_.goals.size(); ++i) {
+      if (std::string err = Compile(static_cast<int>(i)); !err.empty()) return E::Error(err);
+    }
+    ComputeTrajectories();
+    for (size_t i = 0; i < goals_.size(); ++i) {
+      if (std::string err = Prepare(static_cast<int>(i)); !err.empty()) return E::Error(err);
+    }
+
+    AnimationResult result;
+    result.clip = clip_;
+    result.first_frame = first_;
+    result.last_frame = last_;
+    for (const Compiled& g : goals_) {
+      result.goal_names.push_back(g.name);
+      result.goal_types.push_back(AnimationGoalKindName(g.spec->kind));
+    }
+    for (size_t i = 0; i < goals_.size(); ++i) {
+      if (goals_[i].spec->kind == Kind::kFootLock) {
+        result.contacts[static_cast<int>(i)] = goals_[i].contacts;
+      }
+    }
+    Eigen::VectorXd q_prev;
+    for (int t = first_; t <= last_; ++t) {
+      AnimationFrameStats st;
+      st.frame = t;
+      Eigen::VectorXd q;
+      if (std::string err = SolveFrame(t, q_prev, &q, &st); !err.empty()) return E::Error(err);
+      bvh_.SetFrameConfiguration(q, t, &result.clip);
+      q_prev = q;
+      result.frames.push_back(std::move(st));
+    }
+    // Joint speeds of the output (frame t against t − 1).
+    const int root = 0;
+    for (AnimationFrameStats& st : result.frames) {
+      const int t = st.frame;
+      if (t == 0) continue;
+      const std::vector<double> w = JointAngularSpeeds(result.clip, t - 1, t);
+      for (size_t j = 0; j < w.size(); ++j) {
+        if (w[j] > st.max_joint_velocity) {
+          st.max_joint_velocity = w[j];
+          st.max_velocity_joint = result.clip.joints[j].name;
+        }
+      }
+      st.root_speed =
+          (RootPosition(result.clip, root, t) - RootPosition(result.clip, root, t - 1)).norm() /
+          result.clip.frame_time;
+    }
+    return result;
+  }
+
+ private:
+  std::string Where(const AnimationGoal& g, int i) const {
+    if (!g.where.empty()) return g.where;
+    return (spec_.source.empty() ? std::string("goals") : spec_.source) + ": goals[" +
+           std::to_string(i) + "]";
+  }
+
+  std::optional<FrameId> ResolveFrame(const std::string& name, const std::string& where,
+                                      const std::string& field, std::string* err) const {
+    const auto f = bvh_.skeleton->FindFrame(name);
+    if (!f || name == "world") {
+      *err = where + "." + field + ": '" + name +
+             "' is neither a joint nor an End Site of the BVH (End Sites are named "
+             "<joint>_end)";
+      return std::nullopt;
+    }
+    return f;
+  }
+
+  int AddTrajectory(FrameId f, const Eigen::Vector3d& p_F) {
+    for (size_t i = 0; i < trajectories_.size(); ++i) {
+      if (trajectories_[i].frame == f && trajectories_[i].p_F == p_F) return static_cast<int>(i);
+    }
+    trajectories_.push_back({f, p_F, {}});
+    return static_cast<int>(trajectories_.size()) - 1;
+  }
+
+  // Checks a goal and resolves its names.
+  std::string Compile(int i) {
+    const AnimationGoal& g = spec_.goals[i];
+    const std::string where = Where(g, i);
+    const Skeleton& sk = *bvh_.skeleton;
+    Compiled c;
+    c.spec = &g;
+    c.name = g.name.empty() ? std::string(AnimationGoalKindName(g.kind)) + "#" + std::to_string(i)
+                            : g.name;
+    for (const Compiled& other : goals_) {
+      if (other.name == c.name) return where + ".name: duplicate goal name '" + c.name + "'";
+    }
+    if (!(std::isfinite(g.weight) && g.weight >= 0.0)) {
+      return where + ".weight: must be finite and >= 0";
+    }
+    c.pos_tol = g.position_tolerance >= 0.0 ? g.position_tolerance : spec_.position_tolerance;
+    c.rot_tol = g.rotation_tolerance >= 0.0 ? g.rotation_tolerance : spec_.rotation_tolerance;
+    std::string err;
+    switch (g.kind) {
+      case Kind::kFootLock:
+      case Kind::kPosition:
+      case Kind::kAim:
+      case Kind::kDirection: {
+        const auto f = ResolveFrame(g.frame, where, "frame", &err);
+        if (!f) return err;
+        if (!g.point.allFinite()) return where + ".point: not finite";
+        c.frame = *f;
+        c.trajectory = AddTrajectory(*f, g.point);
+        c.dofs = sk.SupportingDofs(*f);
+        if (g.kind == Kind::kFootLock) {
+          if (g.release_frames < 0) return where + ".release_frames: must be >= 0";
+          if (!(std::isfinite(g.track_weight) && g.track_weight >= 0.0)) {
+            return where + ".track_weight: must be finite and >= 0";
+          }
+          try {
+            g.contacts.value_or(spec_.contacts).Validate();
+          } catch (const std::exception& e) {
+            return where + "." + e.what();
+          }
+        }
+        if (g.kind == Kind::kPosition && g.target.has_value() == g.offset.has_value()) {
+          return where + ": a position goal needs exactly one of target and offset";
+        }
+        if (g.kind == Kind::kAim && !g.target) return where + ".target: required";
+        if (g.kind == Kind::kAim || g.kind == Kind::kDirection) {
+          if (!(g.axis.allFinite() && g.axis.norm() > 1e-12)) {
+            return where + ".axis: must be a non-zero vector";
+          }
+        }
+        if (g.kind == Kind::kDirection &&
+            !(g.direction.allFinite() && g.direction.norm() > 1e-12)) {
+          return where + ".direction: must be a non-zero vector";
+        }
+        if ((g.target && !g.target->allFinite()) || (g.offset && !g.offset->allFinite())) {
+          return where + ": target/offset not finite";
+        }
+        if (g.ramp_frames < 0) return where + ".ramp_frames: must be >= 0";
+        if (g.first_frame > g.last_frame) return where + ".frames: first > last";
+        break;
+      }
+      case Kind::kBalance: {
+        if (g.feet.empty()) return where + ".feet: at least one foot is required";
+        for (size_t k = 0; k < g.feet.size(); ++k) {
+          const BalanceFoot& foot = g.feet[k];
+          const std::string fw = where + ".feet[" + std::to_string(k) + "]";
+          if (foot.frames.empty()) return fw + ".frames: at least one frame is required";
+          if (!(std::isfinite(foot.half_width) && foot.half_width > 0.0)) {
+            return fw + ".half_width: must be finite and > 0";
+          }
+          try {
+            foot.contacts.value_or(spec_.contacts).Validate();
+          } catch (const std::exception& e) {
+            return fw + "." + e.what();
+          }
+          Compiled::Foot cf;
+          cf.half_width = foot.half_width;
+          for (size_t m = 0; m < foot.frames.size(); ++m) {
+            const auto f =
+                ResolveFrame(foot.frames[m], fw, "frames[" + std::to_string(m) + "]", &err);
+            if (!f) return err;
+            cf.trajectories.push_back(AddTrajectory(*f, Eigen::Vector3d::Zero()));
+          }
+          c.feet.push_back(std::move(cf));
+        }
+        if (sk.TotalMass() <= 0.0) return where + ": the figure has no mass";
+        for (int d = 0; d < sk.num_dofs(); ++d) c.dofs.push_back(d);  // the centre of mass
+        break;
+      }
+      case Kind::kPosture:
+      case Kind::kSmoothness: {
+        if (!(std::isfinite(g.stiffness) && g.stiffness >= 0.0)) {
+          return where + ".stiffness: must be finite and >= 0";
+        }
+        c.k = Eigen::VectorXd::Constant(sk.num_dofs(), g.stiffness);
+        for (const auto& [name, k] : g.joint_stiffness) {
+          if (!(std::isfinite(k) && k >= 0.0)) {
+            return where + ".stiffness." + name + ": must be finite and >= 0";
+          }
+          if (const auto j = sk.FindJoint(name)) {
+            const JointInfo& ji = sk.joint(*j);
+            for (int d = 0; d < ji.num_dofs; ++d) c.k[ji.first_dof + d] = k;
+          } else if (const auto d = sk.FindDof(name)) {
+            c.k[*d] = k;
+          } else {
+            return where + ".stiffness." + name +
+                   ": neither a joint nor a channel (<joint>_<channel>) of the BVH";
+          }
+        }
+        for (int d = 0; d < sk.num_dofs(); ++d) {
+          if (locked_[d]) c.k[d] = 0.0;  // held exactly: a residual would only cost time
+        }
+        c.any_k = (c.k.array() > 0.0).any();
+        break;
+      }
+    }
+    goals_.push_back(std::move(c));
+    return "";
+  }
+
+  void ComputeTrajectories() {
+    const Skeleton& sk = *bvh_.skeleton;
+    Kinematics kin(sk);
+    const int n = clip_.num_frames();
+    for (Trajectory& tr : trajectories_) tr.p_W.resize(n);
+    for (int t = 0; t < n; ++t) {
+      kin.Update(qc_[t]);
+      for (Trajectory& tr : trajectories_) tr.p_W[t] = kin.PointPosition(tr.frame, tr.p_F);
+    }
+  }
+
+  // Contacts and per-frame targets of the foot locks; contacts of the balance feet.
+  std::string Prepare(int i) {
+    Compiled& c = goals_[i];
+    const AnimationGoal& g = *c.spec;
+    const int n = clip_.num_frames();
+    if (g.kind == Kind::kFootLock) {
+      ContactDetectionOptions opt = g.contacts.value_or(spec_.contacts);
+      const std::vector<Eigen::Vector3d>& p = trajectories_[c.trajectory].p_W;
+      c.contacts = DetectContacts(p, clip_.frame_time, opt);
+      c.contact_at.assign(n, -1);
+      c.release_of.assign(n, -1);
+      c.release_s.assign(n, 0.0);
+      c.lock.assign(c.contacts.size(), Eigen::Vector3d::Zero());
+      for (size_t k = 0; k < c.contacts.size(); ++k) {
+        const ContactInterval& ci = c.contacts[k];
+        for (int t = ci.first; t <= ci.last; ++t) c.contact_at[t] = static_cast<int>(k);
+        for (int t = ci.last + 1; t <= std::min(n - 1, ci.last + g.release_frames); ++t) {
+          if (c.contact_at[t] >= 0) break;
+          c.release_of[t] = static_cast<int>(k);
+          c.release_s[t] = Smoothstep(static_cast<double>(t - ci.last) / (g.release_frames + 1));
+        }
+      }
+    } else if (g.kind == Kind::kBalance) {
+      for (size_t k = 0; k < c.feet.size(); ++k) {
+        Compiled::Foot& foot = c.feet[k];
+        const ContactDetectionOptions opt = g.feet[k].contacts.value_or(spec_.contacts);
+        foot.down.assign(n, false);
+        foot.lock_goal.assign(foot.trajectories.size(), -1);
+        for (size_t m = 0; m < foot.trajectories.size(); ++m) {
+          const Trajectory& tr = trajectories_[foot.trajectories[m]];
+          for (const ContactInterval& ci : DetectContacts(tr.p_W, clip_.frame_time, opt)) {
+            for (int t = ci.first; t <= ci.last; ++t) foot.down[t] = true;
+          }
+          for (size_t j = 0; j < goals_.size(); ++j) {
+            if (goals_[j].spec->kind == Kind::kFootLock &&
+                goals_[j].trajectory == foot.trajectories[m]) {
+              foot.lock_goal[m] = static_cast<int>(j);
+            }
+          }
+        }
+      }
+    }
+    return "";
+  }
+
+  // Ramp weight s(t) of a windowed goal; 0 outside its window.
+  double Ramp(const AnimationGoal& g, int t) const {
+    if (t < g.first_frame || t > g.last_frame) return 0.0;
+    if (g.ramp_frames <= 0) return 1.0;
+    const double r = g.ramp_frames + 1.0;
+    double s = (t - g.first_frame + 1) / r;
+    if (g.last_frame != std::numeric_limits<int>::max()) {
+      s = std::min(s, (g.last_frame - t + 1) / r);
+    }
+    return Smoothstep(s);
+  }
+
+  // The support polygon of the feet down at frame t (world points), empty if degenerate.
+  std::vector<Eigen::Vector3d> SupportPolygon(const Compiled& c, int t) const {
+    const Eigen::Vector3d e1 = up_.unitOrthogonal();
+    const Eigen::Vector3d e2 = up_.cross(e1);
+    std::vector<Eigen::Vector2d> pts;
+    double height = 0.0;
+    int count = 0;
+    for (const Compiled::Foot& foot : c.feet) {
+      if (!foot.down[t]) continue;
+      std::vector<Eigen::Vector3d> p;
+      for (size_t m = 0; m < foot.trajectories.size(); ++m) {
+        const int lg = foot.lock_goal[m];
+        if (lg >= 0 && goals_[lg].target_now) {
+          p.push_back(*goals_[lg].target_now);
+        } else {
+          p.push_back(trajectories_[foot.trajectories[m]].p_W[t]);
+        }
+      }
+      for (const Eigen::Vector3d& x : p) {
+        height += up_.dot(x);
+        ++count;
+      }
+      const Eigen::Vector2d a(e1.dot(p.front()), e2.dot(p.front()));
+      const Eigen::Vector2d b(e1.dot(p.back()), e2.dot(p.back()));
+      Eigen::Vector2d u = b - a;
+      const double hw = foot.half_width;
+      if (u.norm() < 1e-6) {
+        for (int sx : {-1, 1}) {
+          for (int sy : {-1, 1}) pts.push_back(a + Eigen::Vector2d(sx * hw, sy * hw));
+        }
+        continue;
+      }
+      u.normalize();
+      const Eigen::Vector2d side(-u.y(), u.x());
+      for (const Eigen::Vector3d& x : p) {
+        const Eigen::Vector2d q(e1.dot(x), e2.dot(x));
+        pts.push_back(q + hw * side);
+        pts.push_back(q - hw * side);
+      }
+    }
+    std::vector<Eigen::Vector3d> out;
+    if (count == 0) return out;
+    std::vector<Eigen::Vector2d> hull = ConvexHull(pts);
+    if (hull.size() < 3 || std::abs(PolygonArea(hull)) < 1e-6) return out;
+    height /= count;
+    for (const Eigen::Vector2d& h : hull) out.push_back(h.x() * e1 + h.y() * e2 + height * up_);
+    return out;
+  }
+
+  std::string SolveFrame(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
+                         AnimationFrameStats* st) {
+    const Skeleton& sk = *bvh_.skeleton;
+    const std::shared_ptr<const Skeleton>& skp = bvh_.skeleton;
+    // Smoothness reference and warm start.
+    const bool have_prev = q_prev.size() == sk.num_dofs();
+    const Eigen::VectorXd ref_clip =
+        have_prev ? Eigen::VectorXd(q_prev + qc_[t] - qc_[t - 1]) : qc_[t];
+    Problem problem(skp);
+    problem.bounds() = *base_bounds_;
+    for (int d = 0; d < sk.num_dofs(); ++d) {
+      if (locked_[d]) problem.bounds().Lock(sk, sk.dof_name(d), qc_[t][d]);
+    }
+    problem.set_seed(ref_clip);
+
+    Kinematics kin_clip(sk);
+    kin_clip.Update(qc_[t]);
+    // Foot-lock targets of this frame. A contact is locked where the (edited) point was on the
+    // frame before it began — consistent with every other lock held then — or, for a contact
+    // under way at the first edited frame, where the clip has it there.
+    std::optional<Kinematics> kin_prev;
+    for (Compiled& c : goals_) {
+      if (c.spec->kind != Kind::kFootLock) continue;
+      const std::vector<Eigen::Vector3d>& p = trajectories_[c.trajectory].p_W;
+      c.target_now.reset();
+      c.locked_now = false;
+      const int k = c.contact_at[t];
+      if (k >= 0) {
+        if (t == first_) {
+          c.lock[k] = p[t];
+        } else if (t == c.contacts[k].first) {
+          if (!kin_prev) {
+            kin_prev.emplace(sk);
+            kin_prev->Update(q_prev);
+          }
+          c.lock[k] = kin_prev->PointPosition(c.frame, c.spec->point);
+        }
+        c.target_now = c.lock[k];
+        c.locked_now = true;
+      } else if (c.release_of[t] >= 0 && t > first_) {
+        const double s = c.release_s[t];
+        c.target_now = (1.0 - s) * c.lock[c.release_of[t]] + s * p[t];
+      } else if (c.spec->track) {
+        c.target_now = p[t];
+      }
+    }
+    std::vector<int> term_goal;  // term index → goal index
+    std::vector<bool> judged;    // term index → tested against its tolerance
+    std::vector<std::pair<int, Eigen::VectorXd>> pref_refs;  // preference goal, its reference
+    std::vector<bool> needed(sk.num_dofs(), false);          // DOF some goal term depends on
+    Eigen::VectorXd pref_W = Eigen::VectorXd::Zero(sk.num_dofs());
+    Eigen::VectorXd pref_c = Eigen::VectorXd::Zero(sk.num_dofs());
+    st->goal_error.assign(goals_.size(), std::numeric_limits<double>::quiet_NaN());
+    for (size_t i = 0; i < goals_.size(); ++i) {
+      const Compiled& c = goals_[i];
+      const AnimationGoal& g = *c.spec;
+      ObjectivePtr obj;
+      try {
+        switch (g.kind) {
+          case Kind::kFootLock: {
+            if (!c.target_now) break;
+            obj = std::make_shared<PositionGoal>(sk, c.frame, *c.target_now, g.point);
+            if (c.locked_now) st->markers.push_back({static_cast<int>(i), *c.target_now});
+            break;
+          }
+          case Kind::kPosition: {
+            const double s = Ramp(g, t);
+            if (s <= 0.0) break;
+            const Eigen::Vector3d p_c = trajectories_[c.trajectory].p_W[t];
+            const Eigen::Vector3d goal = g.target ? *g.target : Eigen::Vector3d(p_c + *g.offset);
+            const Eigen::Vector3d target = p_c + s * (goal - p_c);
+            obj = std::make_shared<PositionGoal>(sk, c.frame, target, g.point);
+            st->markers.push_back({static_cast<int>(i), target});
+            break;
+          }
+          case Kind::kAim: {
+            const double s = Ramp(g, t);
+            if (s <= 0.0) break;
+            const Eigen::Vector3d p_c = trajectories_[c.trajectory].p_W[t];
+            const Eigen::Vector3d a_c = kin_clip.FrameRotation(c.frame) * g.axis.normalized();
+            const Eigen::Vector3d own = p_c + a_c * (*g.target - p_c).norm();
+            const Eigen::Vector3d target = own + s * (*g.target - own);
+            obj = std::make_shared<AimGoal>(sk, c.frame, g.axis, target, g.point);
+            st->markers.push_back({static_cast<int>(i), *g.target});
+            break;
+          }
+          case Kind::kDirection: {
+            const double s = Ramp(g, t);
+            if (s <= 0.0) break;
+            const Eigen::Vector3d d_c = kin_clip.FrameRotation(c.frame) * g.axis.normalized();
+            Eigen::Vector3d d = (1.0 - s) * d_c + s * g.direction.normalized();
+            if (d.norm() < 1e-9) d = g.direction;
+            obj = std::make_shared<DirectionGoal>(sk, c.frame, g.axis, d);
+            break;
+          }
+          case Kind::kBalance: {
+            if (t < g.first_frame || t > g.last_frame) break;
+            std::vector<Eigen::Vector3d> poly = SupportPolygon(c, t);
+            if (poly.empty()) break;
+            obj = std::make_shared<SupportPolygonGoal>(sk, poly, std::nullopt, up_);
+            st->support_polygon = std::move(poly);
+            break;
+          }
+          case Kind::kPosture:
+          case Kind::kSmoothness: {
+            // Folded into one term below: Σ w_i k_i (θ − ref_i)² = Σ W (θ − c)² + const with
+            // W = Σ w_i k_i and c = Σ w_i k_i ref_i / W — the same minimiser and Jacobian sum,
+            // with one residual row per DOF instead of one per DOF and term.
+            if (!c.any_k || g.weight <= 0.0) break;
+            const Eigen::VectorXd& ref = g.kind == Kind::kPosture              ? qc_[t]
+                                         : g.smooth_previous_only && have_prev ? q_prev
+                                                                               : ref_clip;
+            pref_refs.push_back({static_cast<int>(i), ref});
+            pref_W += g.weight * c.k;
+            pref_c += g.weight * c.k.cwiseProduct(ref);
+            break;
+          }
+        }
+      } catch (const std::exception& e) {
+        return Where(g, static_cast<int>(i)) + ": frame " + std::to_string(t) + ": " + e.what();
+      }
+      const bool soft_track = g.kind == Kind::kFootLock && !c.locked_now;
+      const double w = soft_track ? g.weight * g.track_weight : g.weight;
+      if (!obj || w <= 0.0) continue;
+      problem.AddGoal(obj, w, c.name);
+      term_goal.push_back(static_cast<int>(i));
+      judged.push_back(!soft_track);
+      for (int d : c.dofs) needed[d] = true;
+    }
+
+    if (!pref_refs.empty() && (pref_W.array() > 0.0).any()) {
+      const Eigen::VectorXd rest =
+          (pref_W.array() > 0.0).select(pref_c.cwiseQuotient(pref_W.cwiseMax(1e-300)), qc_[t]);
+      // A DOF no goal depends on appears only in its own preference row W_i (θ_i − rest_i)²:
+      // its minimiser within the bounds is clamp(rest_i, l_i, u_i), exactly, whatever the other
+      // DOF do. Holding it there (a locked DOF) gives the same solution with fewer variables.
+      Eigen::VectorXd W = pref_W;
+      JointBounds& b = problem.bounds();
+      for (int d = 0; d < sk.num_dofs(); ++d) {
+        if (needed[d] || b.is_locked(d)) continue;
+        const double v = pref_W[d] > 0.0
+                             ? std::min(b.upper()[d], std::max(b.lower()[d], rest[d]))
+                             : std::min(b.upper()[d], std::max(b.lower()[d], ref_clip[d]));
+        b.Lock(sk, sk.dof_name(d), v);
+        W[d] = 0.0;
+      }
+      if ((W.array() > 0.0).any()) {
+        problem.AddGoal(std::make_shared<PostureGoal>(sk, rest, W), 1.0, "preferences");
+        term_goal.push_back(-1);
+        judged.push_back(false);
+      }
+    }
+
+    // Minimise to a stationary point: the goals are judged below, with their own tolerances.
+    SolverOptions opt = spec_.solver_options;
+    opt.position_tolerance = 0.0;
+    opt.rotation_tolerance = 0.0;
+    opt.other_tolerance = 0.0;
+    const double cpu0 = ThreadCpuMicroseconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    SolveResult r = solver_->Solve(problem, opt);
+    st->solve_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    st->solve_cpu_us = ThreadCpuMicroseconds() - cpu0;
+    st->iterations = r.iterations;
+    st->solver_status = SolveStatusName(r.status);
+    if (r.status == SolveStatus::kInvalidInput) {
+      return (spec_.source.empty() ? std::string("goals") : spec_.source) + ": frame " +
+             std::to_string(t) + ": invalid problem: " + r.message;
+    }
+    if (r.status == SolveStatus::kNumericalFailure || r.q.size() != sk.num_dofs() ||
+        !r.q.allFinite()) {
+      st->status = "numerical-failure";
+      st->reason = r.message;
+      *q_out = problem.bounds().Project(ref_clip);
+      return "";
+    }
+    *q_out = r.q;
+    // Judge each goal with its tolerance.
+    double worst_excess = 0.0;
+    std::string worst;
+    for (const auto& [i, ref] : pref_refs) {
+      st->goal_error[i] = (goals_[i].k.cwiseSqrt().cwiseProduct(r.q - ref)).norm();
+    }
+    for (size_t k = 0; k < r.terms.size() && k < term_goal.size(); ++k) {
+      if (term_goal[k] < 0) continue;
+      const Compiled& c = goals_[term_goal[k]];
+      const TermReport& tr = r.terms[k];
+      const GoalError& e = tr.error;
+      double err = e.other;
+      double tol = spec_.solver_options.other_tolerance;
+      std::string text;
+      switch (c.spec->kind) {
+        case Kind::kFootLock:
+        case Kind::kPosition:
+        case Kind::kBalance:
+          err = e.position;
+          tol = c.pos_tol;
+          text = Millimetres(err) + " (tolerance " + Millimetres(tol) + ")";
+          break;
+        case Kind::kAim:
+        case Kind::kDirection:
+          err = e.rotation;
+          tol = c.rot_tol;
+          text = Degrees(err) + " (tolerance " + Degrees(tol) + ")";
+          break;
+        case Kind::kPosture:
+        case Kind::kSmoothness:
+          break;
+      }
+      st->goal_error[term_goal[k]] = err;
+      if (tr.preference || !judged[k]) continue;
+      const double excess = err / std::max(tol, 1e-300);
+      if (err > tol && excess > worst_excess) {
+        worst_excess = excess;
+        worst = c.name + ": " + text;
+      }
+    }
+    if (worst.empty()) {
+      st->status = "converged";
+    } else {
+      st->status = "best-effort";
+      st->reason = "goal not met: " + worst;
+    }
+    return "";
+  }
+
+  const BvhClip& clip_;
+  const AnimationSpec& spec_;
+  const AnimateOptions& options_;
+  Eigen::Vector3d up_ = Eigen::Vector3d::UnitY();
+  int first_ = 0, last_ = 0;
+  BvhSkeleton bvh_;
+  std::unique_ptr<Solver> solver_;
+  std::vector<Eigen::VectorXd> qc_;
+  std::unique_ptr<JointBounds> base_bounds_;
+  std::vector<bool> locked_;
+  std::vector<Compiled> goals_;
+  std::vector<Trajectory> trajectories_;
+};
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::string CsvNumber(double x) {
+  if (!std::isfinite(x)) return "";
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+Expected<AnimationResult> AnimateClip(const BvhClip& clip, const AnimationSpec& spec,
+                                      const AnimateOptions& options) {
+  try {
+    Animator a(clip, spec, options);
+    return a.Run();
+  } catch (const std::exception& e) {
+    return Expected<AnimationResult>::Error(std::string("animate: internal error: ") + e.what());
+  }
+}
+
+std::vector<double> JointAngularSpeeds(const BvhClip& clip, int a, int b) {
+  if (a < 0 || b < 0 || a >= clip.num_frames() || b >= clip.num_frames()) {
+    throw std::invalid_argument("frame: out of range");
+  }
+  std::vector<double> w(clip.joints.size(), 0.0);
+  const double dt = clip.frame_time * std::max(1, std::abs(b - a));
+  for (int j = 0; j < clip.num_joints(); ++j) {
+    const Eigen::Matrix3d R = JointRotation(clip, j, a).transpose() * JointRotation(clip, j, b);
+    w[j] = Eigen::AngleAxisd(R).angle() / dt;
+  }
+  return w;
+}
+
+std::string AnimationStatsCsv(const AnimationResult& result) {
+  std::ostringstream out;
+  out << "frame,solve_us,solve_cpu_us,iterations,status,solver_status";
+  for (const std::string& g : result.goal_names) out << ',' << CsvField(g);
+  out << ",max_joint_velocity,max_velocity_joint,root_speed,reason\n";
+  for (const AnimationFrameStats& f : result.frames) {
+    out << f.frame << ',' << CsvNumber(f.solve_us) << ',' << CsvNumber(f.solve_cpu_us) << ','
+        << f.iterations << ',' << f.status << ',' << f.solver_status;
+    for (size_t i = 0; i < result.goal_names.size(); ++i) {
+      out << ',' << (i < f.goal_error.size() ? CsvNumber(f.goal_error[i]) : "");
+    }
+    out << ',' << CsvNumber(f.max_joint_velocity) << ',' << CsvField(f.max_velocity_joint) << ','
+        << CsvNumber(f.root_speed) << ',' << CsvField(f.reason) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace ikopt

@@ -1,0 +1,157 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "io/bvh_limits.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "io/json_locations.h"
+
+namespace ikopt {
+namespace {
+
+using json = nlohmann::json;
+
+bool IsCommentKey(const std::string& key) {
+  return key == "comment" || key == "sources" || key == "assumptions";
+}
+
+std::string CommentText(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  std::string out;
+  if (v.is_array()) {
+    for (const json& e : v) {
+      if (!e.is_string()) return "";
+      out += (out.empty() ? "" : "\n") + e.get<std::string>();
+    }
+  }
+  return out;
+}
+
+bool IsComment(const json& v) {
+  if (v.is_string()) return true;
+  if (!v.is_array()) return false;
+  for (const json& e : v) {
+    if (!e.is_string()) return false;
+  }
+  return true;
+}
+
+// A bound: a number or null (unbounded); `deg` converts degrees to radians.
+bool ReadBound(const json& v, double infinity, bool deg, double* out) {
+  if (v.is_null()) {
+    *out = infinity;
+    return true;
+  }
+  if (!v.is_number()) return false;
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) return false;
+  *out = deg ? x * M_PI / 180.0 : x;
+  return true;
+}
+
+std::string ChannelList(const BvhJoint& j) {
+  std::string s;
+  for (BvhChannel c : j.channels) s += (s.empty() ? "" : " ") + std::string(BvhChannelName(c));
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace
+
+Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::string& source_name,
+                                   const BvhClip& clip) {
+  using E = Expected<BvhLimits>;
+  json doc;
+  try {
+    doc = json::parse(json_text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    return E::Error(source_name + ":" +
+                    std::to_string(JsonLocations::LineOfOffset(json_text, e.byte)) +
+                    ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number such as 1e999
+    return E::Error(source_name + ": not valid JSON: " + e.what());
+  }
+  const JsonLocations lines(json_text);
+  auto error = [&](const std::string& path, const std::string& what) {
+    return E::Error(lines.Where(source_name, path) + ": " + what);
+  };
+  if (!doc.is_object())
+    return error("", "expected an object {\"<joint>\": {\"<channel>\": [lower, upper]}}");
+  BvhLimits out;
+  for (auto it = doc.begin(); it != doc.end(); ++it) {
+    const std::string& key = it.key();
+    if (IsCommentKey(key)) {
+      if (!IsComment(it.value()))
+        return error(key, key + ": expected a string or an array of strings");
+      const std::string text = CommentText(it.value());
+      if (key == "comment") out.comment = text;
+      continue;
+    }
+    const std::optional<int> ji = clip.FindJoint(key);
+    if (!ji) return error(key, "'" + key + "': no joint of that name in the BVH");
+    const BvhJoint& joint = clip.joints[*ji];
+    if (!it.value().is_object()) {
+      return error(key, key + ": expected an object {\"<channel>\": [lower, upper]}");
+    }
+    for (auto ch = it.value().begin(); ch != it.value().end(); ++ch) {
+      const std::string path = key + "." + ch.key();
+      if (ch.key() == "comment") {
+        if (!IsComment(ch.value())) return error(path, path + ": expected a string");
+        continue;
+      }
+      std::optional<BvhChannel> channel;
+      for (BvhChannel c :
+           {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition,
+            BvhChannel::kXrotation, BvhChannel::kYrotation, BvhChannel::kZrotation}) {
+        if (ch.key() == BvhChannelName(c)) channel = c;
+      }
+      if (!channel) {
+        return error(path, path + ": unknown channel '" + ch.key() +
+                               "' (expected Xposition, Yposition, Zposition, Xrotation, "
+                               "Yrotation or Zrotation)");
+      }
+      bool has = false;
+      for (BvhChannel c : joint.channels) has = has || c == *channel;
+      if (!has) {
+        return error(path, path + ": joint '" + key + "' has no channel " + ch.key() +
+                               " (its channels: " + ChannelList(joint) + ")");
+      }
+      const bool deg = !IsBvhPositionChannel(*channel);
+      const json& v = ch.value();
+      BvhChannelLimit lim;
+      lim.joint = key;
+      lim.channel = *channel;
+      const double inf = std::numeric_limits<double>::infinity();
+      if (!v.is_array() || v.size() != 2 || !ReadBound(v[0], -inf, deg, &lim.lower) ||
+          !ReadBound(v[1], inf, deg, &lim.upper)) {
+        return error(path, path + ": expected [lower, upper] (numbers or null), in " +
+                               std::string(deg ? "degrees" : "metres"));
+      }
+      if (lim.lower > lim.upper) return error(path, path + ": lower > upper");
+      out.limits.push_back(lim);
+    }
+  }
+  return out;
+}
+
+Expected<BvhLimits> ReadBvhLimitsFile(const std::string& path, const BvhClip& clip) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Expected<BvhLimits>::Error(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseBvhLimits(ss.str(), path, clip);
+}
+
+void ApplyBvhLimits(const BvhLimits& limits, const BvhSkeleton& bvh, JointBounds* bounds) {
+  if (bounds == nullptr) throw std::invalid_argument("bounds: null");
+  if (!bvh.skeleton) throw std::invalid_argument("bvh.skeleton: null");
+  for (const BvhChannelLimit& l : limits.limits) {
+    const std::string dof = l.joint + "_" + BvhChannelName(l.channel);
+    bounds->Set(*bvh.skeleton, dof, l.lower, l.upper);
+  }
+}
+
+}  // namespace ikopt

@@ -1,0 +1,86 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Mass estimates for BVH figures. A BVH file carries no masses, but balance goals (centre of mass
+// over the support polygon, objectives/support_polygon_goal.h) need them. This file estimates
+// one point mass per bone from a published body-segment table and builds the BVH skeleton with
+// those masses.
+//
+// Bones. The bone of BVH joint J is the segment from J's origin to the farthest of its children's
+// OFFSETs and its End Site (all fixed in J's frame); a joint whose children all sit at its origin
+// (CMU's Hips, Chest2, LeftWrist, ...) has a zero-length bone. A bone's mass sits at
+//   p_LC = com_fraction · b_J       (in J's link frame L, m),  b_J the bone vector,
+// so it moves with J's rotation, as the bone does.
+//
+// The table (CmuSegmentMassTable): de Leva (1996), "Adjustments to Zatsiorsky–Seluyanov's segment
+// inertia parameters", J. Biomech. 29(9):1223–1230, Table 4, male: mass fractions of the total
+// body mass (head and neck 6.94 %, upper / middle / lower trunk 15.96 / 16.33 / 11.17 %, upper arm
+// 2.71 %, forearm 1.62 %, hand 0.61 %, thigh 14.16 %, shank 4.33 %, foot 1.37 %; they sum to 100 %)
+// and the longitudinal centre-of-mass positions, mapped onto the bone names of the CMU database
+// BVH conversions (Hips, LHipJoint, LeftHip, ..., see the .cc for the table and the reasoning of
+// each row). Segments that CMU splits into several bones, or whose landmarks CMU lacks (the heel),
+// are placed as documented there; bones the table lists with 0 (collars, fingers, toes, ...) carry
+// no mass because de Leva counts them in a neighbouring segment.
+//
+// Fallback. Bones whose name is not in the table share the mass the table leaves unassigned
+// (1 − Σ fractions of the table rows found in the clip) in proportion to their length, each at its
+// midpoint. A figure with no table name at all is therefore distributed entirely by bone length
+// (uniform linear density); if all its bones have zero length, equally over the joints at their
+// origins. The total always equals BvhMassOptions::total_mass_kg.
+//
+// Thread-safety: reentrant; no shared state.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/bvh.h"
+#include "skeleton/skeleton.h"
+
+namespace ikopt {
+
+/// One row of a segment table: the bone of BVH joint `joint` carries `mass_fraction` of the total
+/// body mass at `com_fraction` along its bone (0 = at the joint, 1 = at the bone's end).
+struct BvhSegmentMass {
+  std::string joint;          ///< BVH joint name (matched exactly)
+  double mass_fraction = 0;   ///< of the total body mass, in [0, 1]
+  double com_fraction = 0.5;  ///< along the bone, in [0, 1]
+  std::string segment;        ///< the table's segment name, for reports ("thigh", ...)
+};
+
+/// de Leva (1996) male fractions mapped onto CMU bone names (see the file comment).
+const std::vector<BvhSegmentMass>& CmuSegmentMassTable();
+
+/// Options of the estimate.
+struct BvhMassOptions {
+  /// Total body mass, kg (> 0). 73 kg is de Leva's male reference subject. Balance goals only
+  /// depend on the centre of mass, which does not depend on this number.
+  double total_mass_kg = 73.0;
+  /// The segment table (default: CmuSegmentMassTable()).
+  std::vector<BvhSegmentMass> table = CmuSegmentMassTable();
+};
+
+/// Where each estimated mass came from.
+enum class BvhMassSource { kTable, kLengthFallback, kEqualFallback };
+
+/// The estimate for one BVH joint's bone.
+struct BvhBoneMass {
+  Inertial inertial;  ///< mass (kg) and centre of mass in the joint's link frame (m)
+  BvhMassSource source = BvhMassSource::kTable;
+  std::string segment;  ///< table segment name, or "length fallback" / "equal fallback"
+};
+
+/// Bone vector b_J of each clip joint (in J's frame, m): to the farthest child OFFSET or End Site.
+std::vector<Eigen::Vector3d> BvhBoneVectors(const BvhClip& clip);
+
+/// Per-joint mass estimate (index = clip joint index). Throws std::invalid_argument naming the
+/// field ("total_mass_kg", "table[i].mass_fraction", "table[i].com_fraction", "table: fractions
+/// sum to more than 1", "table[i].joint: duplicate") on bad options, or as ValidateBvhClip.
+std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOptions& options = {});
+
+/// MakeBvhSkeleton (io/bvh.h) with the estimated masses on the links: the same links, joints,
+/// DOF (names and order), frames and channel ↔ DOF map, built by the same rules documented in
+/// io/bvh.h, plus link inertials. Throws as MakeBvhSkeleton and EstimateBvhMasses.
+BvhSkeleton MakeBvhSkeletonWithMasses(const BvhClip& clip, const BvhMassOptions& mass = {},
+                                      const BvhSkeletonOptions& options = {});
+
+}  // namespace ikopt
