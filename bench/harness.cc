@@ -390,8 +390,8 @@ std::string ToMarkdown(const BenchReport& r) {
     md << "| " << (s.is_default ? "**default** (" : "") << (s.is_default ? "ikopt)" : s.solver)
        << " | " << s.solved << "/" << r.trials << " | " << Fmt("%.2f%%", 100.0 * s.solve_rate)
        << " | " << Fmt("%.1f", s.mean_us) << " | " << Fmt("%.1f", s.median_us) << " | "
-       << Fmt("%.1f", s.p99_us) << " | " << Fmt("%.1e", s.max_pos_err) << " | "
-       << Fmt("%.1e", s.max_rot_err) << " | " << s.limit_violations << " |\n";
+       << Fmt("%.1f", s.p99_us) << " | " << Fmt("%.2e", s.max_pos_err) << " | "
+       << Fmt("%.2e", s.max_rot_err) << " | " << s.limit_violations << " |\n";
   }
   return md.str();
 }
@@ -667,10 +667,13 @@ std::string ToSvg(const BenchReport& r) {
       if (rec.success) t.push_back(rec.time_us);
     }
     std::sort(t.begin(), t.end());
+    // At most ~250 points per curve (evenly in rank) keeps the file small at N = 10000.
+    const size_t step = std::max<size_t>(1, t.size() / 250);
     for (size_t i = 0; i < t.size(); ++i) {
+      t_min = std::min(t_min, t[i]);
+      if (i % step != 0 && i + 1 != t.size()) continue;
       p.x.push_back(std::max(t[i], 1e-3));
       p.y.push_back(100.0 * static_cast<double>(i + 1) / r.trials);
-      t_min = std::min(t_min, t[i]);
     }
     if (!t.empty()) {
       p.x.push_back(std::max(t.back(), r.timeout_s * 1e6));
