@@ -84,21 +84,16 @@ void AddBenchCommand(CLI::App& app) {
                   "base link of the chain (default panda_link0 when the model has it)");
   cmd->add_option("--tip", args->tip,
                   "tip link of the chain (default panda_link8 when the model has it)");
-  cmd->add_option("--trials", args->trials, "number of random targets N")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  // Ranges are checked by the harness, whose messages name the option ("--trials: must be > 0").
+  cmd->add_option("--trials", args->trials, "number of random targets N")->capture_default_str();
   cmd->add_option("--solvers", args->solvers,
                   "comma-separated solver names; 'default' = ikopt's default solver (always "
                   "run), 'all' = every ikopt solver plus kdl-nr-jl, kdl-lma, kdl-rr")
       ->capture_default_str();
   cmd->add_option("--exclude", args->exclude,
                   "comma-separated solver names to leave out (e.g. after 'all'; never 'default')");
-  cmd->add_option("--timeout-ms", args->timeout_ms, "cap of one solve, ms")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--eps", args->eps, "success threshold, m and rad")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  cmd->add_option("--timeout-ms", args->timeout_ms, "cap of one solve, ms")->capture_default_str();
+  cmd->add_option("--eps", args->eps, "success threshold, m and rad")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the random configurations and restarts")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "write the summary as JSON");
