@@ -2,7 +2,7 @@
 //
 // LocalSolver: one attempt from one start point. Every backend (lean LM, Ceres, NLopt, the
 // Jacobian-method baselines) implements only this; the restarts, modes, budgets, success
-// re-check and the SolveResult are shared (solver/multi_start.h), so all are compared alike.
+// re-check and the SolveResult are shared (the restart driver in solver/solver.cc), so all are compared alike.
 #pragma once
 
 #include <Eigen/Core>

@@ -29,6 +29,9 @@ class ProblemEvaluator {
   const std::string& error() const { return error_; }
   const Problem& problem() const { return *problem_; }
   const SolverOptions& options() const { return *options_; }
+  /// Points the evaluator (and so the local solver reading options()) at other options, e.g.
+  /// the driver's final polish with the stall test off. `options` must outlive its use.
+  void set_options(const SolverOptions& options) { options_ = &options; }
   const Skeleton& skeleton() const { return problem_->skeleton(); }
 
   int num_variables() const { return static_cast<int>(free_.size()); }

@@ -163,6 +163,35 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
         break;
       }
     }
+    // Best effort, polished: the stall test gives attempts up early so that restarts can look
+    // elsewhere; when none met the goals, finish the best one into its minimum (the closest
+    // pose, e.g. the arm stretched toward an unreachable target) with the stall test off.
+    if (solved.empty() && best_any.q.size() > 0 && !time_up && options.stall_steps > 0 &&
+        best_any.stop == LocalOutcome::Stop::kStationary &&
+        (options.max_evaluations == 0 || ev.evaluations() < options.max_evaluations)) {
+      SolverOptions polish = options;
+      polish.stall_steps = 0;
+      ev.set_options(polish);
+      if (options.max_evaluations > 0) {
+        budget.max_evaluations = options.max_evaluations - ev.evaluations();
+      }
+      LocalOutcome out = ls->Minimize(ev, ev.Reduce(best_any.q), budget);
+      ev.set_options(options);
+      result.iterations += out.iterations;
+      if (out.stop != LocalOutcome::Stop::kNumerical && out.x.allFinite()) {
+        Candidate c;
+        c.q = ev.Full(out.x);
+        c.stop = LocalOutcome::Stop::kStationary;  // the attempts already ended stationary
+        const bool feasible = ev.Feasible(c.q, &probe);
+        c.cost = probe.cost;
+        if (feasible) {
+          solved.push_back(c);
+        } else if (c.cost <= best_any.cost) {
+          best_any = c;
+        }
+        if (out.stop == LocalOutcome::Stop::kTime) time_up = true;
+      }
+    }
     result.restarts = std::max(0, attempts - 1);
     result.evaluations = ev.evaluations();
 

@@ -40,10 +40,11 @@ struct SolverOptions {
   // Local-solver knobs (each backend documents which it reads).
   double gradient_tolerance = 1e-12;  ///< stop an attempt when the projected gradient is below
   double step_tolerance = 1e-12;      ///< stop an attempt when the step is below (relative)
-  /// Stall test (lm): an attempt that makes `stall_steps` accepted steps in a row each removing
+  /// Stall test (lm, ceres): an attempt that makes `stall_steps` accepted steps in a row each removing
   /// less than `stall_ratio` of the cost is at a local minimum with goals unmet and is given up
   /// (the driver restarts). Set stall_steps = 0 to let attempts crawl to the minimum (e.g. when
-  /// warm-starting animation frames with preference terms and no restarts).
+  /// warm-starting animation frames with preference terms and no restarts). When no attempt
+  /// meets the goals, the driver finishes the best one with the stall test off (best effort).
   double stall_ratio = 0.05;
   int stall_steps = 3;
   bool dogleg = false;                ///< Ceres: dogleg instead of Levenberg–Marquardt
