@@ -820,8 +820,21 @@ std::string Located(const std::string& source, const LineIndex& lines, const Fie
 
 // Parses JSON text (comments allowed); a syntax error names file, line and column.
 Expected<json> ParseJson(const std::string& text, const std::string& source) {
+  // Nesting is bounded: LineIndex walks the text recursively, and no goal file needs more than
+  // a handful of levels (a deeper file would otherwise overflow the stack).
+  constexpr int kMaxDepth = 100;
+  bool too_deep = false;
+  const auto depth_check = [&too_deep](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxDepth) too_deep = true;
+    return true;
+  };
   try {
-    return json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    json j = json::parse(text, depth_check, true, /*ignore_comments=*/true);
+    if (too_deep) {
+      return Expected<json>::Error(source + ": JSON nested deeper than " +
+                                   std::to_string(kMaxDepth) + " levels");
+    }
+    return j;
   } catch (const json::parse_error& e) {
     const size_t upto = std::min(e.byte, text.size());
     int line = 1, col = 1;
@@ -839,6 +852,21 @@ Expected<json> ParseJson(const std::string& text, const std::string& source) {
     if (cut != std::string::npos) what = what.substr(cut + 2);
     return Expected<json>::Error(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
                                  ": invalid JSON: " + what);
+  } catch (const json::exception& e) {
+    // E.g. out_of_range.406 "number overflow parsing '1e999'": no byte position is given, so
+    // the line is that of the first occurrence of the quoted token.
+    std::string what = e.what();
+    const size_t cut = what.find("] ");
+    if (cut != std::string::npos) what = what.substr(cut + 2);
+    std::string where = source;
+    const size_t q1 = what.find('\''), q2 = q1 == std::string::npos ? q1 : what.find('\'', q1 + 1);
+    if (q2 != std::string::npos && q2 > q1 + 1) {
+      const size_t at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
+      if (at != std::string::npos) {
+        where += ":" + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n'));
+      }
+    }
+    return Expected<json>::Error(where + ": invalid JSON: " + what);
   }
 }
 

@@ -62,5 +62,9 @@ TEST(FuzzRegression, UrdfInputsGiveAValueOrAnError) {
 
 TEST(FuzzRegression, BvhInputsGiveAValueOrAnError) { EXPECT_GE(Replay("bvh", fuzz::CheckBvh), 3); }
 
+TEST(FuzzRegression, GoalFileInputsGiveAValueOrAnError) {
+  EXPECT_GE(Replay("goal_file", fuzz::CheckGoalFile), 5);
+}
+
 }  // namespace
 }  // namespace ikopt

@@ -22,7 +22,7 @@ endif()
 
 foreach(f ${_fuzzers})
   add_executable(${f} ${f}.cc)
-  target_link_libraries(${f} PRIVATE ikopt::ikopt)
+  target_link_libraries(${f} PRIVATE ikopt::ikopt nlohmann_json::nlohmann_json)
   target_include_directories(${f} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${f} PRIVATE -fsanitize=fuzzer ${IKOPT_WARNINGS})
   target_link_options(${f} PRIVATE -fsanitize=fuzzer)

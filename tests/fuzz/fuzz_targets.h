@@ -13,15 +13,23 @@
 //               ValidateBvhClip, writes text that reads back with the same joints, channels and
 //               frames, and becomes a skeleton (or the documented name-clash refusal) whose FK
 //               and Jacobians run.
+//   CheckGoalFile: ParseGoalFile (on the embedded Panda) gives a problem or an error naming
+//               the source; a problem is solved with a small budget (Solve must not throw; for
+//               a problem it accepts, the configuration is finite and within the bounds), and
+//               the pose file written from the result is valid JSON.
 #pragma once
 
 #include <algorithm>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
 #include "io/bvh.h"
+#include "io/goal_file.h"
 #include "io/urdf_loader.h"
 #include "skeleton/kinematics.h"
+#include "solver/solver.h"
 
 namespace ikopt::fuzz {
 
@@ -90,6 +98,36 @@ inline std::string CheckBvh(const std::string& text) {
   const Eigen::VectorXd q =
       clip->num_frames() > 0 ? bs.FrameConfiguration(*clip, 0) : bs.skeleton->ZeroConfiguration();
   ExerciseSkeleton(*bs.skeleton, q, 64);
+  return "";
+}
+
+inline std::string CheckGoalFile(const std::string& text) {
+  static const std::shared_ptr<const Skeleton> panda =
+      std::make_shared<const Skeleton>(LoadDefaultModel());
+  const auto file = ParseGoalFile(text, "fuzz.json", panda);
+  if (!file.ok()) {
+    if (file.error().rfind("fuzz.json", 0) != 0)
+      return "error does not name the source: " + file.error();
+    return "";
+  }
+  // A small budget whatever the file asks for: the check is about robustness, not quality.
+  SolverOptions options = file->options;
+  options.max_iterations = std::min(options.max_iterations, 20);
+  options.max_evaluations = 0;
+  options.max_restarts = std::min(options.max_restarts, 1);
+  options.num_solutions = std::min(options.num_solutions, 2);
+  options.time_limit_s = 0.0;
+  auto solver = MakeSolver(file->solver);
+  if (!solver) return "the reader accepted an unknown solver name '" + file->solver + "'";
+  const SolveResult result = solver->Solve(file->problem, options);
+  if (result.status != SolveStatus::kInvalidInput) {
+    if (result.q.size() != panda->num_dofs() || !result.q.allFinite()) {
+      return "solve returned a non-finite configuration (" + result.message + ")";
+    }
+    if (file->problem.bounds().Violation(result.q) > 1e-9) return "solve left the bounds";
+  }
+  const std::string pose = SolvedPoseJson(*panda, result, file->solver);
+  if (!nlohmann::json::accept(pose)) return "the pose file is not valid JSON";
   return "";
 }
 
