@@ -3,16 +3,18 @@
 // A 10 000-DOF serial chain: it builds, its forward kinematics and Jacobians are right, and a
 // reachable position goal is solved within a memory bound.
 //
-// Scalability note (docs/robustness.md): the lean LM ("lm", and "default", which picks it for
-// unconstrained problems) forms the dense k × k normal equations: at k = 10 000 that is two
-// 800 MB matrices (H and its free-set copy) and an O(k³) Cholesky per iteration, so it is not
-// used here. The damped-least-squares baseline ("dls") only factors the m × m matrix J Jᵀ
-// (m = 3 residuals), so each iteration is O(m k) time and memory; that is the backend this test
-// solves with.
+// Scalability (docs/robustness.md): the lean LM ("lm", and "default", which picks it for
+// unconstrained problems) solves the m × m kernel form when residuals are far fewer than free
+// variables (here m = 3, k = 10 000), so it never forms the dense k × k normal equations; the
+// damped-least-squares baseline ("dls") factors the m × m matrix J Jᵀ and NLopt's L-BFGS keeps
+// O(k) vectors. All three are O(m k) per iteration and are solved with here. Ceres (DENSE_QR on
+// the m × k Jacobian, O(k³) per iteration: 14 s at k = 2000) is not feasible at this size and
+// is not tried.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
@@ -98,7 +100,8 @@ TEST(LargeChain, TenThousandDofBuildsEvaluatesAndSolvesWithinMemoryBound) {
     EXPECT_LT((J.col(col) - fd).norm(), 1e-6 * std::max(1.0, fd.norm())) << "column " << col;
   }
 
-  // Solve: reach the curled chain's tip from the stretched (singular) seed.
+  // Solve: reach the curled chain's tip from the stretched (singular) seed, with each backend
+  // that scales.
   Problem problem(sk);
   problem.AddGoal(std::make_shared<PositionGoal>(*sk, tip, p_target), 1.0, "tip");
   problem.set_seed(sk->ZeroConfiguration());
@@ -106,23 +109,26 @@ TEST(LargeChain, TenThousandDofBuildsEvaluatesAndSolvesWithinMemoryBound) {
   options.max_iterations = 200;
   options.max_restarts = 2;
   options.position_tolerance = 1e-5;
-  auto solver = MakeSolver("dls");
-  ASSERT_NE(solver, nullptr);
-  const SolveResult result = solver->Solve(problem, options);
-  EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
-  ASSERT_EQ(result.q.size(), kDofs);
-  ASSERT_TRUE(result.q.allFinite());
-  kin.Update(result.q);
-  EXPECT_LT((kin.FramePosition(tip) - p_target).norm(), 1e-5);
-  EXPECT_LE(result.max_constraint_violation, 0.0);
+  for (const char* name : {"default", "dls", "nlopt-lbfgs"}) {
+    SCOPED_TRACE(name);
+    auto solver = MakeSolver(name);
+    ASSERT_NE(solver, nullptr);
+    const SolveResult result = solver->Solve(problem, options);
+    EXPECT_EQ(result.status, SolveStatus::kConverged) << result.message;
+    ASSERT_EQ(result.q.size(), kDofs);
+    ASSERT_TRUE(result.q.allFinite());
+    kin.Update(result.q);
+    EXPECT_LT((kin.FramePosition(tip) - p_target).norm(), 1e-5);
+    EXPECT_LE(result.max_constraint_violation, 0.0);
+    std::printf("[ measured ] 10000-DOF chain, %s: %s, %d iterations, %d evaluations, %.3f s\n",
+                name, SolveStatusName(result.status), result.iterations, result.evaluations,
+                result.time_s);
+  }
 
   // The memory bound: everything above is O(k) (the largest arrays are 3 × 10 000 Jacobians),
   // so the growth of the peak RSS stays far below 1 GiB (measured: see docs/robustness.md).
   const long growth = PeakRssBytes() - rss_before;
-  std::printf(
-      "[ measured ] 10000-DOF chain: peak RSS growth %.1f MiB, %d iterations, %d "
-      "evaluations\n",
-      growth / 1048576.0, result.iterations, result.evaluations);
+  std::printf("[ measured ] 10000-DOF chain: peak RSS growth %.1f MiB\n", growth / 1048576.0);
   EXPECT_LT(growth, 1L << 30);
 }
 
