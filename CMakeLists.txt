@@ -89,6 +89,8 @@ if(IKOPT_BUILD_TESTS)
   # Custom goals, built in-tree and run as a test (also builds against an installed ikopt).
   add_subdirectory(examples/custom_objective)
 endif()
+# The lecture's character-IK cases: a program, and a library tests/character_cases_test links.
+add_subdirectory(examples/character)
 # bench/ also holds the harness library (ikopt_bench) that `ikopt bench` and its tests link.
 if(IKOPT_BUILD_BENCH OR IKOPT_BUILD_TOOLS OR IKOPT_BUILD_TESTS)
   add_subdirectory(bench)

@@ -99,6 +99,12 @@ std::string RenderStickFigures(const Skeleton& sk, const std::vector<StickFigure
         if (p.allFinite()) pts.push_back(p);
       }
     }
+    for (const auto& [a, b] : columns[c].guides) {
+      if (a.allFinite() && b.allFinite()) {
+        pts.push_back(a);
+        pts.push_back(b);
+      }
+    }
     for (size_t v = 0; v < views.size(); ++v) {
       for (const Eigen::Vector3d& p : pts) {
         const double x = views[v].right.dot(p), y = up.dot(p);
@@ -123,7 +129,11 @@ std::string RenderStickFigures(const Skeleton& sk, const std::vector<StickFigure
 
   const double top = options.title.empty() ? 0.0 : 28.0;
   const double legend_h = options.legend.empty() ? 0.0 : 26.0;
-  const double width = pw * columns.size();
+  // Wide enough for the title and the legend (about 0.6 em per character).
+  double legend_w = 2 * kPad;
+  for (const auto& entry : options.legend) legend_w += 30 + 7.0 * entry.second.size();
+  const double width = std::max({pw * columns.size(), 2 * kPad + 9.0 * options.title.size(),
+                                 options.legend.empty() ? 0.0 : legend_w});
   const double height = top + ph * views.size() + legend_h;
   SvgWriter svg(width, height);
   if (!options.title.empty()) {
@@ -169,6 +179,14 @@ std::string RenderStickFigures(const Skeleton& sk, const std::vector<StickFigure
         ps.opacity = 0.35;
         ps.css_class = "support";
         svg.Polygon(pts, ps);
+      }
+      for (const auto& [a, b] : columns[c].guides) {
+        SvgStyle gs;
+        gs.stroke = "#d62728";
+        gs.stroke_width = 1.2;
+        gs.dash = "5 3";
+        gs.css_class = "guide";
+        svg.Line(X(a), Y(a), X(b), Y(b), gs);
       }
       for (size_t k = 0; k < columns[c].poses.size(); ++k) {
         const StickFigurePose& pose = columns[c].poses[k];

@@ -19,7 +19,9 @@
 //             link origin, and from a link origin to each user frame (End Site) on it, when the
 //             two are more than 1e-6 m apart; floating joints (the root's motion) are not bones.
 //   a marker  <circle class="marker">, with its label as text;
-//   a polygon <polygon class="support">.
+//   a polygon <polygon class="support">;
+//   a guide   <line class="guide"> (dashed red).
+// Guides count for the fit like the poses do.
 // StickFigureBones() lists exactly the bones RenderStickFigures draws for a pose.
 //
 // Thread-safety: reentrant.
@@ -59,6 +61,8 @@ struct StickFigureColumn {
   std::vector<StickFigurePose> poses;
   std::vector<StickFigureMarker> markers;
   std::vector<std::vector<Eigen::Vector3d>> polygons;  ///< world points, e.g. support polygons
+  /// Guide segments (world points): a table edge, the line a hand must stay on.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> guides;
 };
 
 struct StickFigureOptions {

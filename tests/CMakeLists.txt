@@ -32,6 +32,11 @@ endforeach()
 # Extra CTest entries (install + link test, CLI tests) live in their own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)
 
+# The character-IK lecture cases test links the cases library (examples/character).
+if(TARGET character_cases_test)
+  target_link_libraries(character_cases_test PRIVATE ikopt_character_cases)
+endif()
+
 # The bench harness test links the harness library (bench/CMakeLists.txt).
 if(TARGET bench_harness_test)
   target_link_libraries(bench_harness_test PRIVATE ikopt_bench)

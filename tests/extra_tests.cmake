@@ -101,3 +101,67 @@ if(TARGET ikopt)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
   set_tests_properties(install.link_as_backend PROPERTIES LABELS install TIMEOUT 600)
 endif()
+
+# ---- ikopt animate (character IK on BVH clips) ----------------------------------------------
+# Each entry runs the binary through tests/animate_cli_check.cmake, which also checks that a
+# failed run wrote nothing (the outputs are computed first and written atomically).
+if(TARGET ikopt_cli)
+  set(_anim_check ${CMAKE_CURRENT_SOURCE_DIR}/animate_cli_check.cmake)
+  set(_anim_tmp ${CMAKE_CURRENT_BINARY_DIR}/animate_test_files)
+  file(MAKE_DIRECTORY ${_anim_tmp})
+  set(_clip tests/data/bvh_cmu/131_01.bvh)
+  # ikopt_animate_test(<name> ARGS a|b [EXPECT_RC n] [STDOUT_REGEX re] [STDERR_ONE_LINE re]
+  #                    [INPUT_TEXT text] [WRITTEN f|g] [ABSENT f|g] [OUT_FILE f] [OUT_REGEX re])
+  function(ikopt_animate_test name)
+    cmake_parse_arguments(T "" "ARGS;EXPECT_RC;STDOUT_REGEX;STDERR_ONE_LINE;INPUT_TEXT;WRITTEN;ABSENT;OUT_FILE;OUT_REGEX" "" ${ARGN})
+    set(defs -DIKOPT=$<TARGET_FILE:ikopt_cli> "-DARGS=${T_ARGS}")
+    foreach(k EXPECT_RC STDOUT_REGEX STDERR_ONE_LINE WRITTEN ABSENT OUT_FILE OUT_REGEX)
+      if(DEFINED T_${k})
+        list(APPEND defs "-D${k}=${T_${k}}")
+      endif()
+    endforeach()
+    if(DEFINED T_INPUT_TEXT)
+      list(APPEND defs "-DINPUT_FILE=${_anim_tmp}/${name}.input" "-DINPUT_TEXT=${T_INPUT_TEXT}")
+    endif()
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${_anim_check}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 300)
+  endfunction()
+
+  # The whole clip (994 frames), foot locks, CMU limits: statistics, BVH and SVG written.
+  ikopt_animate_test(cli.animate_foot_lock
+    ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--limits|data/limits/cmu_limits.json|--out|${_anim_tmp}/lock.bvh|--stats|${_anim_tmp}/lock.csv|--svg|${_anim_tmp}/lock.svg|--frames|0,200,400
+    STDOUT_REGEX "edited: +frames 0\\.\\.993 \\(994\\).*status: +994 converged.*left_toe +LeftToe +10 "
+    WRITTEN "${_anim_tmp}/lock.bvh|${_anim_tmp}/lock.csv|${_anim_tmp}/lock.svg"
+    OUT_FILE ${_anim_tmp}/lock.csv
+    OUT_REGEX "^frame,solve_us,solve_cpu_us,iterations,status,solver_status,left_toe,left_ankle,right_toe,right_ankle,posture#4,smoothness#5,max_joint_velocity,max_velocity_joint,root_speed,reason\n0,")
+  # Bad input: clear one-line errors, nothing written.
+  ikopt_animate_test(cli.animate_unknown_joint
+    ARGS animate|--bvh|${_clip}|--goals|@INPUT@|--out|${_anim_tmp}/bad1.bvh|--stats|${_anim_tmp}/bad1.csv
+    INPUT_TEXT "{\"bvh_scale\": \"cmu\",\n \"goals\": [\n  {\"type\": \"foot_lock\", \"frame\": \"LeftFoot\"}]}"
+    EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --goals .*cli.animate_unknown_joint.input:3: goals\\[0\\]\\.frame: 'LeftFoot' is neither a joint nor an End Site of the BVH.*\n$"
+    ABSENT "${_anim_tmp}/bad1.bvh|${_anim_tmp}/bad1.csv")
+  ikopt_animate_test(cli.animate_zero_frames
+    ARGS animate|--bvh|@INPUT@|--goals|examples/character/131_01_foot_lock.json|--out|${_anim_tmp}/bad2.bvh
+    INPUT_TEXT "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 0\nFrame Time: 0.01\n"
+    EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --bvh .*: the clip has no frames \\(Frames: 0\\)\n$"
+    ABSENT "${_anim_tmp}/bad2.bvh")
+  ikopt_animate_test(cli.animate_limits_unknown_channel
+    ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--limits|@INPUT@|--out|${_anim_tmp}/bad3.bvh|--svg|${_anim_tmp}/bad3.svg
+    INPUT_TEXT "{\n  \"LeftKnee\": {\n    \"Xrot\": [-5, 150]\n  }\n}\n"
+    EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --limits .*cli.animate_limits_unknown_channel.input:3: LeftKnee.Xrot: unknown channel 'Xrot'.*\n$"
+    ABSENT "${_anim_tmp}/bad3.bvh|${_anim_tmp}/bad3.svg")
+  ikopt_animate_test(cli.animate_frames_out_of_range
+    ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--out|${_anim_tmp}/bad4.bvh|--svg|${_anim_tmp}/bad4.svg|--frames|0,5000
+    EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --frames: 5000 is outside the edited range \\[0, 993\\]\n$"
+    ABSENT "${_anim_tmp}/bad4.bvh|${_anim_tmp}/bad4.svg")
+  ikopt_animate_test(cli.animate_help ARGS animate|--help
+    STDOUT_REGEX "--bvh FILE.*--goals FILE.*--out FILE.*--limits FILE.*--stats FILE.*--svg FILE.*--frames.*--solver NAME")
+  # ikopt solve --svg: the seed and the solved pose of the Panda with the goal's target.
+  ikopt_animate_test(cli.solve_svg
+    ARGS solve|--goals|data/goals/panda_reach.json|--svg|${_anim_tmp}/solve.svg
+    WRITTEN "${_anim_tmp}/solve.svg" OUT_FILE ${_anim_tmp}/solve.svg
+    OUT_REGEX "class=\"bone before\".*class=\"bone after\".*class=\"marker\"")
+endif()

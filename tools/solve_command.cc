@@ -1,7 +1,8 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // `ikopt solve [--model FILE] [--floating-base] --goals FILE.json [--seed FILE.json]
-//              [--solver NAME] [--out FILE.json]`: solves a goal file (docs/goals.md) on a model.
+//              [--solver NAME] [--out FILE.json] [--svg FILE]`: solves a goal file (docs/goals.md)
+//              on a model; --svg draws the seed and solved poses (io/solve_svg.h).
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -9,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "io/goal_file.h"
+#include "io/solve_svg.h"
 #include "solver/solver.h"
 #include "tools/cli_support.h"
 #include "tools/commands.h"
@@ -23,6 +26,7 @@ struct SolveOptions {
   std::string seed_path;
   std::string solver;  // empty: the goal file's "solver.name" (default "default")
   std::string out_path;
+  std::string svg_path;  // stick-figure picture of the seed and solved poses
 };
 
 std::string JoinNames(const std::vector<std::string>& names) {
@@ -123,6 +127,13 @@ void RunSolve(const SolveOptions& opt) {
     if (!written.ok()) throw CommandError("--out " + written.error());
     std::cout << "\nwrote " << opt.out_path << '\n';
   }
+  if (!opt.svg_path.empty()) {
+    const std::string svg =
+        SolveSvg(file.problem, result, "ikopt solve: " + opt.goals_path + " (" + solver_name + ")");
+    Expected<bool> written = WriteFileAtomically(opt.svg_path, svg);
+    if (!written.ok()) throw CommandError("--svg " + written.error());
+    std::cout << "wrote " << opt.svg_path << '\n';
+  }
 
   switch (result.status) {
     case SolveStatus::kConverged:
@@ -166,6 +177,10 @@ void AddSolveCommand(CLI::App& app) {
       ->type_name("NAME");
   cmd->add_option("--out", opt->out_path,
                   "write the solved pose (JSON: status, joints by name, terms) to this file")
+      ->type_name("FILE");
+  cmd->add_option("--svg", opt->svg_path,
+                  "draw the seed and solved poses (stick figures, front and side views) with the "
+                  "goal targets to this SVG file")
       ->type_name("FILE");
   cmd->callback([opt] { RunSolve(*opt); });
 }

@@ -1,0 +1,60 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// The lecture's character-IK cases (examples/character/lecture_cases.h) on the CMU figure: each
+// converges, meets every goal (residuals below tolerance, checked again by independent
+// geometry), and writes its stick-figure SVG into docs/img/ (shown in docs/character.md).
+#include <gtest/gtest.h>
+
+#include "examples/character/lecture_cases.h"
+#include "io/atomic_file.h"
+#include "tests/support/test_support.h"
+
+namespace ikopt::character {
+namespace {
+
+class LectureCasesTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    figure_ =
+        new Figure(LoadFigure(testing::DataPath("bvh_cmu/131_01.bvh"),
+                              std::string(IKOPT_SOURCE_DIR) + "/data/limits/cmu_limits.json"));
+  }
+  static void TearDownTestSuite() { delete figure_; }
+
+  static void Check(const CaseResult& c, int expected_solves) {
+    ASSERT_EQ(static_cast<int>(c.results.size()), expected_solves) << c.name;
+    for (const SolveResult& r : c.results) {
+      EXPECT_TRUE(r.converged()) << c.name << ": " << SolveStatusName(r.status) << " " << r.message;
+      EXPECT_LE(r.max_constraint_violation, 1e-9) << c.name;  // within the joint limits
+      for (const TermReport& t : r.terms) {
+        if (!t.preference) {
+          EXPECT_TRUE(t.satisfied) << c.name << ": " << t.name;
+        }
+      }
+    }
+    EXPECT_FALSE(c.checks.empty());
+    for (const CaseCheck& k : c.checks) {
+      EXPECT_TRUE(k.ok()) << c.name << ": " << k.what << " = " << k.value << " > " << k.limit;
+    }
+    // The SVG: well-formed enough to count on, two poses per column, written for the docs.
+    EXPECT_EQ(c.svg.rfind("<?xml", 0), 0u);
+    EXPECT_NE(c.svg.find("</svg>"), std::string::npos);
+    EXPECT_NE(c.svg.find("class=\"bone after\""), std::string::npos);
+    EXPECT_NE(c.svg.find("class=\"bone before\""), std::string::npos);
+    const std::string path =
+        std::string(IKOPT_SOURCE_DIR) + "/docs/img/character_" + c.name + ".svg";
+    auto w = WriteFileAtomically(path, c.svg);
+    EXPECT_TRUE(w.ok()) << w.error();
+  }
+
+  static Figure* figure_;
+};
+Figure* LectureCasesTest::figure_ = nullptr;
+
+TEST_F(LectureCasesTest, Reach) { Check(Reach(*figure_), 1); }
+TEST_F(LectureCasesTest, Vaulter) { Check(Vaulter(*figure_), 1); }
+TEST_F(LectureCasesTest, Glass) { Check(Glass(*figure_), 5); }
+TEST_F(LectureCasesTest, LegLength) { Check(LegLength(*figure_), 1); }
+
+}  // namespace
+}  // namespace ikopt::character
