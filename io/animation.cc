@@ -100,6 +100,14 @@ struct Compiled {
   bool any_k = false;
   // DOF that move what the goal looks at (all DOF for balance); empty for preferences.
   std::vector<int> dofs;
+  // Windowed goals: the edit already applied to what the goal moves when its window opened
+  // (the point's offset from the clip, the frame's rotation from the clip's; balance: the scale
+  // of the support polygon that contained the centre of mass), so that the ramp starts from
+  // where the edited figure is, not from the clip.
+  bool window_open = false;
+  Eigen::Vector3d ramp_offset = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
+  double ramp_scale = 1.0;
 };
 
 // Convex hull (counter-clockwise, no collinear points) of 2-D points: Andrew's monotone chain.
@@ -569,6 +577,46 @@ class Animator {
     return out;
   }
 
+  // On the first active frame of a windowed point/axis goal: the edit of its frame so far
+  // (offset of the point and rotation of the frame, output against clip, on the frame before).
+  void OpenWindow(Compiled* c, int t, const Eigen::VectorXd& q_prev,
+                  std::optional<Kinematics>* kin_prev) const {
+    if (c->window_open) return;
+    c->window_open = true;
+    c->ramp_offset.setZero();
+    c->ramp_rotation.setIdentity();
+    if (q_prev.size() != bvh_.skeleton->num_dofs() || t == 0) return;
+    if (!*kin_prev) {
+      kin_prev->emplace(*bvh_.skeleton);
+      (*kin_prev)->Update(q_prev);
+    }
+    Kinematics kin_clip_prev(*bvh_.skeleton);
+    kin_clip_prev.Update(qc_[t - 1]);
+    c->ramp_offset = (*kin_prev)->PointPosition(c->frame, c->spec->point) -
+                     kin_clip_prev.PointPosition(c->frame, c->spec->point);
+    c->ramp_rotation =
+        (*kin_prev)->FrameRotation(c->frame) * kin_clip_prev.FrameRotation(c->frame).transpose();
+  }
+
+  // Smallest scale λ ≥ 1 about the polygon's centre that puts `p` inside it (projected along up).
+  double ScaleToContain(const std::vector<Eigen::Vector3d>& poly, const Eigen::Vector3d& p) const {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& v : poly) centre += v;
+    centre /= static_cast<double>(poly.size());
+    double lambda = 1.0;
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Eigen::Vector3d e = poly[(k + 1) % poly.size()] - poly[k];
+      Eigen::Vector3d n = e.cross(up_);
+      n -= n.dot(up_) * up_;
+      if (n.norm() < 1e-12) continue;
+      n.normalize();
+      const double edge = n.dot(poly[k] - centre);  // > 0: distance of the edge from the centre
+      if (edge <= 1e-12) continue;
+      lambda = std::max(lambda, 1.05 * n.dot(p - centre) / edge);
+    }
+    return lambda;
+  }
+
   std::string SolveFrame(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
                          AnimationFrameStats* st) {
     const Skeleton& sk = *bvh_.skeleton;
@@ -623,9 +671,12 @@ class Animator {
     Eigen::VectorXd pref_c = Eigen::VectorXd::Zero(sk.num_dofs());
     st->goal_error.assign(goals_.size(), std::numeric_limits<double>::quiet_NaN());
     for (size_t i = 0; i < goals_.size(); ++i) {
-      const Compiled& c = goals_[i];
+      Compiled& c = goals_[i];
       const AnimationGoal& g = *c.spec;
       ObjectivePtr obj;
+      const bool windowed = g.kind == Kind::kPosition || g.kind == Kind::kAim ||
+                            g.kind == Kind::kDirection || g.kind == Kind::kBalance;
+      if (windowed && Ramp(g, t) <= 0.0) c.window_open = false;
       try {
         switch (g.kind) {
           case Kind::kFootLock: {
@@ -637,9 +688,14 @@ class Animator {
           case Kind::kPosition: {
             const double s = Ramp(g, t);
             if (s <= 0.0) break;
-            const Eigen::Vector3d p_c = trajectories_[c.trajectory].p_W[t];
-            const Eigen::Vector3d goal = g.target ? *g.target : Eigen::Vector3d(p_c + *g.offset);
-            const Eigen::Vector3d target = p_c + s * (goal - p_c);
+            OpenWindow(&c, t, q_prev, &kin_prev);
+            // What the edited figure does with the point by itself: the clip's trajectory
+            // plus the offset it had when the window opened.
+            const Eigen::Vector3d own = trajectories_[c.trajectory].p_W[t] + c.ramp_offset;
+            const Eigen::Vector3d goal =
+                g.target ? *g.target
+                         : Eigen::Vector3d(trajectories_[c.trajectory].p_W[t] + *g.offset);
+            const Eigen::Vector3d target = own + s * (goal - own);
             obj = std::make_shared<PositionGoal>(sk, c.frame, target, g.point);
             st->markers.push_back({static_cast<int>(i), target});
             break;
@@ -647,9 +703,11 @@ class Animator {
           case Kind::kAim: {
             const double s = Ramp(g, t);
             if (s <= 0.0) break;
-            const Eigen::Vector3d p_c = trajectories_[c.trajectory].p_W[t];
-            const Eigen::Vector3d a_c = kin_clip.FrameRotation(c.frame) * g.axis.normalized();
-            const Eigen::Vector3d own = p_c + a_c * (*g.target - p_c).norm();
+            OpenWindow(&c, t, q_prev, &kin_prev);
+            const Eigen::Vector3d p_own = trajectories_[c.trajectory].p_W[t] + c.ramp_offset;
+            const Eigen::Vector3d a_own =
+                c.ramp_rotation * kin_clip.FrameRotation(c.frame) * g.axis.normalized();
+            const Eigen::Vector3d own = p_own + a_own * (*g.target - p_own).norm();
             const Eigen::Vector3d target = own + s * (*g.target - own);
             obj = std::make_shared<AimGoal>(sk, c.frame, g.axis, target, g.point);
             st->markers.push_back({static_cast<int>(i), *g.target});
@@ -658,16 +716,39 @@ class Animator {
           case Kind::kDirection: {
             const double s = Ramp(g, t);
             if (s <= 0.0) break;
-            const Eigen::Vector3d d_c = kin_clip.FrameRotation(c.frame) * g.axis.normalized();
-            Eigen::Vector3d d = (1.0 - s) * d_c + s * g.direction.normalized();
+            OpenWindow(&c, t, q_prev, &kin_prev);
+            const Eigen::Vector3d d_own =
+                c.ramp_rotation * kin_clip.FrameRotation(c.frame) * g.axis.normalized();
+            Eigen::Vector3d d = (1.0 - s) * d_own + s * g.direction.normalized();
             if (d.norm() < 1e-9) d = g.direction;
             obj = std::make_shared<DirectionGoal>(sk, c.frame, g.axis, d);
             break;
           }
           case Kind::kBalance: {
-            if (t < g.first_frame || t > g.last_frame) break;
+            const double s = Ramp(g, t);
+            if (s <= 0.0) break;
             std::vector<Eigen::Vector3d> poly = SupportPolygon(c, t);
             if (poly.empty()) break;
+            if (!c.window_open) {
+              // The ramp starts from a polygon scaled about its centre until it contains the
+              // edited figure's centre of mass, and shrinks it to the true one.
+              c.window_open = true;
+              c.ramp_scale = 1.0;
+              if (q_prev.size() == sk.num_dofs() && g.ramp_frames > 0) {
+                if (!kin_prev) {
+                  kin_prev.emplace(sk);
+                  kin_prev->Update(q_prev);
+                }
+                c.ramp_scale = ScaleToContain(poly, kin_prev->CenterOfMass());
+              }
+            }
+            const double lambda = 1.0 + (1.0 - s) * (c.ramp_scale - 1.0);
+            if (lambda != 1.0) {
+              Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+              for (const Eigen::Vector3d& v : poly) centre += v;
+              centre /= static_cast<double>(poly.size());
+              for (Eigen::Vector3d& v : poly) v = centre + lambda * (v - centre);
+            }
             obj = std::make_shared<SupportPolygonGoal>(sk, poly, std::nullopt, up_);
             st->support_polygon = std::move(poly);
             break;

@@ -189,7 +189,7 @@ class Reader {
       allow({"frame", "axis", "direction", "frames", "ramp_frames"});
     } else if (type == "balance") {
       out.kind = AnimationGoal::Kind::kBalance;
-      allow({"feet", "frames"});
+      allow({"feet", "frames", "ramp_frames"});
     } else if (type == "posture") {
       out.kind = AnimationGoal::Kind::kPosture;
       allow({"stiffness", "joints"});

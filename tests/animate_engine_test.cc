@@ -252,6 +252,17 @@ TEST_F(Clip131Test, WholeFigureMeetsEveryGoalWhereItIsActive) {
     }
   }
   EXPECT_GT(balanced, 150);
+  // Goals switch on through their ramps (the balance polygon shrinks from one that contains the
+  // centre of mass): no joint jumps. The head turns faster than in the clip at times (it keeps
+  // looking at the camera while the body turns: 1.55 × measured), so the bound here is 2 ×.
+  const std::vector<double> w_src = MaxJointSpeeds(*clip_);
+  const std::vector<double> w_dst = MaxJointSpeeds(r.clip);
+  double worst = 0.0;
+  for (int j = 0; j < clip_->num_joints(); ++j) {
+    EXPECT_LE(w_dst[j], 2.0 * w_src[j] + 1e-9) << clip_->joints[j].name;
+    if (w_src[j] > 0.0) worst = std::max(worst, w_dst[j] / w_src[j]);
+  }
+  std::cout << "  whole figure: largest joint speed / source's: " << worst << "\n";
   // The edit moves the figure: the source does not look at the camera.
   const BvhSkeleton src = MakeBvhSkeleton(*clip_);
   Kinematics ks(*src.skeleton);
