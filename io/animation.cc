@@ -743,6 +743,7 @@ class Animator {
               }
             }
             const double lambda = 1.0 + (1.0 - s) * (c.ramp_scale - 1.0);
+            st->support_polygon = poly;  // the feet's polygon (the ramp's scaled one is internal)
             if (lambda != 1.0) {
               Eigen::Vector3d centre = Eigen::Vector3d::Zero();
               for (const Eigen::Vector3d& v : poly) centre += v;
@@ -750,7 +751,6 @@ class Animator {
               for (Eigen::Vector3d& v : poly) v = centre + lambda * (v - centre);
             }
             obj = std::make_shared<SupportPolygonGoal>(sk, poly, std::nullopt, up_);
-            st->support_polygon = std::move(poly);
             break;
           }
           case Kind::kPosture:

@@ -34,10 +34,13 @@
 //               footprints of the feet in contact (each foot a strip ±half_width around the
 //               segment through its points' targets) — skipped in frames with no foot down.
 //   posture, smoothness   the preference terms above (per-DOF stiffness).
-// position/aim/direction/balance are active in [first_frame, last_frame]; over `ramp_frames` at
-// both ends (position/aim/direction)
-// their target blends (smoothstep) from what the clip does by itself to the goal's target, so a
-// goal never makes the figure jump. Every frame is minimised to a stationary point (the solve
+// position/aim/direction/balance are active in [first_frame, last_frame]. Over `ramp_frames` at
+// both ends of the window the target blends (smoothstep s) from what the edited figure does by
+// itself — the clip's motion of the point (or axis) plus the edit it already had on the frame
+// before the window opened — to the goal's target; balance ramps in by shrinking the support
+// polygon, scaled about its centre by λ = 1 + (1 − s)(λ₀ − 1) from λ₀ (the scale that contained
+// the edited centre of mass when the window opened) to 1. So a goal never makes the figure jump.
+// Every frame is minimised to a stationary point (the solve
 // tolerances are 0; the stop is the step tolerance or the iteration budget), then each goal is
 // judged by us against its tolerance: status "converged" (every goal within tolerance) or
 // "best-effort" with the reason (the worst goal, its error and tolerance); a backend failure gives
@@ -163,8 +166,9 @@ struct AnimationFrameStats {
   std::string max_velocity_joint;
   double root_speed = 0.0;  ///< m/s
   std::vector<GoalMarker> markers;
-  /// The balance goal's support polygon this frame (world points, counter-clockwise about up);
-  /// empty when no balance goal was active.
+  /// The balance goal's support polygon this frame (world points, counter-clockwise about up):
+  /// the feet's; during the goal's ramp-in the goal uses it scaled up about its centre (see
+  /// docs/character.md). Empty when no balance goal was active.
   std::vector<Eigen::Vector3d> support_polygon;
 };
 

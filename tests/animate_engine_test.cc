@@ -243,15 +243,16 @@ TEST_F(Clip131Test, WholeFigureMeetsEveryGoalWhereItIsActive) {
     if (f.frame >= 891) {
       EXPECT_LT((kin.FramePosition(wrist) - reach).norm(), 1e-4) << f.frame;
     }
-    // The centre of mass projects into the support polygon (from frame 800 on).
-    if (!f.support_polygon.empty()) {
+    // The centre of mass projects into the support polygon (from frame 800 on, once the
+    // polygon has shrunk to the feet's over the 30-frame ramp).
+    if (!f.support_polygon.empty() && f.frame > 830) {
       ++balanced;
       EXPECT_LT(OutsideDistance(f.support_polygon, kin.CenterOfMass(), Eigen::Vector3d::UnitY()),
                 1e-4)
           << f.frame;
     }
   }
-  EXPECT_GT(balanced, 150);
+  EXPECT_GT(balanced, 150);  // frames 831..993
   // Goals switch on through their ramps (the balance polygon shrinks from one that contains the
   // centre of mass): no joint jumps. The head turns faster than in the clip at times (it keeps
   // looking at the camera while the body turns: 1.55 × measured), so the bound here is 2 ×.
