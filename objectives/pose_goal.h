@@ -5,9 +5,9 @@
 // The length scale L (m/rad) makes metres and radians commensurate in |r|²: a rotation error
 // of 1 rad weighs as a position error of L metres. Default 0.2 m/rad, about a hand's length
 // (a point 0.2 m from the frame origin moves 0.2 m per radian); on the 6–7-DOF arms of the
-// benchmarks any L in [0.1, 0.3] converged in the fewest iterations (1.0 took ~15% more). Error split: position = |r[0:3]| m, rotation = |r[3:6]|/L
-// rad. Jacobian as PositionGoal (top) and OrientationGoal (bottom, exact log Jacobian); kink at
-// a half-turn rotation error.
+// benchmarks any L in [0.1, 0.3] converged in the fewest iterations (1.0 took ~15% more). Error
+// split: position = |r[0:3]| m, rotation = |r[3:6]|/L rad. Jacobian as PositionGoal (top) and
+// OrientationGoal (bottom, exact log Jacobian); kink at a half-turn rotation error.
 #pragma once
 
 #include "objectives/objective.h"
