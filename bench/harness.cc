@@ -343,6 +343,15 @@ std::string Fmt(const char* f, double v) {
   return b;
 }
 
+// "x N.N": a solver's mean time over the default solver's, measured in the same run ("-" when
+// the report has no default row or its mean is 0).
+std::string MeanRatio(const BenchReport& r, const SolverReport& s) {
+  for (const SolverReport& d : r.results) {
+    if (d.is_default && d.mean_us > 0) return Fmt("%.2f", s.mean_us / d.mean_us);
+  }
+  return "-";
+}
+
 }  // namespace
 
 std::string ToTable(const BenchReport& r) {
@@ -350,15 +359,15 @@ std::string ToTable(const BenchReport& r) {
   out << "model " << r.model << ", chain " << r.base << " -> " << r.tip << " (" << r.dof
       << " DOF), " << r.trials << " trials, eps " << Fmt("%g", r.eps) << " m / rad, cap "
       << Fmt("%g", r.timeout_s * 1e3) << " ms, seed " << r.seed << "\n";
-  const std::vector<std::string> head = {"solver",      "solved",      "rate %",
-                                         "mean us",     "median us",   "p99 us",
-                                         "max pos err", "max rot err", "outside limits"};
+  const std::vector<std::string> head = {"solver",         "solved",        "rate %", "mean us",
+                                         "mean / default", "median us",     "p99 us", "max pos err",
+                                         "max rot err",    "outside limits"};
   std::vector<std::vector<std::string>> rows;
   for (const SolverReport& s : r.results) {
     rows.push_back({s.solver + (s.is_default ? " *" : ""), std::to_string(s.solved),
-                    Fmt("%.2f", 100.0 * s.solve_rate), Fmt("%.1f", s.mean_us),
-                    Fmt("%.1f", s.median_us), Fmt("%.1f", s.p99_us), Fmt("%.2e", s.max_pos_err),
-                    Fmt("%.2e", s.max_rot_err), std::to_string(s.limit_violations)});
+                    Fmt("%.2f", 100.0 * s.solve_rate), Fmt("%.1f", s.mean_us), MeanRatio(r, s),
+                    Fmt("%.1f", s.median_us), Fmt("%.1f", s.p99_us), Fmt("%.3e", s.max_pos_err),
+                    Fmt("%.3e", s.max_rot_err), std::to_string(s.limit_violations)});
   }
   std::vector<size_t> w(head.size());
   for (size_t k = 0; k < head.size(); ++k) {
@@ -384,14 +393,15 @@ std::string ToMarkdown(const BenchReport& r) {
   std::ostringstream md;
   md << "#### " << r.model << ": " << r.base << " -> " << r.tip << " (" << r.dof << " DOF), "
      << r.trials << " trials\n\n"
-     << "| solver | solved | rate | mean us | median us | p99 us | max pos err | max rot err | "
-        "outside limits |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+     << "| solver | solved | rate | mean us | mean / default | median us | p99 us | max pos err | "
+        "max rot err | outside limits |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const SolverReport& s : r.results) {
     md << "| " << (s.is_default ? "**default** (" : "") << (s.is_default ? "ikopt)" : s.solver)
        << " | " << s.solved << "/" << r.trials << " | " << Fmt("%.2f%%", 100.0 * s.solve_rate)
-       << " | " << Fmt("%.1f", s.mean_us) << " | " << Fmt("%.1f", s.median_us) << " | "
-       << Fmt("%.1f", s.p99_us) << " | " << Fmt("%.2e", s.max_pos_err) << " | "
-       << Fmt("%.2e", s.max_rot_err) << " | " << s.limit_violations << " |\n";
+       << " | " << Fmt("%.1f", s.mean_us) << " | " << MeanRatio(r, s) << " | "
+       << Fmt("%.1f", s.median_us) << " | " << Fmt("%.1f", s.p99_us) << " | "
+       << Fmt("%.3e", s.max_pos_err) << " | " << Fmt("%.3e", s.max_rot_err) << " | "
+       << s.limit_violations << " |\n";
   }
   return md.str();
 }
