@@ -291,7 +291,7 @@ ScalingReport RunScaling(const ScalingOptions& o, std::ostream* progress) {
     Kinematics kin(*sk);
     std::vector<std::vector<std::unique_ptr<Problem>>> problems(effectors.size());
     std::mt19937_64 rng(o.seed + 1000);
-    for (int t = 0; t < o.trials; ++t) {
+    for (int t = 0; t < o.atlas_trials; ++t) {
       kin.Update(RandomWithin(*sk, rng));
       for (size_t k = 1; k <= effectors.size(); ++k) {
         auto p = std::make_unique<Problem>(sk);
@@ -439,6 +439,7 @@ std::string Num(const char* f, double v) {
 nlohmann::ordered_json ToJson(const ScalingReport& r) {
   nlohmann::ordered_json j;
   j["trials"] = r.options.trials;
+  j["atlas_trials"] = r.options.atlas_trials;
   j["timeout_ms"] = r.options.timeout_s * 1e3;
   j["seed"] = r.options.seed;
   j["chains"] = SeriesJson(r.chains, "n");
@@ -502,15 +503,15 @@ std::string ToMarkdown(const ScalingReport& r) {
     for (const ScalingSeries& s : all) {
       md << "| " << s.solver << " |";
       for (const ScalingPoint& p : s.points) {
-        md << " " << Num("%.0f", p.median_us) << " us, " << Num("%.2f", p.us_per_iteration)
-           << " us/it, " << p.solved << "/" << p.trials << " |";
+        md << " " << Num("%.0f", p.median_us) << " / " << Num("%.0f", p.mean_us) << " us, "
+           << Num("%.2f", p.us_per_iteration) << " us/it, " << p.solved << "/" << p.trials << " |";
       }
       md << " " << Num("%.2f", s.exponent_solve) << " | " << Num("%.2f", s.exponent_iteration)
          << " |\n";
     }
   };
   md << "### Chains of n revolute DOF\n\n"
-     << "Median time per solve (a failure counts at the time it stopped, about the "
+     << "Median / mean time per solve (a failure counts at the time it stopped, about the "
      << Num("%g", r.options.timeout_s * 1e3)
      << " ms cap), median time per iteration, solved/trials; growth exponent p of "
         "time ~ c n^p (least squares in log-log over the sizes).\n\n";
@@ -518,7 +519,9 @@ std::string ToMarkdown(const ScalingReport& r) {
   if (!r.atlas.empty()) {
     md << "\n### Atlas with k simultaneous pose goals\n\n"
        << "Goals in order l_foot, r_foot, l_hand, r_hand, head; floating base + 30 DOF; "
-          "exponent against k.\n\n";
+          "exponent against k; "
+       << (r.atlas.front().points.empty() ? 0 : r.atlas.front().points.front().trials)
+       << " targets per k. Cells as above.\n\n";
     table(r.atlas, "k");
   }
   auto curves = [&](const std::vector<ErrorCurve>& cs, const std::string& name, int dof) {

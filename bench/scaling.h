@@ -51,7 +51,8 @@ double FitGrowthExponent(const std::vector<double>& x, const std::vector<double>
 struct ScalingOptions {
   std::vector<std::string> solvers;  ///< empty: every ikopt solver but "default" (= "lm" here)
   std::vector<int> chain_sizes = {2, 4, 8, 16, 32, 64, 128, 256};
-  int trials = 20;          ///< targets per size / per goal count
+  int trials = 20;          ///< targets per chain size
+  int atlas_trials = 100;   ///< targets per goal count on Atlas (part 2)
   double timeout_s = 0.02;  ///< cap of one solve
   std::uint64_t seed = 1;
   std::string atlas_path;  ///< Atlas URDF; empty: skip part 2

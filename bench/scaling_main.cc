@@ -1,7 +1,7 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// scaling_study [--out DIR] [--trials N] [--timeout-ms T] [--atlas FILE] [--y-iterations K]
-//               [--solvers a,b,...] [--max-n N]
+// scaling_study [--out DIR] [--trials N] [--atlas-trials N] [--timeout-ms T] [--atlas FILE]
+//               [--y-iterations K] [--solvers a,b,...] [--max-n N]
 // Runs the scaling study of bench/scaling.h and writes DIR/scaling.json, DIR/scaling.md,
 // DIR/scaling_chains.svg, DIR/scaling_atlas.svg and DIR/y_trees.svg.
 #include <CLI/CLI.hpp>
@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
   double timeout_ms = o.timeout_s * 1e3;
   int max_n = 256;
   app.add_option("--out", out, "output folder")->capture_default_str();
-  app.add_option("--trials", o.trials, "targets per size / goal count")->capture_default_str();
+  app.add_option("--trials", o.trials, "targets per chain size")->capture_default_str();
+  app.add_option("--atlas-trials", o.atlas_trials, "targets per goal count on Atlas")
+      ->capture_default_str();
   app.add_option("--timeout-ms", timeout_ms, "cap of one solve, ms")->capture_default_str();
   app.add_option("--atlas", o.atlas_path, "Atlas URDF ('' to skip)")->capture_default_str();
   app.add_option("--y-iterations", o.y_iterations, "iterations tracked on the Y trees")

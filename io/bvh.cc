@@ -684,14 +684,25 @@ Expected<bool> WriteBvhFile(const BvhClip& clip, const std::string& path,
 }
 
 BvhSkeleton MakeBvhSkeleton(const BvhClip& clip, const BvhSkeletonOptions& options) {
+  return MakeBvhSkeleton(clip, options, {});
+}
+
+BvhSkeleton MakeBvhSkeleton(const BvhClip& clip, const BvhSkeletonOptions& options,
+                            const std::vector<Inertial>& link_inertials) {
   ValidateBvhClip(clip);
+  if (!link_inertials.empty() && static_cast<int>(link_inertials.size()) != clip.num_joints()) {
+    Fail("link_inertials: " + std::to_string(link_inertials.size()) + " entries for " +
+         std::to_string(clip.num_joints()) + " joints");
+  }
   if (options.world_link.empty()) Fail("world_link: empty name");
   if (clip.FindJoint(options.world_link)) {
     Fail("world_link: '" + options.world_link + "' is also a BVH joint name");
   }
   SkeletonBuilder builder("bvh");
   builder.AddLink(options.world_link);
-  for (const BvhJoint& j : clip.joints) builder.AddLink(j.name);
+  for (int i = 0; i < clip.num_joints(); ++i) {
+    builder.AddLink(clip.joints[i].name, link_inertials.empty() ? Inertial{} : link_inertials[i]);
+  }
   for (const BvhJoint& j : clip.joints) {
     JointSpec js;
     js.name = j.name;

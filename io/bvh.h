@@ -189,4 +189,10 @@ struct BvhSkeleton {
 /// Site frame name equal to a joint name).
 BvhSkeleton MakeBvhSkeleton(const BvhClip& clip, const BvhSkeletonOptions& options = {});
 
+/// The same Skeleton with masses on its links: link_inertials[i] is the inertial of joint i's
+/// link (clip.joints order); empty = all massless, as above. Throws as above, and if
+/// link_inertials is neither empty nor of size clip.num_joints().
+BvhSkeleton MakeBvhSkeleton(const BvhClip& clip, const BvhSkeletonOptions& options,
+                            const std::vector<Inertial>& link_inertials);
+
 }  // namespace ikopt

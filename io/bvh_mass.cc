@@ -67,40 +67,6 @@ std::vector<BvhSegmentMass> BuildCmuTable() {
   return t;
 }
 
-// Every BVH joint's link, with the same rules as MakeBvhSkeleton (io/bvh.h): link J and joint J
-// from the parent's link (or the world link), X_PJ = T(offset_m), position channels ahead of the
-// rotation channels, End Sites as user frames "<J><end_suffix>".
-JointSpec BvhJointSpec(const BvhClip& clip, const BvhJoint& j, const std::string& world_link) {
-  JointSpec js;
-  js.name = j.name;
-  js.parent_link = j.parent < 0 ? world_link : clip.joints[j.parent].name;
-  js.child_link = j.name;
-  js.X_PJ = Eigen::Isometry3d::Identity();
-  js.X_PJ.translation() = j.offset_m;
-  std::vector<BvhChannel> order = j.channels;
-  std::stable_partition(order.begin(), order.end(), IsBvhPositionChannel);
-  int positions = 0;
-  for (BvhChannel c : order) {
-    Channel ch;
-    ch.translation = IsBvhPositionChannel(c);
-    positions += ch.translation ? 1 : 0;
-    ch.axis = Eigen::Vector3d::Unit(BvhChannelAxis(c));
-    ch.suffix = BvhChannelName(c);
-    js.channels.push_back(ch);
-  }
-  const int n = static_cast<int>(order.size());
-  if (n == 0) {
-    js.type = JointType::kFixed;
-  } else if (n == 3 && positions == 0) {
-    js.type = JointType::kBall;
-  } else if (n == 6 && positions == 3) {
-    js.type = JointType::kFloating;
-  } else {
-    js.type = JointType::kChannels;
-  }
-  return js;
-}
-
 }  // namespace
 
 const std::vector<BvhSegmentMass>& CmuSegmentMassTable() {
@@ -184,39 +150,9 @@ std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOpt
 BvhSkeleton MakeBvhSkeletonWithMasses(const BvhClip& clip, const BvhMassOptions& mass,
                                       const BvhSkeletonOptions& options) {
   ValidateBvhClip(clip);
-  if (options.world_link.empty()) Fail("world_link: empty name");
-  if (clip.FindJoint(options.world_link)) {
-    Fail("world_link: '" + options.world_link + "' is also a BVH joint name");
-  }
-  const std::vector<BvhBoneMass> masses = EstimateBvhMasses(clip, mass);
-  SkeletonBuilder builder("bvh");
-  builder.AddLink(options.world_link);
-  for (int i = 0; i < clip.num_joints(); ++i) {
-    builder.AddLink(clip.joints[i].name, masses[i].inertial);
-  }
-  for (const BvhJoint& j : clip.joints) {
-    builder.AddJoint(BvhJointSpec(clip, j, options.world_link));
-    if (j.end_m) {
-      Eigen::Isometry3d X_LE = Eigen::Isometry3d::Identity();
-      X_LE.translation() = *j.end_m;
-      builder.AddFrame(j.name + options.end_suffix, j.name, X_LE);
-    }
-  }
-  BvhSkeleton out;
-  auto sk = std::make_shared<Skeleton>(builder.Build());
-  const int nc = clip.num_channels();
-  out.dof_of_channel.assign(nc, -1);
-  out.channel_of_dof.assign(sk->num_dofs(), -1);
-  for (const BvhJoint& j : clip.joints) {
-    for (size_t k = 0; k < j.channels.size(); ++k) {
-      const int c = j.first_channel + static_cast<int>(k);
-      const int dof = sk->GetDof(j.name + "_" + BvhChannelName(j.channels[k]));
-      out.dof_of_channel[c] = dof;
-      out.channel_of_dof[dof] = c;
-    }
-  }
-  out.skeleton = std::move(sk);
-  return out;
+  std::vector<Inertial> inertials;
+  for (const BvhBoneMass& m : EstimateBvhMasses(clip, mass)) inertials.push_back(m.inertial);
+  return MakeBvhSkeleton(clip, options, inertials);
 }
 
 }  // namespace ikopt
