@@ -125,11 +125,25 @@ TEST(LargeChain, TenThousandDofBuildsEvaluatesAndSolvesWithinMemoryBound) {
                 result.time_s);
   }
 
-  // The memory bound: everything above is O(k) (the largest arrays are 3 × 10 000 Jacobians),
-  // so the growth of the peak RSS stays far below 1 GiB (measured: see docs/robustness.md).
+  // The memory bound: everything above is O(k) (the largest arrays are 3 × 10 000 Jacobians;
+  // the dense k × k normal matrix, 800 MB here, must never be formed), so the growth of the
+  // peak RSS stays below the documented 128 MiB (measured 26 MiB, docs/robustness.md). Under
+  // AddressSanitizer the allocator's quarantine and shadow memory add their own share.
+#if defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define IKOPT_LARGE_CHAIN_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || \
+    defined(IKOPT_LARGE_CHAIN_SANITIZED)
+  constexpr long kBoundBytes = 1L << 30;
+#else
+  constexpr long kBoundBytes = 128L << 20;
+#endif
   const long growth = PeakRssBytes() - rss_before;
-  std::printf("[ measured ] 10000-DOF chain: peak RSS growth %.1f MiB\n", growth / 1048576.0);
-  EXPECT_LT(growth, 1L << 30);
+  std::printf("[ measured ] 10000-DOF chain: peak RSS growth %.1f MiB (bound %ld MiB)\n",
+              growth / 1048576.0, kBoundBytes >> 20);
+  EXPECT_LT(growth, kBoundBytes);
 }
 
 }  // namespace
