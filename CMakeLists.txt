@@ -18,6 +18,14 @@ set(IKOPT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thre
 if(IKOPT_SANITIZE)
   add_compile_options(-fsanitize=${IKOPT_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${IKOPT_SANITIZE})
+  # Under __SANITIZE_ADDRESS__ Eigen switches to its own aligned malloc (a header in front of
+  # each block), while the prebuilt Eigen users we link (Orocos KDL, Ceres) use plain malloc:
+  # a vector allocated inside KDL and resized by our instantiation of the same Eigen template
+  # is then freed with the wrong free (ASan: heap-buffer-overflow in handmade_aligned_free).
+  # glibc's malloc, and ASan's, return 16-byte aligned blocks on 64-bit Linux, which is all
+  # Eigen needs without AVX: keep the plain malloc path, as in every other build. The
+  # definition is PUBLIC on the library (below), so the tests, the tools and a consumer of an
+  # installed sanitizer build get it too.
 endif()
 
 include(GNUInstallDirs)
@@ -58,6 +66,9 @@ target_link_libraries(ikopt PUBLIC Eigen3::Eigen
   nlohmann_json::nlohmann_json)
 target_compile_options(ikopt PRIVATE ${IKOPT_WARNINGS})
 set_target_properties(ikopt PROPERTIES EXPORT_NAME ikopt)
+if(IKOPT_SANITIZE)
+  target_compile_definitions(ikopt PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 # ---- install + package config -------------------------------------------------------------
 include(CMakePackageConfigHelpers)

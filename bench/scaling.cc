@@ -127,6 +127,9 @@ ErrorCurve TrackError(const std::string& name,
   c.solver = name;
   std::vector<std::vector<double>> per_target;
   SolverOptions so;
+  // The curve is the method's own convergence: no stall test (lm, ceres), which would end a
+  // slowly converging attempt early so that the restart driver tries another start.
+  so.stall_steps = 0;
   for (const auto& problem : problems) {
     std::unique_ptr<LocalSolver> ls = MakeLocalSolver(name);
     if (!ls) throw std::invalid_argument("solvers: unknown local solver '" + name + "'");

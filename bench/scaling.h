@@ -14,7 +14,8 @@
 //     (floating base within ±0.1 m, ±0.3 rad of the origin): time per solve and per iteration
 //     against k, exponent as above.
 //  3. Buss & Kim's (2005) "Y" and "double-Y" trees, position targets on every leaf (2 and 4),
-//     every method run ONCE from the same start with restarts disabled, recording the total
+//     every method run ONCE from the same start with restarts and the stall test disabled
+//     (SolverOptions::stall_steps = 0: the curve is the method's own), recording the total
 //     position error |r| after each iteration: error against iteration per method, the median
 //     over a few targets. The per-iteration error is obtained without touching the solvers: a
 //     method's k-th iterate is the answer of the same deterministic attempt with a budget of k
