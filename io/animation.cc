@@ -12,6 +12,7 @@
 
 #include "io/bvh_mass.h"
 #include "objectives/aim_goal.h"
+#include "objectives/convex_hull.h"
 #include "objectives/direction_goal.h"
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
@@ -109,34 +110,6 @@ struct Compiled {
   Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
   double ramp_scale = 1.0;
 };
-
-// Convex hull (counter-clockwise, no collinear points) of 2-D points: Andrew's monotone chain.
-std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  pts.erase(std::unique(pts.begin(), pts.end(),
-                        [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-                          return (a - b).norm() < 1e-9;
-                        }),
-            pts.end());
-  if (pts.size() < 3) return pts;
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> h(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 1e-12) --k;
-    h[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 1e-12) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
 
 double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
   double a = 0.0;

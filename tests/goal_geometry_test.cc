@@ -9,6 +9,7 @@
 
 #include "objectives/aim_goal.h"
 #include "objectives/banded_goal.h"
+#include "objectives/convex_hull.h"
 #include "objectives/direction_goal.h"
 #include "objectives/distance_goal.h"
 #include "objectives/gradient_check.h"
@@ -419,6 +420,17 @@ TEST_F(PandaGeometry, VectorPairErrorIsTheRotationAngle) {
     const Eigen::VectorXd scaled = r * (1.0 - 1e-6);
     EXPECT_GE(g.ErrorOf(scaled).rotation, angle * (1.0 - 1e-5) - 1e-9);
   }
+}
+
+TEST(ConvexHull, DropsInteriorCollinearAndRepeatedPointsCounterClockwise) {
+  // A 2 × 1 rectangle given clockwise with an interior point, an edge midpoint and a repeat.
+  const std::vector<Eigen::Vector2d> pts = {{0, 0}, {0, 1},   {1, 1}, {2, 1},
+                                            {2, 0}, {1, 0.5}, {1, 0}, {2, 0}};
+  const std::vector<Eigen::Vector2d> h = ConvexHull(pts);
+  ASSERT_EQ(h.size(), 4u);
+  const std::vector<Eigen::Vector2d> expected = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(h[i], expected[i]) << i;
+  EXPECT_EQ(ConvexHull({{1, 1}, {1, 1}}).size(), 1u);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "io/bvh_mass.h"
 #include "io/stick_figure_svg.h"
+#include "objectives/convex_hull.h"
 #include "objectives/direction_goal.h"
 #include "objectives/distance_goal.h"
 #include "objectives/line_goal.h"
@@ -70,28 +71,14 @@ void AddFeet(const Figure& f, Problem* p) {
   }
 }
 
-// Convex hull (counter-clockwise about +y) of points projected on the ground (x, z).
-std::vector<Eigen::Vector3d> GroundHull(std::vector<Eigen::Vector3d> pts) {
-  for (Eigen::Vector3d& p : pts) p.y() = 0.0;
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return a.z() < b.z() || (a.z() == b.z() && a.x() < b.x());
-  });
-  // In (u, v) = (z, x) the orientation z × x = +y is counter-clockwise about +y.
-  auto cross = [](const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return (a.z() - o.z()) * (b.x() - o.x()) - (a.x() - o.x()) * (b.z() - o.z());
-  };
-  std::vector<Eigen::Vector3d> h(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 1e-12) --k;
-    h[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 1e-12) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
+// Convex hull (counter-clockwise about +y) of points projected on the ground (x, z): in
+// (u, v) = (z, x) the orientation z × x = +y is counter-clockwise.
+std::vector<Eigen::Vector3d> GroundHull(const std::vector<Eigen::Vector3d>& pts) {
+  std::vector<Eigen::Vector2d> uv;
+  for (const Eigen::Vector3d& p : pts) uv.emplace_back(p.z(), p.x());
+  std::vector<Eigen::Vector3d> hull;
+  for (const Eigen::Vector2d& h : ConvexHull(uv)) hull.emplace_back(h.y(), 0.0, h.x());
+  return hull;
 }
 
 // The support polygon of both standing feet: each foot a strip ±5 cm around ankle → toe tip.
