@@ -7,6 +7,12 @@
 namespace ikopt {
 namespace {
 
+// Paths are recorded down to this depth; deeper values share the path (and so the line) of
+// their ancestor at this depth. Without the cap a text nested d levels deep builds d paths of
+// length O(d): 10⁵ nested arrays took all memory (quadratic), where no file of ours needs more
+// than a few levels.
+constexpr size_t kMaxPathDepth = 100;
+
 // A recursive-descent walk with an explicit stack (no recursion: deep nesting cannot overflow).
 class Scanner {
  public:
@@ -43,7 +49,7 @@ class Scanner {
             ++i_;
             stack.pop_back();
           } else {
-            pending = Index(stack.back().path, stack.back().index++);
+            pending = Index(stack.back().path, stack.back().index++, stack.size());
             expect_value = true;
           }
         } else if (c == '"') {
@@ -63,7 +69,7 @@ class Scanner {
         if (stack.back().object) {
           ReadKeyOrClose(&stack, &pending, &expect_value);
         } else {
-          pending = Index(stack.back().path, stack.back().index++);
+          pending = Index(stack.back().path, stack.back().index++, stack.size());
           expect_value = true;
         }
       } else if (c == '}' || c == ']') {
@@ -89,13 +95,14 @@ class Scanner {
     SkipSpace();
     if (i_ < s_.size() && s_[i_] == ':') ++i_;
     const std::string& base = stack->back().path;
-    *pending = base.empty() ? key : base + "." + key;
+    *pending = stack->size() > kMaxPathDepth ? base : base.empty() ? key : base + "." + key;
     *expect_value = true;
     return true;
   }
 
-  static std::string Index(const std::string& base, int k) {
-    return base + "[" + std::to_string(k) + "]";
+  // Path of element k of the array at `base`, `depth` levels down (capped: kMaxPathDepth).
+  static std::string Index(const std::string& base, int k, size_t depth) {
+    return depth > kMaxPathDepth ? base : base + "[" + std::to_string(k) + "]";
   }
 
   void Record(const std::string& path) { out_->emplace(path, line_); }

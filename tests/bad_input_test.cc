@@ -685,6 +685,28 @@ TEST(BadInput, DeeplyNestedOrHugeGoalFileIsHandledWithoutRecursion) {
   EXPECT_EQ(m->problem.terms().size(), 20000u);
 }
 
+TEST(BadInput, DeeplyNestedAnimateAndLimitsFilesAreErrorsWithBoundedMemory) {
+  // 100 000 nested arrays where an object should be. The line scan of these readers
+  // (io/json_locations) once built a path per level of length O(depth): quadratic memory, the
+  // process was killed. Now an error naming the file, and a deep path inside an object still
+  // has a line.
+  const int depth = 100000;
+  const std::string nested = std::string(depth, '[') + std::string(depth, ']');
+  const auto anim = ParseAnimationSpec(nested, "deep.json");
+  ASSERT_FALSE(anim.ok());
+  EXPECT_EQ(anim.error().rfind("deep.json:1: ", 0), 0u) << anim.error().substr(0, 200);
+  const auto clip = ReadBvhString(NestedBvh(2, 1), "two.bvh");
+  ASSERT_TRUE(clip.ok()) << clip.error();
+  const auto limits = ParseBvhLimits(nested, "deep_limits.json", *clip);
+  ASSERT_FALSE(limits.ok());
+  EXPECT_EQ(limits.error().rfind("deep_limits.json:1: ", 0), 0u) << limits.error().substr(0, 200);
+  const std::string in_object =
+      "{\n\"goals\": " + std::string(depth, '[') + std::string(depth, ']') + "}";
+  const auto anim2 = ParseAnimationSpec(in_object, "deep2.json");
+  ASSERT_FALSE(anim2.ok());
+  EXPECT_EQ(anim2.error().rfind("deep2.json:2: ", 0), 0u) << anim2.error().substr(0, 200);
+}
+
 // ---- finite output for finite but extreme input ---------------------------------------------
 
 void ExpectFiniteEvaluation(const Objective& goal, const Kinematics& kin, const std::string& what) {
