@@ -42,7 +42,7 @@ set(IKOPT_WARNINGS -Wall -Wextra -Wpedantic)
 
 # ---- the library --------------------------------------------------------------------------
 # One concept per file; each module folder contributes its sources.
-set(IKOPT_MODULES skeleton objectives constraints solver io)
+set(IKOPT_MODULES common skeleton objectives constraints solver character render io)
 set(IKOPT_SOURCES "")
 set(IKOPT_HEADERS "")
 foreach(m ${IKOPT_MODULES})
@@ -74,10 +74,44 @@ endif()
 
 # ---- install + package config -------------------------------------------------------------
 include(CMakePackageConfigHelpers)
+# The public API: the headers a user includes, and the headers they include — nothing else is
+# installed (docs/api.md lists them by module). Every other header of a module is internal
+# (backends, the private JSON layer, helpers); tests/install_test.cmake checks that none of them
+# is installed and that every include of an installed header is installed too.
+set(IKOPT_PUBLIC_HEADERS
+  common/expected.h
+  skeleton/ids.h skeleton/skeleton.h skeleton/kinematics.h
+  objectives/objective.h objectives/check.h objectives/so3.h objectives/jacobian_ops.h
+  objectives/gradient_check.h objectives/autodiff_goal.h objectives/convex_hull.h
+  objectives/position_goal.h objectives/orientation_goal.h objectives/pose_goal.h
+  objectives/vector_pair_orientation_goal.h objectives/aim_goal.h objectives/direction_goal.h
+  objectives/line_goal.h objectives/plane_goal.h objectives/half_space_goal.h
+  objectives/distance_goal.h objectives/banded_goal.h objectives/support_polygon_goal.h
+  objectives/posture_goal.h objectives/smoothness_goal.h objectives/joint_limit_avoidance_goal.h
+  constraints/joint_bounds.h constraints/linear_constraints.h
+  solver/problem.h solver/solver_options.h solver/solve_result.h solver/solver.h
+  solver/solver_names.h solver/batch.h solver/local_solver.h solver/problem_evaluator.h
+  solver/backends.h
+  character/motion.h character/figure.h character/figure_masses.h character/figure_limits.h
+  character/foot_contacts.h character/support_polygon.h character/motion_edit_spec.h
+  character/motion_edit.h
+  render/svg.h render/stick_figure.h render/solve_picture.h render/motion_edit_picture.h
+  render/plot_colors.h render/line_plot.h render/bar_chart.h
+  io/urdf_loader.h io/default_model.h io/bvh.h io/bvh_limits.h io/goal_file.h
+  io/animation_file.h io/animation_stats.h io/atomic_file.h)
+set(IKOPT_INTERNAL_HEADERS "")
 foreach(h ${IKOPT_HEADERS})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})
+  if(NOT rel IN_LIST IKOPT_PUBLIC_HEADERS)
+    list(APPEND IKOPT_INTERNAL_HEADERS ${rel})
+  endif()
+endforeach()
+foreach(rel ${IKOPT_PUBLIC_HEADERS})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${rel})
+    message(FATAL_ERROR "IKOPT_PUBLIC_HEADERS names ${rel}, which does not exist")
+  endif()
   get_filename_component(dir ${rel} DIRECTORY)
-  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ikopt/${dir})
+  install(FILES ${rel} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ikopt/${dir})
 endforeach()
 install(TARGETS ikopt EXPORT ikoptTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

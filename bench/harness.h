@@ -32,8 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "io/expected.h"
-#include "io/svg.h"
+#include "common/expected.h"
 
 namespace ikopt::bench {
 
@@ -122,33 +121,5 @@ std::string ToDumpCsv(const BenchReport& report);
 /// Bars of solve rate and mean time per solver, and the share of trials solved within a time t
 /// against t (log scale) per solver.
 std::string ToSvg(const BenchReport& report);
-
-// ---- plotting helpers (also used by the scaling study) ----------------------------------
-
-/// One data series of a line plot.
-struct PlotSeries {
-  std::string label;
-  std::vector<double> x, y;
-  bool markers = true;
-};
-
-/// Axes of a plot panel.
-struct PlotAxes {
-  std::string title, x_label, y_label;
-  bool log_x = false, log_y = false;
-  /// Ranges; NaN = from the data (log axes round to decades).
-  double x_min = NAN, x_max = NAN, y_min = NAN, y_max = NAN;
-};
-
-/// Draws a line plot with axes, ticks, grid and a legend into the rectangle (x, y, w, h) of svg.
-/// Non-positive values on a log axis are skipped.
-void DrawLinePlot(SvgWriter* svg, double x, double y, double w, double h, const PlotAxes& axes,
-                  const std::vector<PlotSeries>& series);
-/// Horizontal bar chart: one bar per label, value labels printed at the bar ends.
-void DrawBarChart(SvgWriter* svg, double x, double y, double w, double h, const std::string& title,
-                  const std::vector<std::string>& labels, const std::vector<double>& values,
-                  const std::string& value_format, bool log_scale = false);
-/// Colour of series i (a fixed palette).
-std::string PlotColor(int i);
 
 }  // namespace ikopt::bench

@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "io/expected.h"
+#include "common/expected.h"
 
 namespace ikopt::bench {
 

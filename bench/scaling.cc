@@ -10,10 +10,10 @@
 #include <stdexcept>
 
 #include "bench/harness.h"
-#include "io/svg.h"
 #include "io/urdf_loader.h"
 #include "objectives/pose_goal.h"
 #include "objectives/position_goal.h"
+#include "render/line_plot.h"
 #include "skeleton/kinematics.h"
 #include "solver/backends.h"
 #include "solver/problem_evaluator.h"

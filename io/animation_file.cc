@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/bvh.h"
 #include "io/json_locations.h"
 
 namespace ikopt {

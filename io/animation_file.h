@@ -1,6 +1,6 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Animate goal files: the JSON form of an AnimationSpec (io/animation.h), as read by
+// Animate goal files: the JSON form of an AnimationSpec (character/motion_edit_spec.h), as read by
 // `ikopt animate --goals FILE.json`. The format is the contract in docs/character.md; in short:
 //
 //   {
@@ -34,8 +34,8 @@
 
 #include <string>
 
-#include "io/animation.h"
-#include "io/expected.h"
+#include "character/motion_edit_spec.h"
+#include "common/expected.h"
 
 namespace ikopt {
 

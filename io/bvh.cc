@@ -86,12 +86,12 @@ std::string NumberError(NumberStatus status, std::string_view token) {
   return "";
 }
 
-std::optional<BvhChannel> ParseChannel(std::string_view s) {
-  static constexpr BvhChannel kAll[] = {BvhChannel::kXposition, BvhChannel::kYposition,
-                                        BvhChannel::kZposition, BvhChannel::kXrotation,
-                                        BvhChannel::kYrotation, BvhChannel::kZrotation};
-  for (BvhChannel c : kAll) {
-    const std::string_view name = BvhChannelName(c);
+std::optional<MotionChannel> ParseChannel(std::string_view s) {
+  static constexpr MotionChannel kAll[] = {MotionChannel::kXposition, MotionChannel::kYposition,
+                                           MotionChannel::kZposition, MotionChannel::kXrotation,
+                                           MotionChannel::kYrotation, MotionChannel::kZrotation};
+  for (MotionChannel c : kAll) {
+    const std::string_view name = MotionChannelName(c);
     if (name.size() == s.size() && std::equal(s.begin(), s.end(), name.begin(), [](char a, char b) {
           return std::tolower(static_cast<unsigned char>(a)) ==
                  std::tolower(static_cast<unsigned char>(b));
@@ -102,16 +102,6 @@ std::optional<BvhChannel> ParseChannel(std::string_view s) {
   return std::nullopt;
 }
 
-bool ValidName(const std::string& name) {
-  if (name.empty() || name.front() == ' ' || name.back() == ' ') return false;
-  for (size_t i = 0; i < name.size(); ++i) {
-    const unsigned char c = static_cast<unsigned char>(name[i]);
-    if (c < 0x20 || c == 0x7f || c == '{' || c == '}') return false;
-    if (c == ' ' && name[i + 1] == ' ') return false;  // would not read back as written
-  }
-  return true;
-}
-
 // Iterative parser over the token stream.
 class Parser {
  public:
@@ -120,14 +110,14 @@ class Parser {
     num_lines_ = Tokenize(text, &tokens_);
   }
 
-  Expected<BvhClip> Parse() {
+  Expected<Motion> Parse() {
     if (!(std::isfinite(options_.length_scale) && options_.length_scale > 0.0)) {
       return Error(0, "length_scale must be finite and > 0");
     }
     if (options_.max_depth < 1) return Error(0, "max_depth must be >= 1");
     clip_.length_scale = options_.length_scale;
-    if (!ParseHierarchy()) return Expected<BvhClip>::Error(error_);
-    if (!ParseMotion()) return Expected<BvhClip>::Error(error_);
+    if (!ParseHierarchy()) return Expected<Motion>::Error(error_);
+    if (!ParseMotion()) return Expected<Motion>::Error(error_);
     return std::move(clip_);
   }
 
@@ -142,8 +132,8 @@ class Parser {
     int line = 0;  // line of the keyword
   };
 
-  Expected<BvhClip> Error(int line, const std::string& what) {
-    return Expected<BvhClip>::Error(Message(line, what));
+  Expected<Motion> Error(int line, const std::string& what) {
+    return Expected<Motion>::Error(Message(line, what));
   }
   std::string Message(int line, const std::string& what) const {
     return source_ + ":" + std::to_string(line) + ": " + what;
@@ -224,7 +214,7 @@ class Parser {
       if (brace) break;
     }
     if (name.empty()) return Fail(keyword.line, std::string(keyword.text) + " without a name");
-    if (!ValidName(name)) {
+    if (!IsValidMotionJointName(name)) {
       return Fail(keyword.line,
                   "joint name " + Quote(name) + " contains a brace or a control character");
     }
@@ -236,7 +226,7 @@ class Parser {
                                     std::to_string(options_.max_depth) + " levels at joint " +
                                     Quote(name));
     }
-    BvhJoint j;
+    MotionJoint j;
     j.name = name;
     j.parent = parent;
     j.first_channel = num_channels_;
@@ -281,7 +271,7 @@ class Parser {
         if (!top.has_offset) {
           return Fail(t.line, JointWhere(top.joint) + ": End Site before OFFSET");
         }
-        if (clip_.joints[top.joint].end_file) {
+        if (clip_.joints[top.joint].end_m) {
           return Fail(t.line, JointWhere(top.joint) + ": second End Site");
         }
         top.has_children = true;
@@ -305,12 +295,10 @@ class Parser {
         double v[3];
         if (!ReadNumbers(3, "OFFSET of " + BlockWhere(top), v)) return false;
         const Eigen::Vector3d off(v[0], v[1], v[2]);
-        BvhJoint& j = clip_.joints[top.joint];
+        MotionJoint& j = clip_.joints[top.joint];
         if (top.end_site) {
-          j.end_file = off;
           j.end_m = off * clip_.length_scale;
         } else {
-          j.offset_file = off;
           j.offset_m = off * clip_.length_scale;
         }
         top.has_offset = true;
@@ -324,7 +312,7 @@ class Parser {
         }
         long long n = 0;
         if (!ReadCount("CHANNELS of " + BlockWhere(top), 6, &n)) return false;
-        BvhJoint& j = clip_.joints[top.joint];
+        MotionJoint& j = clip_.joints[top.joint];
         for (long long k = 0; k < n; ++k) {
           if (AtEnd()) {
             return Fail(LastLine(), "truncated file: CHANNELS of " + BlockWhere(top) + " lists " +
@@ -404,9 +392,9 @@ class Parser {
     // Frame lines: one frame per line, exactly num_channels values.
     const int nc = num_channels_;
     std::vector<int> channel_joint(nc);
-    std::vector<BvhChannel> channel_kind(nc);
+    std::vector<MotionChannel> channel_kind(nc);
     for (int j = 0; j < clip_.num_joints(); ++j) {
-      const BvhJoint& bj = clip_.joints[j];
+      const MotionJoint& bj = clip_.joints[j];
       for (size_t k = 0; k < bj.channels.size(); ++k) {
         channel_joint[bj.first_channel + k] = j;
         channel_kind[bj.first_channel + k] = bj.channels[k];
@@ -433,10 +421,11 @@ class Parser {
         if (st != NumberStatus::kOk) {
           return Fail(line, "frame " + std::to_string(read) + ", channel " + std::to_string(c) +
                                 " (" + JointWhere(channel_joint[c]) + " " +
-                                BvhChannelName(channel_kind[c]) + "): " + NumberError(st, t.text));
+                                MotionChannelName(channel_kind[c]) +
+                                "): " + NumberError(st, t.text));
         }
-        values.push_back(IsBvhPositionChannel(channel_kind[c]) ? v * clip_.length_scale
-                                                               : v * kRadPerDeg);
+        values.push_back(IsPositionChannel(channel_kind[c]) ? v * clip_.length_scale
+                                                            : v * kRadPerDeg);
       }
       pos_ = end;
       ++read;
@@ -446,9 +435,9 @@ class Parser {
                                   std::to_string(read) + " frame lines");
     }
     if (nc == 0) read = frames;  // frame lines of zero values are blank
-    clip_.motion.resize(read, nc);
+    clip_.values.resize(read, nc);
     for (long long f = 0; f < read; ++f) {
-      for (int c = 0; c < nc; ++c) clip_.motion(f, c) = values[f * nc + c];
+      for (int c = 0; c < nc; ++c) clip_.values(f, c) = values[f * nc + c];
     }
     return true;
   }
@@ -458,7 +447,7 @@ class Parser {
   std::vector<Token> tokens_;
   int num_lines_ = 0;
   size_t pos_ = 0;
-  BvhClip clip_;
+  Motion clip_;
   std::vector<Block> stack_;
   std::unordered_set<std::string> names_;
   int num_channels_ = 0;
@@ -480,124 +469,26 @@ void AppendNumber(double v, int digits, std::string* out) {
 
 }  // namespace
 
-const char* BvhChannelName(BvhChannel channel) {
-  switch (channel) {
-    case BvhChannel::kXposition:
-      return "Xposition";
-    case BvhChannel::kYposition:
-      return "Yposition";
-    case BvhChannel::kZposition:
-      return "Zposition";
-    case BvhChannel::kXrotation:
-      return "Xrotation";
-    case BvhChannel::kYrotation:
-      return "Yrotation";
-    case BvhChannel::kZrotation:
-      return "Zrotation";
-  }
-  return "unknown";
-}
-
-bool IsBvhPositionChannel(BvhChannel channel) {
-  return channel == BvhChannel::kXposition || channel == BvhChannel::kYposition ||
-         channel == BvhChannel::kZposition;
-}
-
-int BvhChannelAxis(BvhChannel channel) {
-  switch (channel) {
-    case BvhChannel::kXposition:
-    case BvhChannel::kXrotation:
-      return 0;
-    case BvhChannel::kYposition:
-    case BvhChannel::kYrotation:
-      return 1;
-    case BvhChannel::kZposition:
-    case BvhChannel::kZrotation:
-      return 2;
-  }
-  return 0;
-}
-
-int BvhClip::num_channels() const {
-  int n = 0;
-  for (const BvhJoint& j : joints) n += static_cast<int>(j.channels.size());
-  return n;
-}
-
-std::optional<int> BvhClip::FindJoint(const std::string& name) const {
-  for (int j = 0; j < num_joints(); ++j) {
-    if (joints[j].name == name) return j;
-  }
-  return std::nullopt;
-}
-
-Expected<BvhClip> ReadBvhString(const std::string& text, const std::string& source_name,
-                                const BvhReadOptions& options) {
+Expected<Motion> ReadBvhString(const std::string& text, const std::string& source_name,
+                               const BvhReadOptions& options) {
   Parser parser(text, source_name, options);
   return parser.Parse();
 }
 
-Expected<BvhClip> ReadBvhFile(const std::string& path, const BvhReadOptions& options) {
+Expected<Motion> ReadBvhFile(const std::string& path, const BvhReadOptions& options) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Expected<BvhClip>::Error(path + ": cannot open file");
+  if (!in) return Expected<Motion>::Error(path + ": cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  if (in.bad()) return Expected<BvhClip>::Error(path + ": read error");
+  if (in.bad()) return Expected<Motion>::Error(path + ": read error");
   return ReadBvhString(ss.str(), BaseName(path), options);
 }
 
-void ValidateBvhClip(const BvhClip& clip) {
-  if (!(std::isfinite(clip.length_scale) && clip.length_scale > 0.0)) {
-    Fail("bvh clip: length_scale must be finite and > 0");
-  }
-  if (!(std::isfinite(clip.frame_time) && clip.frame_time > 0.0)) {
-    Fail("bvh clip: frame_time must be finite and > 0");
-  }
-  if (clip.joints.empty()) Fail("bvh clip: joints is empty");
-  std::unordered_set<std::string> names;
-  std::vector<int> open;  // ancestors of the current joint (pre-order check)
-  int channels = 0;
-  for (int i = 0; i < clip.num_joints(); ++i) {
-    const BvhJoint& j = clip.joints[i];
-    const std::string where = "bvh clip: joints[" + std::to_string(i) + "]";
-    if (!ValidName(j.name)) Fail(where + ".name " + Quote(j.name) + " is not a valid BVH name");
-    if (!names.insert(j.name).second) Fail(where + ".name: duplicate '" + j.name + "'");
-    if (j.parent < -1 || j.parent >= i) {
-      Fail(where + ".parent " + std::to_string(j.parent) + " does not precede the joint");
-    }
-    while (!open.empty() && open.back() != j.parent) open.pop_back();
-    if (j.parent >= 0 && open.empty()) {
-      Fail(where + ".parent: joints are not in depth-first pre-order");
-    }
-    open.push_back(i);
-    if (!j.offset_m.allFinite()) Fail(where + ".offset_m is not finite");
-    if (j.end_m && !j.end_m->allFinite()) Fail(where + ".end_m is not finite");
-    if (j.channels.size() > 6) Fail(where + ".channels: more than six");
-    for (size_t a = 0; a < j.channels.size(); ++a) {
-      for (size_t b = a + 1; b < j.channels.size(); ++b) {
-        if (j.channels[a] == j.channels[b]) {
-          Fail(where + ".channels: duplicate " + BvhChannelName(j.channels[a]));
-        }
-      }
-    }
-    if (j.first_channel != channels) {
-      Fail(where + ".first_channel is " + std::to_string(j.first_channel) + ", expected " +
-           std::to_string(channels));
-    }
-    channels += static_cast<int>(j.channels.size());
-  }
-  if (clip.motion.cols() != channels) {
-    Fail("bvh clip: motion has " + std::to_string(clip.motion.cols()) + " columns, expected " +
-         std::to_string(channels) + " channels");
-  }
-  if (!clip.motion.allFinite()) Fail("bvh clip: motion has NaN or infinite values");
-}
-
-std::string WriteBvhString(const BvhClip& clip, const BvhWriteOptions& options) {
+std::string WriteBvhString(const Motion& clip, const BvhWriteOptions& options) {
   if (options.significant_digits < 1 || options.significant_digits > 17) {
     Fail("significant_digits must be in 1..17");
   }
-  ValidateBvhClip(clip);
+  ValidateMotion(clip);
   const int digits = options.significant_digits;
   const double inv_scale = 1.0 / clip.length_scale;
   std::string out = "HIERARCHY\n";
@@ -611,7 +502,7 @@ std::string WriteBvhString(const BvhClip& clip, const BvhWriteOptions& options) 
   };
   std::vector<int> open;
   auto close = [&]() {
-    const BvhJoint& j = clip.joints[open.back()];
+    const MotionJoint& j = clip.joints[open.back()];
     const size_t depth = open.size();
     if (j.end_m) {
       indent(depth);
@@ -629,7 +520,7 @@ std::string WriteBvhString(const BvhClip& clip, const BvhWriteOptions& options) 
     open.pop_back();
   };
   for (int i = 0; i < clip.num_joints(); ++i) {
-    const BvhJoint& j = clip.joints[i];
+    const MotionJoint& j = clip.joints[i];
     while (!open.empty() && open.back() != j.parent) close();
     const size_t depth = open.size();
     indent(depth);
@@ -643,9 +534,9 @@ std::string WriteBvhString(const BvhClip& clip, const BvhWriteOptions& options) 
     write_vec(j.offset_m);
     indent(depth + 1);
     out += "CHANNELS " + std::to_string(j.channels.size());
-    for (BvhChannel c : j.channels) {
+    for (MotionChannel c : j.channels) {
       out += ' ';
-      out += BvhChannelName(c);
+      out += MotionChannelName(c);
     }
     out += '\n';
     open.push_back(i);
@@ -655,16 +546,16 @@ std::string WriteBvhString(const BvhClip& clip, const BvhWriteOptions& options) 
   out += "MOTION\nFrames: " + std::to_string(clip.num_frames()) + "\nFrame Time: ";
   AppendNumber(clip.frame_time, digits, &out);
   out += '\n';
-  std::vector<bool> is_position(clip.motion.cols());
-  for (const BvhJoint& j : clip.joints) {
+  std::vector<bool> is_position(clip.values.cols());
+  for (const MotionJoint& j : clip.joints) {
     for (size_t k = 0; k < j.channels.size(); ++k) {
-      is_position[j.first_channel + k] = IsBvhPositionChannel(j.channels[k]);
+      is_position[j.first_channel + k] = IsPositionChannel(j.channels[k]);
     }
   }
   for (int f = 0; f < clip.num_frames(); ++f) {
-    for (int c = 0; c < clip.motion.cols(); ++c) {
+    for (int c = 0; c < clip.values.cols(); ++c) {
       if (c > 0) out += ' ';
-      const double v = clip.motion(f, c);
+      const double v = clip.values(f, c);
       AppendNumber(is_position[c] ? v * inv_scale : v * kDegPerRad, digits, &out);
     }
     out += '\n';
@@ -672,7 +563,7 @@ std::string WriteBvhString(const BvhClip& clip, const BvhWriteOptions& options) 
   return out;
 }
 
-Expected<bool> WriteBvhFile(const BvhClip& clip, const std::string& path,
+Expected<bool> WriteBvhFile(const Motion& clip, const std::string& path,
                             const BvhWriteOptions& options) {
   const std::string text = WriteBvhString(clip, options);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -681,111 +572,6 @@ Expected<bool> WriteBvhFile(const BvhClip& clip, const std::string& path,
   out.close();
   if (!out) return Expected<bool>::Error(path + ": write error");
   return true;
-}
-
-BvhSkeleton MakeBvhSkeleton(const BvhClip& clip, const BvhSkeletonOptions& options) {
-  return MakeBvhSkeleton(clip, options, {});
-}
-
-BvhSkeleton MakeBvhSkeleton(const BvhClip& clip, const BvhSkeletonOptions& options,
-                            const std::vector<Inertial>& link_inertials) {
-  ValidateBvhClip(clip);
-  if (!link_inertials.empty() && static_cast<int>(link_inertials.size()) != clip.num_joints()) {
-    Fail("link_inertials: " + std::to_string(link_inertials.size()) + " entries for " +
-         std::to_string(clip.num_joints()) + " joints");
-  }
-  if (options.world_link.empty()) Fail("world_link: empty name");
-  if (clip.FindJoint(options.world_link)) {
-    Fail("world_link: '" + options.world_link + "' is also a BVH joint name");
-  }
-  SkeletonBuilder builder("bvh");
-  builder.AddLink(options.world_link);
-  for (int i = 0; i < clip.num_joints(); ++i) {
-    builder.AddLink(clip.joints[i].name, link_inertials.empty() ? Inertial{} : link_inertials[i]);
-  }
-  for (const BvhJoint& j : clip.joints) {
-    JointSpec js;
-    js.name = j.name;
-    js.parent_link = j.parent < 0 ? options.world_link : clip.joints[j.parent].name;
-    js.child_link = j.name;
-    js.X_PJ = Eigen::Isometry3d::Identity();
-    js.X_PJ.translation() = j.offset_m;
-    // Positions act along the parent's axes wherever they are listed: put them first.
-    std::vector<BvhChannel> order = j.channels;
-    std::stable_partition(order.begin(), order.end(), IsBvhPositionChannel);
-    int positions = 0;
-    for (BvhChannel c : order) {
-      Channel ch;
-      ch.translation = IsBvhPositionChannel(c);
-      positions += ch.translation;
-      ch.axis = Eigen::Vector3d::Unit(BvhChannelAxis(c));
-      ch.suffix = BvhChannelName(c);
-      js.channels.push_back(ch);
-    }
-    const int n = static_cast<int>(order.size());
-    if (n == 0) {
-      js.type = JointType::kFixed;
-    } else if (n == 3 && positions == 0) {
-      js.type = JointType::kBall;
-    } else if (n == 6 && positions == 3) {
-      js.type = JointType::kFloating;
-    } else {
-      js.type = JointType::kChannels;
-    }
-    builder.AddJoint(js);
-    if (j.end_m) {
-      Eigen::Isometry3d X_LE = Eigen::Isometry3d::Identity();
-      X_LE.translation() = *j.end_m;
-      builder.AddFrame(j.name + options.end_suffix, j.name, X_LE);
-    }
-  }
-  BvhSkeleton out;
-  auto sk = std::make_shared<Skeleton>(builder.Build());
-  const int nc = clip.num_channels();
-  out.dof_of_channel.assign(nc, -1);
-  out.channel_of_dof.assign(sk->num_dofs(), -1);
-  for (const BvhJoint& j : clip.joints) {
-    for (size_t k = 0; k < j.channels.size(); ++k) {
-      const int c = j.first_channel + static_cast<int>(k);
-      const int dof = sk->GetDof(j.name + "_" + BvhChannelName(j.channels[k]));
-      out.dof_of_channel[c] = dof;
-      out.channel_of_dof[dof] = c;
-    }
-  }
-  if (nc != sk->num_dofs()) Fail("bvh skeleton: channel and DOF counts differ");  // invariant
-  out.skeleton = std::move(sk);
-  return out;
-}
-
-Eigen::VectorXd BvhSkeleton::FrameConfiguration(const BvhClip& clip, int frame) const {
-  if (clip.motion.cols() != static_cast<Eigen::Index>(dof_of_channel.size())) {
-    Fail("clip: " + std::to_string(clip.motion.cols()) + " channels, skeleton expects " +
-         std::to_string(dof_of_channel.size()));
-  }
-  if (frame < 0 || frame >= clip.num_frames()) {
-    Fail("frame: " + std::to_string(frame) + " out of range [0, " +
-         std::to_string(clip.num_frames()) + ")");
-  }
-  Eigen::VectorXd q(dof_of_channel.size());
-  for (size_t c = 0; c < dof_of_channel.size(); ++c) q[dof_of_channel[c]] = clip.motion(frame, c);
-  return q;
-}
-
-void BvhSkeleton::SetFrameConfiguration(const Eigen::VectorXd& q, int frame, BvhClip* clip) const {
-  if (clip == nullptr) Fail("clip: null");
-  if (clip->motion.cols() != static_cast<Eigen::Index>(dof_of_channel.size())) {
-    Fail("clip: " + std::to_string(clip->motion.cols()) + " channels, skeleton expects " +
-         std::to_string(dof_of_channel.size()));
-  }
-  if (q.size() != static_cast<Eigen::Index>(channel_of_dof.size())) {
-    Fail("q: size " + std::to_string(q.size()) + ", expected " +
-         std::to_string(channel_of_dof.size()));
-  }
-  if (frame < 0 || frame >= clip->num_frames()) {
-    Fail("frame: " + std::to_string(frame) + " out of range [0, " +
-         std::to_string(clip->num_frames()) + ")");
-  }
-  for (size_t c = 0; c < dof_of_channel.size(); ++c) clip->motion(frame, c) = q[dof_of_channel[c]];
 }
 
 }  // namespace ikopt

@@ -53,17 +53,17 @@ bool ReadBound(const json& v, double infinity, bool deg, double* out) {
   return true;
 }
 
-std::string ChannelList(const BvhJoint& j) {
+std::string ChannelList(const MotionJoint& j) {
   std::string s;
-  for (BvhChannel c : j.channels) s += (s.empty() ? "" : " ") + std::string(BvhChannelName(c));
+  for (MotionChannel c : j.channels) s += (s.empty() ? "" : " ") + std::string(MotionChannelName(c));
   return s.empty() ? "none" : s;
 }
 
 }  // namespace
 
-Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::string& source_name,
-                                   const BvhClip& clip) {
-  using E = Expected<BvhLimits>;
+Expected<FigureLimits> ParseBvhLimits(const std::string& json_text, const std::string& source_name,
+                                   const Motion& clip) {
+  using E = Expected<FigureLimits>;
   json doc;
   try {
     doc = json::parse(json_text, nullptr, true, /*ignore_comments=*/true);
@@ -80,7 +80,7 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
   };
   if (!doc.is_object())
     return error("", "expected an object {\"<joint>\": {\"<channel>\": [lower, upper]}}");
-  BvhLimits out;
+  FigureLimits out;
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     const std::string& key = it.key();
     if (IsCommentKey(key)) {
@@ -92,7 +92,7 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
     }
     const std::optional<int> ji = clip.FindJoint(key);
     if (!ji) return error(key, "'" + key + "': no joint of that name in the BVH");
-    const BvhJoint& joint = clip.joints[*ji];
+    const MotionJoint& joint = clip.joints[*ji];
     if (!it.value().is_object()) {
       return error(key, key + ": expected an object {\"<channel>\": [lower, upper]}");
     }
@@ -102,11 +102,11 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
         if (!IsComment(ch.value())) return error(path, path + ": expected a string");
         continue;
       }
-      std::optional<BvhChannel> channel;
-      for (BvhChannel c :
-           {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition,
-            BvhChannel::kXrotation, BvhChannel::kYrotation, BvhChannel::kZrotation}) {
-        if (ch.key() == BvhChannelName(c)) channel = c;
+      std::optional<MotionChannel> channel;
+      for (MotionChannel c :
+           {MotionChannel::kXposition, MotionChannel::kYposition, MotionChannel::kZposition,
+            MotionChannel::kXrotation, MotionChannel::kYrotation, MotionChannel::kZrotation}) {
+        if (ch.key() == MotionChannelName(c)) channel = c;
       }
       if (!channel) {
         return error(path, path + ": unknown channel '" + ch.key() +
@@ -114,14 +114,14 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
                                "Yrotation or Zrotation)");
       }
       bool has = false;
-      for (BvhChannel c : joint.channels) has = has || c == *channel;
+      for (MotionChannel c : joint.channels) has = has || c == *channel;
       if (!has) {
         return error(path, path + ": joint '" + key + "' has no channel " + ch.key() +
                                " (its channels: " + ChannelList(joint) + ")");
       }
-      const bool deg = !IsBvhPositionChannel(*channel);
+      const bool deg = !IsPositionChannel(*channel);
       const json& v = ch.value();
-      BvhChannelLimit lim;
+      ChannelLimit lim;
       lim.joint = key;
       lim.channel = *channel;
       const double inf = std::numeric_limits<double>::infinity();
@@ -137,21 +137,12 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
   return out;
 }
 
-Expected<BvhLimits> ReadBvhLimitsFile(const std::string& path, const BvhClip& clip) {
+Expected<FigureLimits> ReadBvhLimitsFile(const std::string& path, const Motion& clip) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Expected<BvhLimits>::Error(path + ": cannot open file");
+  if (!in) return Expected<FigureLimits>::Error(path + ": cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ParseBvhLimits(ss.str(), path, clip);
-}
-
-void ApplyBvhLimits(const BvhLimits& limits, const BvhSkeleton& bvh, JointBounds* bounds) {
-  if (bounds == nullptr) throw std::invalid_argument("bounds: null");
-  if (!bvh.skeleton) throw std::invalid_argument("bvh.skeleton: null");
-  for (const BvhChannelLimit& l : limits.limits) {
-    const std::string dof = l.joint + "_" + BvhChannelName(l.channel);
-    bounds->Set(*bvh.skeleton, dof, l.lower, l.upper);
-  }
 }
 
 }  // namespace ikopt

@@ -1,8 +1,8 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Joint limits for BVH figures. A BVH file has none; a limits file gives them per joint and per
-// channel, and they become bounds on the channel DOF of the BVH skeleton (io/bvh.h), enforced by
-// the solvers as bounds (never by clamping).
+// Limits files: joint limits for BVH figures (a BVH file has none), per joint and per channel,
+// read into FigureLimits (character/figure_limits.h), which become bounds on the channel DOF of
+// the figure skeleton, enforced by the solvers as bounds (never by clamping).
 //
 // Format (JSON; // and /* */ comments allowed):
 //   {
@@ -28,36 +28,17 @@
 #include <string>
 #include <vector>
 
-#include "constraints/joint_bounds.h"
-#include "io/bvh.h"
-#include "io/expected.h"
+#include "character/figure_limits.h"
+#include "character/motion.h"
+#include "common/expected.h"
 
 namespace ikopt {
 
-/// The limits of one channel, SI (rad or m); ±infinity where unbounded.
-struct BvhChannelLimit {
-  std::string joint;
-  BvhChannel channel = BvhChannel::kXrotation;
-  double lower = 0.0;
-  double upper = 0.0;
-};
-
-/// A limits file in memory.
-struct BvhLimits {
-  std::vector<BvhChannelLimit> limits;
-  std::string comment;  ///< the file's "comment" text (if any)
-};
-
 /// Parses limits-file text for `clip` (names are checked against its joints and channels);
 /// `source_name` stands for the file name in messages.
-Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::string& source_name,
-                                   const BvhClip& clip);
+Expected<FigureLimits> ParseBvhLimits(const std::string& json_text, const std::string& source_name,
+                                      const Motion& clip);
 /// Reads a limits file (errors name the path).
-Expected<BvhLimits> ReadBvhLimitsFile(const std::string& path, const BvhClip& clip);
-
-/// Applies the limits to bounds of the clip's skeleton (`bvh.skeleton`, made from the same clip):
-/// bounds of the DOF "<joint>_<channel>". Throws std::invalid_argument if a limit names a DOF the
-/// skeleton lacks (a skeleton of another clip).
-void ApplyBvhLimits(const BvhLimits& limits, const BvhSkeleton& bvh, JointBounds* bounds);
+Expected<FigureLimits> ReadBvhLimitsFile(const std::string& path, const Motion& clip);
 
 }  // namespace ikopt

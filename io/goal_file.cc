@@ -29,7 +29,7 @@
 #include "objectives/smoothness_goal.h"
 #include "objectives/support_polygon_goal.h"
 #include "objectives/vector_pair_orientation_goal.h"
-#include "solver/solver.h"
+#include "solver/solver_names.h"
 
 namespace ikopt {
 namespace {

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "io/expected.h"
+#include "common/expected.h"
 #include "solver/problem.h"
 #include "solver/solve_result.h"
 #include "solver/solver_options.h"

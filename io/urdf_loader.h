@@ -13,7 +13,7 @@
 
 #include <string>
 
-#include "io/expected.h"
+#include "common/expected.h"
 #include "skeleton/skeleton.h"
 
 namespace ikopt {

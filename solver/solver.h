@@ -22,6 +22,7 @@
 #include "solver/local_solver.h"
 #include "solver/problem.h"
 #include "solver/solve_result.h"
+#include "solver/solver_names.h"
 #include "solver/solver_options.h"
 
 namespace ikopt {
@@ -44,7 +45,5 @@ class Solver {
 
 /// Creates a solver by name (see above). Returns nullptr for an unknown name.
 std::unique_ptr<Solver> MakeSolver(const std::string& name);
-/// Every name MakeSolver accepts, "default" first.
-std::vector<std::string> SolverNames();
 
 }  // namespace ikopt

@@ -48,3 +48,12 @@ target_sources(ikopt_test_support PRIVATE support/goal_registry.cc)
 if(TARGET objectives_autodiff_test)
   target_link_libraries(objectives_autodiff_test PRIVATE Ceres::ceres)
 endif()
+
+# The module order (tests/check_layering.py): no library file includes a header of a module it
+# must not depend on; the second entry shows the check finds every kind of violation.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering.source_tree
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering.check_finds_violations
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering_test.py)
+set_tests_properties(layering.source_tree layering.check_finds_violations PROPERTIES LABELS unit)

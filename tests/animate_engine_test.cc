@@ -1,6 +1,6 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Motion editing of BVH clips (io/animation.h) on CMU 131_01 (994 frames at 120 Hz):
+// Motion editing of BVH clips (character/motion_edit.h) on CMU 131_01 (994 frames at 120 Hz):
 //  - foot locking: measured on the OUTPUT FILE (written, read back with the BVH reader, FK), every
 //    detected contact slides < 1 mm, beside the unedited clip's slide; no joint moves faster than
 //    1.5 × the source clip's fastest for that joint; every frame converged or best-effort with a
@@ -18,13 +18,15 @@
 #include <iomanip>
 #include <iostream>
 
-#include "io/animation.h"
+#include "character/figure_masses.h"
+#include "character/motion_edit.h"
 #include "io/animation_file.h"
-#include "io/animation_svg.h"
+#include "io/animation_stats.h"
 #include "io/atomic_file.h"
+#include "io/bvh.h"
 #include "io/bvh_limits.h"
-#include "io/bvh_mass.h"
-#include "io/stick_figure_svg.h"
+#include "render/motion_edit_picture.h"
+#include "render/stick_figure.h"
 #include "skeleton/kinematics.h"
 #include "tests/support/test_support.h"
 
@@ -40,10 +42,10 @@ class Clip131Test : public ::testing::Test {
   static void SetUpTestSuite() {
     auto c = ReadBvhFile(testing::DataPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
     ASSERT_TRUE(c.ok()) << c.error();
-    clip_ = new BvhClip(c.value());
+    clip_ = new Motion(c.value());
     auto l = ReadBvhLimitsFile(SourcePath("data/limits/cmu_limits.json"), *clip_);
     ASSERT_TRUE(l.ok()) << l.error();
-    limits_ = new BvhLimits(l.value());
+    limits_ = new FigureLimits(l.value());
   }
   static void TearDownTestSuite() {
     delete clip_;
@@ -62,15 +64,15 @@ class Clip131Test : public ::testing::Test {
     return dir.string();
   }
 
-  static BvhClip* clip_;
-  static BvhLimits* limits_;
+  static Motion* clip_;
+  static FigureLimits* limits_;
 };
-BvhClip* Clip131Test::clip_ = nullptr;
-BvhLimits* Clip131Test::limits_ = nullptr;
+Motion* Clip131Test::clip_ = nullptr;
+FigureLimits* Clip131Test::limits_ = nullptr;
 
 // World positions of a frame's origin over every frame of a clip.
-std::vector<Eigen::Vector3d> Trajectory(const BvhClip& clip, const std::string& frame) {
-  const BvhSkeleton bvh = MakeBvhSkeleton(clip);
+std::vector<Eigen::Vector3d> Trajectory(const Motion& clip, const std::string& frame) {
+  const FigureSkeleton bvh = MakeFigureSkeleton(clip);
   Kinematics kin(*bvh.skeleton);
   const FrameId f = bvh.skeleton->GetFrame(frame);
   std::vector<Eigen::Vector3d> p(clip.num_frames());
@@ -82,7 +84,7 @@ std::vector<Eigen::Vector3d> Trajectory(const BvhClip& clip, const std::string& 
 }
 
 // Largest angular speed of each joint over the clip (rad/s).
-std::vector<double> MaxJointSpeeds(const BvhClip& clip) {
+std::vector<double> MaxJointSpeeds(const Motion& clip) {
   std::vector<double> w(clip.num_joints(), 0.0);
   for (int t = 1; t < clip.num_frames(); ++t) {
     const std::vector<double> s = JointAngularSpeeds(clip, t - 1, t);
@@ -162,11 +164,11 @@ TEST_F(Clip131Test, OutputRoundTripsAndKeepsTheHierarchy) {
   spec.last_frame = 180;
   auto run = AnimateClip(*clip_, spec);
   ASSERT_TRUE(run.ok()) << run.error();
-  const BvhClip& edited = run->clip;
+  const Motion& edited = run->clip;
   // Frames outside the range are the clip's; inside, the motion changed.
-  EXPECT_EQ(edited.motion.row(99), clip_->motion.row(99));
-  EXPECT_EQ(edited.motion.row(181), clip_->motion.row(181));
-  EXPECT_GT((edited.motion.middleRows(100, 81) - clip_->motion.middleRows(100, 81)).norm(), 1e-6);
+  EXPECT_EQ(edited.values.row(99), clip_->values.row(99));
+  EXPECT_EQ(edited.values.row(181), clip_->values.row(181));
+  EXPECT_GT((edited.values.middleRows(100, 81) - clip_->values.middleRows(100, 81)).norm(), 1e-6);
 
   const std::string dir = TempDir();
   ASSERT_TRUE(WriteFileAtomically(dir + "/a.bvh", WriteBvhString(edited)).ok());
@@ -176,21 +178,21 @@ TEST_F(Clip131Test, OutputRoundTripsAndKeepsTheHierarchy) {
   auto b = ReadBvhFile(dir + "/b.bvh", BvhReadOptions::Cmu());
   ASSERT_TRUE(b.ok()) << b.error();
   // read → write → read identical.
-  ASSERT_EQ(a->motion.rows(), b->motion.rows());
-  EXPECT_EQ(a->motion, b->motion);
-  EXPECT_LT((a->motion - edited.motion).cwiseAbs().maxCoeff(), 1e-12);
+  ASSERT_EQ(a->values.rows(), b->values.rows());
+  EXPECT_EQ(a->values, b->values);
+  EXPECT_LT((a->values - edited.values).cwiseAbs().maxCoeff(), 1e-12);
   // The output's hierarchy is the input's.
-  for (const BvhClip* c : {&a.value(), &b.value()}) {
+  for (const Motion* c : {&a.value(), &b.value()}) {
     ASSERT_EQ(c->num_joints(), clip_->num_joints());
     EXPECT_EQ(c->num_frames(), clip_->num_frames());
     EXPECT_DOUBLE_EQ(c->frame_time, clip_->frame_time);
     for (int j = 0; j < c->num_joints(); ++j) {
-      const BvhJoint &x = c->joints[j], &y = clip_->joints[j];
+      const MotionJoint &x = c->joints[j], &y = clip_->joints[j];
       EXPECT_EQ(x.name, y.name);
       EXPECT_EQ(x.parent, y.parent);
       EXPECT_EQ(x.channels, y.channels) << x.name;
-      EXPECT_LT((x.offset_file - y.offset_file).norm(), 1e-12) << x.name;
-      EXPECT_EQ(x.end_file.has_value(), y.end_file.has_value()) << x.name;
+      EXPECT_LT((x.offset_m - y.offset_m).norm(), 1e-12) << x.name;
+      EXPECT_EQ(x.end_m.has_value(), y.end_m.has_value()) << x.name;
     }
   }
   fs::remove_all(dir);
@@ -221,7 +223,7 @@ TEST_F(Clip131Test, WholeFigureMeetsEveryGoalWhereItIsActive) {
   EXPECT_GE(r.num_converged(), static_cast<int>(0.95 * r.frames.size()));
 
   // Independent checks on the output (massed skeleton, own FK).
-  const BvhSkeleton bvh = MakeBvhSkeletonWithMasses(r.clip);
+  const FigureSkeleton bvh = MakeFigureSkeletonWithMasses(r.clip);
   Kinematics kin(*bvh.skeleton);
   const FrameId head = bvh.skeleton->GetFrame("Head");
   const FrameId wrist = bvh.skeleton->GetFrame("RightWrist");
@@ -265,7 +267,7 @@ TEST_F(Clip131Test, WholeFigureMeetsEveryGoalWhereItIsActive) {
   }
   std::cout << "  whole figure: largest joint speed / source's: " << worst << "\n";
   // The edit moves the figure: the source does not look at the camera.
-  const BvhSkeleton src = MakeBvhSkeleton(*clip_);
+  const FigureSkeleton src = MakeFigureSkeleton(*clip_);
   Kinematics ks(*src.skeleton);
   ks.Update(src.FrameConfiguration(*clip_, 500));
   const Eigen::Vector3d a = ks.FrameRotation(head) * Eigen::Vector3d::UnitZ();
@@ -303,7 +305,7 @@ TEST_F(Clip131Test, SvgStripHasTheBonesAndMarkersOfEachFrame) {
   ASSERT_TRUE(run.ok()) << run.error();
   const std::vector<int> frames = {880, 890, 900};
   const std::string svg = AnimationSvg(*clip_, run.value(), frames);
-  const BvhSkeleton bvh = MakeBvhSkeleton(*clip_);
+  const FigureSkeleton bvh = MakeFigureSkeleton(*clip_);
   size_t bones = 0, markers = 0;
   for (int t : frames) {
     bones += StickFigureBones(*bvh.skeleton, bvh.FrameConfiguration(*clip_, t)).size();

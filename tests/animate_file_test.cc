@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "io/animation_file.h"
+#include "io/bvh.h"
 #include "tests/support/test_support.h"
 
 namespace ikopt {

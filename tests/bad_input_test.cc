@@ -533,7 +533,7 @@ TEST(BadInput, DeeplyNestedOrHugeBvhIsRejectedOrHandledWithoutRecursion) {
   // runs FK + a Jacobian.
   const auto legal = ReadBvhString(NestedBvh(999, 2), "legal.bvh");  // + End Site = 1000
   ASSERT_TRUE(legal.ok()) << legal.error();
-  const BvhSkeleton bs = MakeBvhSkeleton(*legal);
+  const FigureSkeleton bs = MakeFigureSkeleton(*legal);
   Kinematics kin(*bs.skeleton);
   kin.Update(bs.FrameConfiguration(*legal, 1));
   Eigen::MatrixXd J;

@@ -16,6 +16,7 @@
 #include <limits>
 #include <random>
 
+#include "character/figure.h"
 #include "skeleton/kinematics.h"
 #include "tests/support/test_support.h"
 
@@ -26,7 +27,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::string CmuPath() { return testing::DataPath("bvh_cmu/131_01.bvh"); }
 
-BvhClip LoadCmu() {
+Motion LoadCmu() {
   auto clip = ReadBvhFile(CmuPath(), BvhReadOptions::Cmu());
   EXPECT_TRUE(clip.ok()) << clip.error();
   return std::move(clip).value();
@@ -121,41 +122,41 @@ std::vector<Eigen::Matrix4d> RawForward(const RawBvh& raw, int f) {
 // ---- the CMU file ----------------------------------------------------------------------------
 
 TEST(Bvh, CmuFileParsesWithExpectedCounts) {
-  const BvhClip clip = LoadCmu();
+  const Motion clip = LoadCmu();
   EXPECT_EQ(clip.num_joints(), 31);
   EXPECT_EQ(clip.num_channels(), 96);
   EXPECT_EQ(clip.num_frames(), 994);
-  EXPECT_EQ(clip.motion.cols(), 96);
+  EXPECT_EQ(clip.values.cols(), 96);
   EXPECT_DOUBLE_EQ(clip.frame_time, 0.0083333);
   EXPECT_DOUBLE_EQ(clip.length_scale, kCmuLengthScale);
   EXPECT_NEAR(kCmuLengthScale, 0.0564444, 1e-7);
 
-  const BvhJoint& hips = clip.joints[0];
+  const MotionJoint& hips = clip.joints[0];
   EXPECT_EQ(hips.name, "Hips");
   EXPECT_EQ(hips.parent, -1);
-  const std::vector<BvhChannel> hips_channels = {BvhChannel::kXposition, BvhChannel::kYposition,
-                                                 BvhChannel::kZposition, BvhChannel::kZrotation,
-                                                 BvhChannel::kYrotation, BvhChannel::kXrotation};
+  const std::vector<MotionChannel> hips_channels = {MotionChannel::kXposition, MotionChannel::kYposition,
+                                                 MotionChannel::kZposition, MotionChannel::kZrotation,
+                                                 MotionChannel::kYrotation, MotionChannel::kXrotation};
   EXPECT_EQ(hips.channels, hips_channels);
   // First values of frame 0: "5.2300 16.9002 -33.8986 -5.4029 ..."
-  EXPECT_NEAR(clip.motion(0, 0), 5.23 * kCmuLengthScale, 1e-15);
-  EXPECT_NEAR(clip.motion(0, 1), 16.9002 * kCmuLengthScale, 1e-15);
-  EXPECT_NEAR(clip.motion(0, 3), -5.4029 * kPi / 180.0, 1e-15);
+  EXPECT_NEAR(clip.values(0, 0), 5.23 * kCmuLengthScale, 1e-15);
+  EXPECT_NEAR(clip.values(0, 1), 16.9002 * kCmuLengthScale, 1e-15);
+  EXPECT_NEAR(clip.values(0, 3), -5.4029 * kPi / 180.0, 1e-15);
 
   const auto knee = clip.FindJoint("LeftKnee");
   ASSERT_TRUE(knee);
-  const BvhJoint& k = clip.joints[*knee];
+  const MotionJoint& k = clip.joints[*knee];
   EXPECT_EQ(clip.joints[k.parent].name, "LeftHip");
-  EXPECT_EQ(k.offset_file, Eigen::Vector3d(2.49329, -6.85026, 0.0));
-  EXPECT_TRUE(k.offset_m.isApprox(k.offset_file * kCmuLengthScale, 1e-15));
+  // OFFSET 2.49329 -6.85026 0 in the file, times the CMU unit.
+  EXPECT_TRUE(k.offset_m.isApprox(Eigen::Vector3d(2.49329, -6.85026, 0.0) * kCmuLengthScale, 1e-15));
   const auto shoulder = clip.FindJoint("LeftShoulder");
   ASSERT_TRUE(shoulder);
-  const std::vector<BvhChannel> zxy = {BvhChannel::kZrotation, BvhChannel::kXrotation,
-                                       BvhChannel::kYrotation};
+  const std::vector<MotionChannel> zxy = {MotionChannel::kZrotation, MotionChannel::kXrotation,
+                                       MotionChannel::kYrotation};
   EXPECT_EQ(clip.joints[*shoulder].channels, zxy);
 
   int end_sites = 0, channels = 0;
-  for (const BvhJoint& j : clip.joints) {
+  for (const MotionJoint& j : clip.joints) {
     end_sites += j.end_m.has_value();
     EXPECT_EQ(j.first_channel, channels) << j.name;
     channels += static_cast<int>(j.channels.size());
@@ -166,11 +167,11 @@ TEST(Bvh, CmuFileParsesWithExpectedCounts) {
 }
 
 TEST(Bvh, ReadWriteReadGivesTheSameClip) {
-  const BvhClip a = LoadCmu();
+  const Motion a = LoadCmu();
   const std::string text = WriteBvhString(a);
   const auto b_or = ReadBvhString(text, "written.bvh", BvhReadOptions::Cmu());
   ASSERT_TRUE(b_or.ok()) << b_or.error();
-  const BvhClip& b = *b_or;
+  const Motion& b = *b_or;
   ASSERT_EQ(b.num_joints(), a.num_joints());
   for (int i = 0; i < a.num_joints(); ++i) {
     SCOPED_TRACE(a.joints[i].name);
@@ -179,16 +180,15 @@ TEST(Bvh, ReadWriteReadGivesTheSameClip) {
     EXPECT_EQ(b.joints[i].channels, a.joints[i].channels);
     EXPECT_EQ(b.joints[i].first_channel, a.joints[i].first_channel);
     EXPECT_LT((b.joints[i].offset_m - a.joints[i].offset_m).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((b.joints[i].offset_file - a.joints[i].offset_file).cwiseAbs().maxCoeff(), 1e-12);
     ASSERT_EQ(b.joints[i].end_m.has_value(), a.joints[i].end_m.has_value());
     if (a.joints[i].end_m) {
       EXPECT_LT((*b.joints[i].end_m - *a.joints[i].end_m).cwiseAbs().maxCoeff(), 1e-12);
     }
   }
   EXPECT_DOUBLE_EQ(b.frame_time, a.frame_time);
-  ASSERT_EQ(b.motion.rows(), a.motion.rows());
-  ASSERT_EQ(b.motion.cols(), a.motion.cols());
-  EXPECT_LT((b.motion - a.motion).cwiseAbs().maxCoeff(), 1e-9);
+  ASSERT_EQ(b.values.rows(), a.values.rows());
+  ASSERT_EQ(b.values.cols(), a.values.cols());
+  EXPECT_LT((b.values - a.values).cwiseAbs().maxCoeff(), 1e-9);
   // Values are written as in the source ("5.23", not "5.2299999999999995").
   EXPECT_NE(text.find("\n5.23 16.9002 -33.8986 -5.4029 "), std::string::npos);
   // Writing again is a fixed point.
@@ -201,24 +201,24 @@ TEST(Bvh, ReadWriteReadGivesTheSameClip) {
   ASSERT_TRUE(written.ok()) << written.error();
   const auto c = ReadBvhFile(path, BvhReadOptions::Cmu());
   ASSERT_TRUE(c.ok()) << c.error();
-  EXPECT_LT((c->motion - a.motion).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((c->values - a.values).cwiseAbs().maxCoeff(), 1e-9);
   std::filesystem::remove(path);
 }
 
 TEST(Bvh, SkeletonMapsChannelsToDofs) {
-  const BvhClip clip = LoadCmu();
-  const BvhSkeleton bs = MakeBvhSkeleton(clip);
+  const Motion clip = LoadCmu();
+  const FigureSkeleton bs = MakeFigureSkeleton(clip);
   const Skeleton& sk = *bs.skeleton;
   EXPECT_EQ(sk.num_dofs(), 96);
   EXPECT_EQ(sk.num_joints(), 31);
   ASSERT_EQ(bs.dof_of_channel.size(), 96u);
   ASSERT_EQ(bs.channel_of_dof.size(), 96u);
   for (int c = 0; c < 96; ++c) EXPECT_EQ(bs.channel_of_dof[bs.dof_of_channel[c]], c);
-  for (const BvhJoint& j : clip.joints) {
+  for (const MotionJoint& j : clip.joints) {
     for (size_t k = 0; k < j.channels.size(); ++k) {
       const int dof = bs.dof_of_channel[j.first_channel + k];
-      EXPECT_EQ(sk.dof_name(dof), j.name + "_" + BvhChannelName(j.channels[k]));
-      EXPECT_EQ(sk.dof_is_translation(dof), IsBvhPositionChannel(j.channels[k]));
+      EXPECT_EQ(sk.dof_name(dof), j.name + "_" + MotionChannelName(j.channels[k]));
+      EXPECT_EQ(sk.dof_is_translation(dof), IsPositionChannel(j.channels[k]));
       EXPECT_EQ(sk.lower_limits()[dof], -std::numeric_limits<double>::infinity());
     }
   }
@@ -229,16 +229,16 @@ TEST(Bvh, SkeletonMapsChannelsToDofs) {
   EXPECT_TRUE(sk.FindFrame("world"));
 
   // θ of a frame, and back.
-  BvhClip edited = clip;
+  Motion edited = clip;
   Eigen::VectorXd q = bs.FrameConfiguration(clip, 7);
-  EXPECT_EQ(q[sk.GetDof("Hips_Xposition")], clip.motion(7, 0));
-  EXPECT_EQ(q[sk.GetDof("Hips_Xrotation")], clip.motion(7, 5));
+  EXPECT_EQ(q[sk.GetDof("Hips_Xposition")], clip.values(7, 0));
+  EXPECT_EQ(q[sk.GetDof("Hips_Xrotation")], clip.values(7, 5));
   q[sk.GetDof("LeftKnee_Xrotation")] = 0.25;
   bs.SetFrameConfiguration(q, 7, &edited);
   const int knee = *clip.FindJoint("LeftKnee");
-  EXPECT_EQ(edited.motion(7, clip.joints[knee].first_channel + 2), 0.25);  // Z Y X: X is third
+  EXPECT_EQ(edited.values(7, clip.joints[knee].first_channel + 2), 0.25);  // Z Y X: X is third
   EXPECT_EQ(bs.FrameConfiguration(edited, 7), q);
-  EXPECT_EQ(edited.motion.row(6), clip.motion.row(6));
+  EXPECT_EQ(edited.values.row(6), clip.values.row(6));
   EXPECT_THROW(bs.FrameConfiguration(clip, 994), std::invalid_argument);
   EXPECT_THROW(bs.FrameConfiguration(clip, -1), std::invalid_argument);
   EXPECT_THROW(bs.SetFrameConfiguration(Eigen::VectorXd::Zero(3), 0, &edited),
@@ -247,8 +247,8 @@ TEST(Bvh, SkeletonMapsChannelsToDofs) {
 }
 
 TEST(Bvh, FirstFrameIsAPlausibleHuman) {
-  const BvhClip clip = LoadCmu();
-  const BvhSkeleton bs = MakeBvhSkeleton(clip);
+  const Motion clip = LoadCmu();
+  const FigureSkeleton bs = MakeFigureSkeleton(clip);
   const Skeleton& sk = *bs.skeleton;
   Kinematics kin(sk);
   kin.Update(bs.FrameConfiguration(clip, 0));
@@ -283,8 +283,8 @@ TEST(Bvh, FirstFrameIsAPlausibleHuman) {
 }
 
 TEST(Bvh, SkeletonFkMatchesIndependentBvhFk) {
-  const BvhClip clip = LoadCmu();
-  const BvhSkeleton bs = MakeBvhSkeleton(clip);
+  const Motion clip = LoadCmu();
+  const FigureSkeleton bs = MakeFigureSkeleton(clip);
   const Skeleton& sk = *bs.skeleton;
   Kinematics kin(sk);
   const RawBvh raw = ReadRaw(CmuPath());
@@ -321,7 +321,7 @@ TEST(Bvh, PositionChannelsActAlongParentAxesWhateverTheirPlace) {
       "MOTION\nFrames: 1\nFrame Time: 0.04\n90 2 0 -90\n";
   const auto clip = ReadBvhString(text, "small.bvh");
   ASSERT_TRUE(clip.ok()) << clip.error();
-  const BvhSkeleton bs = MakeBvhSkeleton(*clip);
+  const FigureSkeleton bs = MakeFigureSkeleton(*clip);
   const Skeleton& sk = *bs.skeleton;
   EXPECT_EQ(sk.joint(sk.GetJoint("A")).type, JointType::kChannels);
   EXPECT_EQ(sk.joint(sk.GetJoint("B")).type, JointType::kChannels);
@@ -346,7 +346,7 @@ TEST(Bvh, RotationChannelsComposeIntrinsicallyInListedOrder) {
       "\tEnd Site\n\t{\n\t\tOFFSET 0 0 1\n\t}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n90 90\n";
   const auto clip = ReadBvhString(text, "xy.bvh", BvhReadOptions{0.5});
   ASSERT_TRUE(clip.ok()) << clip.error();
-  const BvhSkeleton bs = MakeBvhSkeleton(*clip);
+  const FigureSkeleton bs = MakeFigureSkeleton(*clip);
   Kinematics kin(*bs.skeleton);
   kin.Update(bs.FrameConfiguration(*clip, 0));
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()) *
@@ -375,13 +375,13 @@ TEST(Bvh, AcceptsLayoutVariants) {
   EXPECT_EQ(clip->joints[2].parent, -1);
   EXPECT_EQ(clip->joints[0].offset_m, Eigen::Vector3d(1, 0.5, 0.2));
   EXPECT_EQ(clip->num_frames(), 2);
-  EXPECT_DOUBLE_EQ(clip->motion(1, 2), 6 * kPi / 180);
-  const BvhSkeleton bs = MakeBvhSkeleton(*clip);
+  EXPECT_DOUBLE_EQ(clip->values(1, 2), 6 * kPi / 180);
+  const FigureSkeleton bs = MakeFigureSkeleton(*clip);
   EXPECT_EQ(bs.skeleton->joint(bs.skeleton->GetJoint("Fixed Joint")).type, JointType::kFixed);
   const auto again = ReadBvhString(WriteBvhString(*clip), "again.bvh");
   ASSERT_TRUE(again.ok()) << again.error();
   EXPECT_EQ(again->num_joints(), 3);
-  EXPECT_LT((again->motion - clip->motion).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((again->values - clip->values).cwiseAbs().maxCoeff(), 1e-12);
 
   const std::string no_frames =
       "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 0\n"
@@ -389,7 +389,7 @@ TEST(Bvh, AcceptsLayoutVariants) {
   const auto empty = ReadBvhString(no_frames, "empty.bvh");
   ASSERT_TRUE(empty.ok()) << empty.error();
   EXPECT_EQ(empty->num_frames(), 0);
-  EXPECT_EQ(empty->motion.cols(), 1);
+  EXPECT_EQ(empty->values.cols(), 1);
 }
 
 TEST(Bvh, DeepButLegalHierarchyBuildsWithoutRecursion) {
@@ -406,7 +406,7 @@ TEST(Bvh, DeepButLegalHierarchyBuildsWithoutRecursion) {
   const auto clip = ReadBvhString(text, "deep.bvh");
   ASSERT_TRUE(clip.ok()) << clip.error();
   EXPECT_EQ(clip->num_joints(), depth);
-  const BvhSkeleton bs = MakeBvhSkeleton(*clip);
+  const FigureSkeleton bs = MakeFigureSkeleton(*clip);
   Kinematics kin(*bs.skeleton);
   kin.Update(bs.FrameConfiguration(*clip, 0));
   EXPECT_NEAR(kin.FramePosition(bs.skeleton->GetFrame("j999")).y(), 1.0, 1e-9);
@@ -586,12 +586,12 @@ TEST(BvhErrors, GarbageNeverCrashes) {
 TEST(BvhWriter, RejectsInconsistentClips) {
   const auto clip_or = ReadBvhString(SmallFile(), "ok.bvh");
   ASSERT_TRUE(clip_or.ok());
-  BvhClip bad = *clip_or;
-  bad.motion.resize(2, 3);
-  bad.motion.setZero();
+  Motion bad = *clip_or;
+  bad.values.resize(2, 3);
+  bad.values.setZero();
   EXPECT_THROW(WriteBvhString(bad), std::invalid_argument);
   bad = *clip_or;
-  bad.motion(0, 0) = std::nan("");
+  bad.values(0, 0) = std::nan("");
   EXPECT_THROW(WriteBvhString(bad), std::invalid_argument);
   bad = *clip_or;
   bad.joints[1].parent = 1;
@@ -606,9 +606,9 @@ TEST(BvhWriter, RejectsInconsistentClips) {
   bad.length_scale = 0;
   EXPECT_THROW(WriteBvhString(bad), std::invalid_argument);
   EXPECT_THROW(WriteBvhString(*clip_or, BvhWriteOptions{0}), std::invalid_argument);
-  BvhSkeletonOptions clash;
+  FigureSkeletonOptions clash;
   clash.world_link = "Hips";
-  EXPECT_THROW(MakeBvhSkeleton(*clip_or, clash), std::invalid_argument);
+  EXPECT_THROW(MakeFigureSkeleton(*clip_or, clash), std::invalid_argument);
   const auto unwritable = WriteBvhFile(*clip_or, "/nonexistent/dir/out.bvh");
   ASSERT_FALSE(unwritable.ok());
   EXPECT_NE(unwritable.error().find("/nonexistent/dir/out.bvh"), std::string::npos);

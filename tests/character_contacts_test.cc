@@ -1,12 +1,12 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Foot-contact detection (io/foot_contacts.h) on synthetic trajectories with known contacts.
+// Foot-contact detection (character/foot_contacts.h) on synthetic trajectories with known contacts.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "io/foot_contacts.h"
+#include "character/foot_contacts.h"
 
 namespace ikopt {
 namespace {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "io/bvh.h"
 #include "io/bvh_limits.h"
 #include "tests/support/test_support.h"
 
@@ -28,7 +29,7 @@ class CmuLimitsTest : public ::testing::Test {
     auto r = ParseBvhLimits(text, "lim.json", clip_);
     return r.ok() ? "" : r.error();
   }
-  BvhClip clip_;
+  Motion clip_;
 };
 
 TEST_F(CmuLimitsTest, ShippedFileParsesAndIsPlausible) {
@@ -37,13 +38,13 @@ TEST_F(CmuLimitsTest, ShippedFileParsesAndIsPlausible) {
   EXPECT_FALSE(lim->comment.empty());
   EXPECT_GT(lim->limits.size(), 60u);
   bool knee = false;
-  for (const BvhChannelLimit& l : lim->limits) {
+  for (const ChannelLimit& l : lim->limits) {
     EXPECT_LT(l.lower, l.upper) << l.joint;
     EXPECT_NE(l.joint, "Hips") << "the floating root has no limits";
     // No joint rotates more than a full turn either way.
     EXPECT_GE(l.lower, -M_PI - 1e-12) << l.joint;
     EXPECT_LE(l.upper, M_PI + 1e-12) << l.joint;
-    if (l.joint == "LeftKnee" && l.channel == BvhChannel::kXrotation) {
+    if (l.joint == "LeftKnee" && l.channel == MotionChannel::kXrotation) {
       knee = true;
       EXPECT_NEAR(l.upper, 155.0 * M_PI / 180.0, 1e-12);  // degrees in the file, radians here
       EXPECT_NEAR(l.lower, -10.0 * M_PI / 180.0, 1e-12);
@@ -55,13 +56,13 @@ TEST_F(CmuLimitsTest, ShippedFileParsesAndIsPlausible) {
 TEST_F(CmuLimitsTest, ShippedLimitsContainTheWholeClip) {
   auto lim = ReadBvhLimitsFile(CmuLimitsPath(), clip_);
   ASSERT_TRUE(lim.ok()) << lim.error();
-  for (const BvhChannelLimit& l : lim->limits) {
-    const BvhJoint& j = clip_.joints[*clip_.FindJoint(l.joint)];
+  for (const ChannelLimit& l : lim->limits) {
+    const MotionJoint& j = clip_.joints[*clip_.FindJoint(l.joint)];
     for (size_t k = 0; k < j.channels.size(); ++k) {
       if (j.channels[k] != l.channel) continue;
-      const auto col = clip_.motion.col(j.first_channel + static_cast<int>(k));
-      EXPECT_GE(col.minCoeff(), l.lower) << l.joint << " " << BvhChannelName(l.channel);
-      EXPECT_LE(col.maxCoeff(), l.upper) << l.joint << " " << BvhChannelName(l.channel);
+      const auto col = clip_.values.col(j.first_channel + static_cast<int>(k));
+      EXPECT_GE(col.minCoeff(), l.lower) << l.joint << " " << MotionChannelName(l.channel);
+      EXPECT_LE(col.maxCoeff(), l.upper) << l.joint << " " << MotionChannelName(l.channel);
     }
   }
 }
@@ -71,9 +72,9 @@ TEST_F(CmuLimitsTest, AppliedAsBoundsOnTheChannelDofs) {
       "{\"LeftKnee\": {\"Xrotation\": [-5, 150]}, \"Hips\": {\"Yposition\": [0.3, null]}}",
       "lim.json", clip_);
   ASSERT_TRUE(lim.ok()) << lim.error();
-  const BvhSkeleton bvh = MakeBvhSkeleton(clip_);
+  const FigureSkeleton bvh = MakeFigureSkeleton(clip_);
   JointBounds bounds(*bvh.skeleton);
-  ApplyBvhLimits(*lim, bvh, &bounds);
+  ApplyFigureLimits(*lim, bvh, &bounds);
   const int knee = bvh.skeleton->GetDof("LeftKnee_Xrotation");
   EXPECT_NEAR(bounds.lower()[knee], -5.0 * M_PI / 180.0, 1e-15);
   EXPECT_NEAR(bounds.upper()[knee], 150.0 * M_PI / 180.0, 1e-15);

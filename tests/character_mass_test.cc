@@ -1,19 +1,20 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Mass estimates of BVH figures (io/bvh_mass.h): the de Leva table on the CMU skeleton, the
-// length fallback, and the massed skeleton being the same skeleton as MakeBvhSkeleton's.
+// Mass estimates of BVH figures (character/figure_masses.h): the de Leva table on the CMU skeleton, the
+// length fallback, and the massed skeleton being the same skeleton as MakeFigureSkeleton's.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "io/bvh_mass.h"
+#include "character/figure_masses.h"
+#include "io/bvh.h"
 #include "skeleton/kinematics.h"
 #include "tests/support/test_support.h"
 
 namespace ikopt {
 namespace {
 
-BvhClip Cmu() {
+Motion Cmu() {
   auto clip = ReadBvhFile(testing::DataPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
   EXPECT_TRUE(clip.ok()) << clip.error();
   return clip.value();
@@ -21,7 +22,7 @@ BvhClip Cmu() {
 
 // A three-joint chain with names the table does not know: root (zero-length bone) → a (bone 0.3
 // m) → b (End Site 0.1 m).
-BvhClip Unknown() {
+Motion Unknown() {
   const std::string text =
       "HIERARCHY\nROOT root\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition "
       "Zrotation Yrotation Xrotation\n JOINT a\n {\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation "
@@ -35,7 +36,7 @@ BvhClip Unknown() {
 
 TEST(BvhMass, CmuTableFractionsSumToOne) {
   double sum = 0.0;
-  for (const BvhSegmentMass& row : CmuSegmentMassTable()) {
+  for (const SegmentMass& row : CmuSegmentMassTable()) {
     EXPECT_GE(row.mass_fraction, 0.0) << row.joint;
     EXPECT_GE(row.com_fraction, 0.0) << row.joint;
     EXPECT_LE(row.com_fraction, 1.0) << row.joint;
@@ -45,14 +46,14 @@ TEST(BvhMass, CmuTableFractionsSumToOne) {
 }
 
 TEST(BvhMass, CmuFigureUsesTheTableForEveryBone) {
-  const BvhClip clip = Cmu();
-  BvhMassOptions opt;
+  const Motion clip = Cmu();
+  FigureMassOptions opt;
   opt.total_mass_kg = 80.0;
-  const std::vector<BvhBoneMass> m = EstimateBvhMasses(clip, opt);
+  const std::vector<BoneMass> m = EstimateFigureMasses(clip, opt);
   ASSERT_EQ(static_cast<int>(m.size()), clip.num_joints());
   double total = 0.0;
   for (int i = 0; i < clip.num_joints(); ++i) {
-    EXPECT_EQ(m[i].source, BvhMassSource::kTable) << clip.joints[i].name;
+    EXPECT_EQ(m[i].source, MassSource::kTable) << clip.joints[i].name;
     total += m[i].inertial.mass;
   }
   EXPECT_NEAR(total, 80.0, 1e-9);
@@ -73,20 +74,20 @@ TEST(BvhMass, CmuFigureUsesTheTableForEveryBone) {
 }
 
 TEST(BvhMass, BoneVectorIsTheFarthestChildOrEndSite) {
-  const BvhClip clip = Unknown();
-  const std::vector<Eigen::Vector3d> b = BvhBoneVectors(clip);
+  const Motion clip = Unknown();
+  const std::vector<Eigen::Vector3d> b = BoneVectors(clip);
   EXPECT_TRUE(b[0].isZero());                                      // child a at the origin
   EXPECT_TRUE(b[1].isApprox(Eigen::Vector3d(0, -0.3, 0), 1e-15));  // child b
   EXPECT_TRUE(b[2].isApprox(Eigen::Vector3d(0, -0.1, 0), 1e-15));  // End Site
 }
 
 TEST(BvhMass, UnknownNamesFallBackToBoneLength) {
-  const BvhClip clip = Unknown();
-  BvhMassOptions opt;
+  const Motion clip = Unknown();
+  FigureMassOptions opt;
   opt.total_mass_kg = 10.0;
-  const std::vector<BvhBoneMass> m = EstimateBvhMasses(clip, opt);
+  const std::vector<BoneMass> m = EstimateFigureMasses(clip, opt);
   // Bones 0, 0.3 and 0.1 m: masses 0, 7.5 and 2.5 kg at the bone midpoints.
-  EXPECT_EQ(m[1].source, BvhMassSource::kLengthFallback);
+  EXPECT_EQ(m[1].source, MassSource::kLengthFallback);
   EXPECT_NEAR(m[0].inertial.mass, 0.0, 1e-12);
   EXPECT_NEAR(m[1].inertial.mass, 7.5, 1e-12);
   EXPECT_NEAR(m[2].inertial.mass, 2.5, 1e-12);
@@ -94,26 +95,26 @@ TEST(BvhMass, UnknownNamesFallBackToBoneLength) {
 }
 
 TEST(BvhMass, MixedNamesShareWhatTheTableLeaves) {
-  const BvhClip clip = Unknown();
-  BvhMassOptions opt;
+  const Motion clip = Unknown();
+  FigureMassOptions opt;
   opt.total_mass_kg = 10.0;
   opt.table = {{"a", 0.6, 0.5, "custom"}};
-  const std::vector<BvhBoneMass> m = EstimateBvhMasses(clip, opt);
+  const std::vector<BoneMass> m = EstimateFigureMasses(clip, opt);
   EXPECT_NEAR(m[1].inertial.mass, 6.0, 1e-12);  // the table row
-  EXPECT_EQ(m[1].source, BvhMassSource::kTable);
+  EXPECT_EQ(m[1].source, MassSource::kTable);
   // root (length 0) and b (0.1 m) share the remaining 40 % by length: b gets all of it.
   EXPECT_NEAR(m[0].inertial.mass, 0.0, 1e-12);
   EXPECT_NEAR(m[2].inertial.mass, 4.0, 1e-12);
 }
 
 TEST(BvhMass, BadOptionsNameTheField) {
-  const BvhClip clip = Unknown();
-  BvhMassOptions opt;
+  const Motion clip = Unknown();
+  FigureMassOptions opt;
   opt.total_mass_kg = -1.0;
   EXPECT_THROW(
       {
         try {
-          (void)EstimateBvhMasses(clip, opt);
+          (void)EstimateFigureMasses(clip, opt);
         } catch (const std::invalid_argument& e) {
           EXPECT_NE(std::string(e.what()).find("total_mass_kg"), std::string::npos);
           throw;
@@ -122,17 +123,17 @@ TEST(BvhMass, BadOptionsNameTheField) {
       std::invalid_argument);
   opt = {};
   opt.table = {{"a", 0.7, 0.5, ""}, {"b", 0.7, 0.5, ""}};
-  EXPECT_THROW((void)EstimateBvhMasses(clip, opt), std::invalid_argument);
+  EXPECT_THROW((void)EstimateFigureMasses(clip, opt), std::invalid_argument);
   opt.table = {{"a", 0.2, 1.5, ""}};
-  EXPECT_THROW((void)EstimateBvhMasses(clip, opt), std::invalid_argument);
+  EXPECT_THROW((void)EstimateFigureMasses(clip, opt), std::invalid_argument);
   opt.table = {{"a", 0.2, 0.5, ""}, {"a", 0.2, 0.5, ""}};
-  EXPECT_THROW((void)EstimateBvhMasses(clip, opt), std::invalid_argument);
+  EXPECT_THROW((void)EstimateFigureMasses(clip, opt), std::invalid_argument);
 }
 
 TEST(BvhMass, MassedSkeletonIsTheBvhSkeletonWithMasses) {
-  const BvhClip clip = Cmu();
-  const BvhSkeleton plain = MakeBvhSkeleton(clip);
-  const BvhSkeleton massed = MakeBvhSkeletonWithMasses(clip);
+  const Motion clip = Cmu();
+  const FigureSkeleton plain = MakeFigureSkeleton(clip);
+  const FigureSkeleton massed = MakeFigureSkeletonWithMasses(clip);
   const Skeleton& a = *plain.skeleton;
   const Skeleton& b = *massed.skeleton;
   ASSERT_EQ(a.num_dofs(), b.num_dofs());

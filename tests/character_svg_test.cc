@@ -1,14 +1,14 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Stick-figure SVG renders (io/stick_figure_svg.h, io/solve_svg.h): the right number of bones,
+// Stick-figure SVG renders (render/stick_figure.h, render/solve_picture.h): the right number of bones,
 // markers, polygons and guides; well-formed (balanced tags, escaped text); errors name fields.
 #include <gtest/gtest.h>
 
 #include <regex>
 #include <stdexcept>
 
-#include "io/solve_svg.h"
-#include "io/stick_figure_svg.h"
+#include "render/solve_picture.h"
+#include "render/stick_figure.h"
 #include "objectives/direction_goal.h"
 #include "objectives/position_goal.h"
 #include "solver/solver.h"

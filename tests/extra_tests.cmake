@@ -94,8 +94,10 @@ if(TARGET ikopt)
   if(IKOPT_SANITIZE)
     set(_install_flags "-fsanitize=${IKOPT_SANITIZE}")
   endif()
+  string(REPLACE ";" "|" _internal_headers "${IKOPT_INTERNAL_HEADERS}")
   add_test(NAME install.link_as_backend
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      "-DINTERNAL_HEADERS=${_internal_headers}"
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
       -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${_install_flags}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

@@ -19,11 +19,36 @@ endfunction()
 
 run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}" --config "${CONFIG}")
 # The headers keep the tree's include paths under include/ikopt/<module>/.
-foreach(h solver/solver.h io/urdf_loader.h objectives/pose_goal.h skeleton/skeleton.h)
+foreach(h solver/solver.h io/urdf_loader.h objectives/pose_goal.h skeleton/skeleton.h
+          character/motion_edit.h render/svg.h common/expected.h)
   if(NOT EXISTS "${prefix}/include/ikopt/${h}")
     message(FATAL_ERROR "installed header missing: include/ikopt/${h}")
   endif()
 endforeach()
+# Only the public API is installed: no internal header (backends, the private JSON layer, ...;
+# CMakeLists.txt's IKOPT_PUBLIC_HEADERS decides), and every header an installed header includes
+# is installed too, so a consumer never needs the source tree.
+string(REPLACE "|" ";" internal "${INTERNAL_HEADERS}")
+list(LENGTH internal n_internal)
+if(n_internal EQUAL 0)
+  message(FATAL_ERROR "no internal headers passed (-DINTERNAL_HEADERS): the check would be empty")
+endif()
+foreach(h ${internal})
+  if(EXISTS "${prefix}/include/ikopt/${h}")
+    message(FATAL_ERROR "internal header installed: include/ikopt/${h}")
+  endif()
+endforeach()
+file(GLOB_RECURSE installed RELATIVE "${prefix}/include/ikopt" "${prefix}/include/ikopt/*.h")
+foreach(h ${installed})
+  file(STRINGS "${prefix}/include/ikopt/${h}" includes REGEX "^#include \"[^\"]+\"")
+  foreach(line ${includes})
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" inc "${line}")
+    if(NOT EXISTS "${prefix}/include/ikopt/${inc}")
+      message(FATAL_ERROR "installed header ${h} includes ${inc}, which is not installed")
+    endif()
+  endforeach()
+endforeach()
+message(STATUS "installed headers: ${installed}")
 # No installed header may include a backend (Ceres, NLopt) or nlohmann_json, except the
 # explicitly opt-in headers documented as needing Ceres (listed here).
 set(opt_in_headers objectives/autodiff_goal.h)

@@ -1,7 +1,7 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // SvgWriter: escaping, well-formed output (checked by a minimal XML tag parser), the shapes.
-#include "io/svg.h"
+#include "render/svg.h"
 
 #include <gtest/gtest.h>
 
@@ -145,20 +145,10 @@ TEST(SvgWriter, NonFiniteNumbersStayWellFormedAndSinglePointPolylineIsDropped) {
   EXPECT_EQ(SvgWriter::Num(1234567.0), "1.23457e+06");
 }
 
-TEST(SvgWriter, RejectsBadSizeAndReportsUnwritableFile) {
+TEST(SvgWriter, RejectsBadSize) {
   EXPECT_THROW(SvgWriter(0, 10), std::invalid_argument);
   EXPECT_THROW(SvgWriter(10, std::nan("")), std::invalid_argument);
-  SvgWriter svg(10, 10);
-  const auto bad = svg.WriteFile("/nonexistent-dir/x.svg");
-  EXPECT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().find("/nonexistent-dir/x.svg"), std::string::npos);
-  const std::string path = std::string(IKOPT_BINARY_DIR) + "/svg_test_out.svg";
-  ASSERT_TRUE(svg.WriteFile(path).ok());
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  EXPECT_EQ(ss.str(), svg.str());
-  std::remove(path.c_str());
+  EXPECT_THROW(SvgWriter(-1, 10), std::invalid_argument);
 }
 
 }  // namespace

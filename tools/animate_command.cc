@@ -2,8 +2,8 @@
 //
 // `ikopt animate --bvh FILE --goals FILE.json --out FILE.bvh [--limits FILE.json]
 //                [--stats FILE.csv] [--svg FILE] [--frames a,b,c] [--solver NAME]`:
-// edits a BVH clip frame by frame with whole-figure IK (io/animation.h; goal-file format in
-// docs/character.md).
+// edits a BVH clip frame by frame with whole-figure IK (character/motion_edit.h; goal-file format
+// in docs/character.md).
 //
 // Nothing is written half-way: every output (BVH, CSV, SVG) is computed in memory first and only
 // then written, each to a temporary file renamed into place (io/atomic_file.h); any bad input
@@ -16,12 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "io/animation.h"
+#include "character/figure.h"
+#include "character/motion_edit.h"
 #include "io/animation_file.h"
-#include "io/animation_svg.h"
+#include "io/animation_stats.h"
 #include "io/atomic_file.h"
 #include "io/bvh.h"
 #include "io/bvh_limits.h"
+#include "render/motion_edit_picture.h"
 #include "skeleton/kinematics.h"
 #include "solver/solver.h"
 #include "tools/cli_support.h"
@@ -65,7 +67,7 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 // Largest slide (m) over the contacts of a foot_lock point, on a clip.
-double MaxSlide(const BvhClip& clip, const BvhSkeleton& bvh, FrameId frame,
+double MaxSlide(const Motion& clip, const FigureSkeleton& bvh, FrameId frame,
                 const Eigen::Vector3d& p, const std::vector<ContactInterval>& contacts) {
   Kinematics kin(*bvh.skeleton);
   std::vector<Eigen::Vector3d> traj(clip.num_frames());
@@ -83,7 +85,7 @@ void RunAnimate(const AnimateCliOptions& opt) {
   if (!spec.ok()) throw CommandError("--goals " + spec.error());
   BvhReadOptions read;
   read.length_scale = spec->bvh_scale;
-  Expected<BvhClip> clip = ReadBvhFile(opt.bvh_path, read);
+  Expected<Motion> clip = ReadBvhFile(opt.bvh_path, read);
   if (!clip.ok()) throw CommandError("--bvh " + clip.error());
   if (clip->num_frames() == 0) {
     throw CommandError("--bvh " + opt.bvh_path + ": the clip has no frames (Frames: 0)");
@@ -96,7 +98,7 @@ void RunAnimate(const AnimateCliOptions& opt) {
     throw CommandError("--solver " + opt.solver + ": unknown solver (known: " + known + ")");
   }
   if (!opt.limits_path.empty()) {
-    Expected<BvhLimits> lim = ReadBvhLimitsFile(opt.limits_path, clip.value());
+    Expected<FigureLimits> lim = ReadBvhLimitsFile(opt.limits_path, clip.value());
     if (!lim.ok()) throw CommandError("--limits " + lim.error());
     aopt.limits = lim.value();
   }
@@ -165,7 +167,7 @@ void RunAnimate(const AnimateCliOptions& opt) {
     std::cout << "\nfoot locks (slide = largest distance from where a contact began):\n";
     TextTable t({"goal", "frame", "contacts", "frames in contact", "max slide source (mm)",
                  "max slide output (mm)"});
-    const BvhSkeleton src = MakeBvhSkeleton(clip.value());
+    const FigureSkeleton src = MakeFigureSkeleton(clip.value());
     for (const auto& [g, contacts] : r.contacts) {
       const AnimationGoal& goal = spec->goals[g];
       const FrameId f = src.skeleton->GetFrame(goal.frame);

@@ -22,7 +22,7 @@ void AddInfoCommand(CLI::App& app);
 void AddSolveCommand(CLI::App& app);
 
 /// `ikopt animate`: edits a BVH clip frame by frame with whole-figure IK
-/// (tools/animate_command.cc, io/animation.h).
+/// (tools/animate_command.cc, character/motion_edit.h).
 void AddAnimateCommand(CLI::App& app);
 
 /// `ikopt bench`: solve rate and time, TRAC-IK protocol, KDL side by side

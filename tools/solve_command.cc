@@ -2,7 +2,7 @@
 //
 // `ikopt solve [--model FILE] [--floating-base] --goals FILE.json [--seed FILE.json]
 //              [--solver NAME] [--out FILE.json] [--svg FILE]`: solves a goal file (docs/goals.md)
-//              on a model; --svg draws the seed and solved poses (io/solve_svg.h).
+//              on a model; --svg draws the seed and solved poses (render/solve_picture.h).
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,7 +12,7 @@
 
 #include "io/atomic_file.h"
 #include "io/goal_file.h"
-#include "io/solve_svg.h"
+#include "render/solve_picture.h"
 #include "solver/solver.h"
 #include "tools/cli_support.h"
 #include "tools/commands.h"

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/bvh_mass.h"
-#include "io/stick_figure_svg.h"
+#include "character/figure_masses.h"
+#include "render/stick_figure.h"
 #include "objectives/convex_hull.h"
 #include "objectives/direction_goal.h"
 #include "objectives/distance_goal.h"
@@ -46,7 +46,7 @@ SolverOptions CaseOptions() {
 // stand (none of the cases moves them), seeded with the standing pose.
 Problem MakeProblem(const Figure& f) {
   Problem p(f.bvh.skeleton);
-  ApplyBvhLimits(f.limits, f.bvh, &p.bounds());
+  ApplyFigureLimits(f.limits, f.bvh, &p.bounds());
   const Skeleton& sk = *f.bvh.skeleton;
   for (const char* j : {"lhand", "rhand", "LFingers", "RFingers", "LThumb", "RThumb", "LeftToe",
                         "RightToe", "LHipJoint", "RHipJoint"}) {
@@ -174,7 +174,7 @@ Figure LoadFigure(const std::string& bvh_path, const std::string& limits_path) {
   auto lim = ReadBvhLimitsFile(limits_path, f.clip);
   if (!lim.ok()) throw std::runtime_error(lim.error());
   f.limits = lim.value();
-  f.bvh = MakeBvhSkeletonWithMasses(f.clip);
+  f.bvh = MakeFigureSkeletonWithMasses(f.clip);
   f.q_stand = f.bvh.FrameConfiguration(f.clip, 0);
   const Skeleton& sk = *f.bvh.skeleton;
   f.q_stand[sk.GetDof("Hips_Xposition")] = 0.0;
@@ -348,7 +348,7 @@ CaseResult LegLength(const Figure& f) {
   const double wanted = 0.62;
   const int knee = sk.GetDof("LeftKnee_Xrotation");
   Problem p(f.bvh.skeleton);
-  ApplyBvhLimits(f.limits, f.bvh, &p.bounds());
+  ApplyFigureLimits(f.limits, f.bvh, &p.bounds());
   for (int d = 0; d < sk.num_dofs(); ++d) {
     if (d != knee) p.bounds().Lock(sk, sk.dof_name(d), f.q_stand[d]);
   }
@@ -365,8 +365,8 @@ CaseResult LegLength(const Figure& f) {
   // ankle sits at R_z(z) R_y(y) R_x(θ) b (channels Z Y X, b the ankle OFFSET); the hip → knee
   // vector a (the knee OFFSET) is fixed in the hip frame, which the knee frame shares up to the
   // knee rotation, so d(θ) = |a + R_z R_y R_x(θ) b|. Bisection on θ over the knee's limits.
-  const BvhJoint& kj = f.clip.joints[*f.clip.FindJoint("LeftKnee")];
-  const BvhJoint& aj = f.clip.joints[*f.clip.FindJoint("LeftAnkle")];
+  const MotionJoint& kj = f.clip.joints[*f.clip.FindJoint("LeftKnee")];
+  const MotionJoint& aj = f.clip.joints[*f.clip.FindJoint("LeftAnkle")];
   const Eigen::Vector3d a = kj.offset_m, b = aj.offset_m;
   const double qz = f.q_stand[sk.GetDof("LeftKnee_Zrotation")];
   const double qy = f.q_stand[sk.GetDof("LeftKnee_Yrotation")];

@@ -16,7 +16,7 @@
 //              (distance goal), every other channel locked; checked against an independent
 //              bisection on the leg's own geometry.
 // Each case returns its problems, results and checks, and a stick-figure SVG
-// (io/stick_figure_svg.h). Used by examples/character/main.cc (the program) and by
+// (render/stick_figure.h). Used by examples/character/main.cc (the program) and by
 // tests/character_cases_test.cc (which writes the SVGs into docs/img/).
 #pragma once
 
@@ -34,9 +34,9 @@ namespace ikopt::character {
 
 /// The figure all cases start from.
 struct Figure {
-  BvhClip clip;
-  BvhSkeleton bvh;  ///< with estimated masses (io/bvh_mass.h)
-  BvhLimits limits;
+  Motion clip;
+  FigureSkeleton bvh;  ///< with estimated masses (character/figure_masses.h)
+  FigureLimits limits;
   Eigen::VectorXd q_stand;  ///< frame 0 of the clip moved to the origin (root x, z = 0)
 };
 

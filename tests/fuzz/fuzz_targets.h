@@ -10,7 +10,7 @@
 //               skeleton runs FK, every frame Jacobian and the centre of mass (also with a
 //               floating base).
 //   CheckBvh:   ReadBvhString gives a clip or an error "<source>:<line>: ..."; a clip passes
-//               ValidateBvhClip, writes text that reads back with the same joints, channels and
+//               ValidateMotion, writes text that reads back with the same joints, channels and
 //               frames, and becomes a skeleton (or the documented name-clash refusal) whose FK
 //               and Jacobians run.
 //   CheckGoalFile: ParseGoalFile (on the embedded Panda) gives a problem or an error naming
@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "character/figure.h"
 #include "io/bvh.h"
 #include "io/goal_file.h"
 #include "io/urdf_loader.h"
@@ -73,7 +74,7 @@ inline std::string CheckBvh(const std::string& text) {
     return "";
   }
   try {
-    ValidateBvhClip(*clip);
+    ValidateMotion(*clip);
   } catch (const std::invalid_argument& e) {
     return std::string("the reader produced an invalid clip: ") + e.what();
   }
@@ -89,9 +90,9 @@ inline std::string CheckBvh(const std::string& text) {
       again->num_frames() != clip->num_frames()) {
     return "written text reads back differently";
   }
-  BvhSkeleton bs;
+  FigureSkeleton bs;
   try {
-    bs = MakeBvhSkeleton(*clip);
+    bs = MakeFigureSkeleton(*clip);
   } catch (const std::invalid_argument&) {
     return "";  // documented: a joint named like the world link or an End Site frame
   }

@@ -1,12 +1,11 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/solve_svg.h"
+#include "render/solve_picture.h"
 
 #include <stdexcept>
 
 #include "objectives/aim_goal.h"
 #include "objectives/pose_goal.h"
 #include "objectives/position_goal.h"
-#include "solver/solver.h"
 
 namespace ikopt {
 

@@ -1,7 +1,7 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // SolveSvg: the `ikopt solve --svg` picture of one solve: the seed pose (grey, dashed) and the
-// solved pose (blue) of the model as stick figures (io/stick_figure_svg.h), front and side
+// solved pose (blue) of the model as stick figures (render/stick_figure.h), front and side
 // views, with the goals' target points as markers: position goals (their target), pose goals
 // (the target's position) and aim goals (the point looked at), labelled with the term name.
 //
@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "io/stick_figure_svg.h"
+#include "render/stick_figure.h"
 #include "solver/problem.h"
 #include "solver/solve_result.h"
 

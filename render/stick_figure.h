@@ -1,6 +1,6 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Stick-figure renders of skeleton poses as SVG (via io/svg.h): a strip of columns (one per
+// Stick-figure renders of skeleton poses as SVG (via render/svg.h): a strip of columns (one per
 // frame or case), each with a front and a side orthographic view; in each view any number of
 // poses overlaid (e.g. "before" grey and "after" blue), goal markers and support polygons.
 //
@@ -32,7 +32,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/expected.h"
+#include "common/expected.h"
 #include "skeleton/skeleton.h"
 
 namespace ikopt {

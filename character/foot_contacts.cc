@@ -1,5 +1,5 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/foot_contacts.h"
+#include "character/foot_contacts.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 //
 // Foot-contact detection on a motion clip: the frames during which a point of the figure (a toe,
 // an ankle, a heel marker) rests on the ground. `ikopt animate` locks such a point where it was
-// when the contact began (io/animation.h).
+// when the contact began (character/motion_edit.h).
 //
 // Per frame t of a point trajectory p_W(t) (m, world frame), with û the unit up axis:
 //   height h(t) = û·p_W(t) − g, where g is the ground height (m along û): given, or (default) the

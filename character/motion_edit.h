@@ -2,14 +2,14 @@
 //
 // Motion editing of BVH clips by whole-figure IK, frame by frame (the engine of `ikopt animate`).
 //
-// The figure is the clip's BVH skeleton with estimated masses (io/bvh_mass.h): the root joint
-// floating (its position and rotation channels), every other joint its Euler channels. For each
-// frame t of the edited range, one Zhao–Badler problem over all channels at once:
+// The figure is the clip's BVH skeleton with estimated masses (character/figure_masses.h): the root
+// joint floating (its position and rotation channels), every other joint its Euler channels. For
+// each frame t of the edited range, one Zhao–Badler problem over all channels at once:
 //
 //   minimise Σ_goals wᵢ |rᵢ(θ; t)|²                      goals whose targets come from the clip:
 //              + w_p Σ k_p,j (θ_j − θc_j(t))²            posture: toward the clip's own pose θc(t)
 //              + w_s Σ k_s,j (θ_j − θs_j(t))²            smoothness: toward the previous frame
-//   subject to the limits (io/bvh_limits.h) as bounds, locked channels held at θc(t).
+//   subject to the limits (character/figure_limits.h) as bounds, locked channels held at θc(t).
 //
 // Smoothness reference θs(t): "previous+clip" (default) is the previous frame's solution moved by
 // the clip's own motion, θ*(t−1) + θc(t) − θc(t−1): it penalises changes of the edit (θ − θc) from
@@ -20,8 +20,8 @@
 //
 // Goals (AnimationGoal::Kind), all targets in the world frame of the BVH (m, rad):
 //   foot_lock   a point (`frame`, `point`) is locked during each contact detected on the source
-//               clip (io/foot_contacts.h): held where the edited point was on the frame before
-//               the contact began (so that two locked points of one foot never disagree), or
+//               clip (character/foot_contacts.h): held where the edited point was on the frame
+//               before the contact began (so that two locked points of one foot never disagree), or
 //               where the clip has it for a contact already under way at the first edited frame.
 //               After the contact its target blends back to the clip's trajectory over
 //               `release_frames` (smoothstep); outside contacts (with `track`) it follows the
@@ -56,90 +56,12 @@
 #include <string>
 #include <vector>
 
-#include "io/bvh.h"
-#include "io/bvh_limits.h"
-#include "io/expected.h"
-#include "io/foot_contacts.h"
-#include "solver/solver_options.h"
+#include "character/foot_contacts.h"
+#include "character/motion.h"
+#include "character/motion_edit_spec.h"
+#include "common/expected.h"
 
 namespace ikopt {
-
-/// One foot of a balance goal: its points (frames of the BVH skeleton, their origins) and the
-/// half width of its footprint strip (m).
-struct BalanceFoot {
-  std::vector<std::string> frames;
-  double half_width = 0.05;
-  std::optional<ContactDetectionOptions> contacts;  ///< nullopt: the spec's
-};
-
-/// One goal of an animate goal file (names are resolved when the clip is known). `where` is the
-/// "file:line: goals[i]" prefix used in error messages (empty for goals built in code).
-struct AnimationGoal {
-  enum class Kind { kFootLock, kPosition, kAim, kDirection, kBalance, kPosture, kSmoothness };
-  Kind kind = Kind::kPosition;
-  std::string name;  ///< default "<type>#<index>"
-  double weight = 1.0;
-  double position_tolerance = -1.0;  ///< m; < 0: the spec's
-  double rotation_tolerance = -1.0;  ///< rad; < 0: the spec's
-  std::string where;
-
-  // foot_lock, position, aim, direction
-  std::string frame;
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< p_FQ, m
-  // foot_lock
-  std::optional<ContactDetectionOptions> contacts;  ///< nullopt: the spec's
-  int release_frames = 12;
-  bool track = true;
-  /// Tracking and release are soft: their weight is weight × track_weight, and they are not
-  /// judged (only locked frames are), so they never compete with a lock of the same foot.
-  double track_weight = 1e-3;
-  // position: exactly one of target (world point) and offset (from the clip's own position)
-  std::optional<Eigen::Vector3d> target;
-  std::optional<Eigen::Vector3d> offset;
-  // aim (target) and direction
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();       ///< in F
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();  ///< in W
-  // activity window of position / aim / direction (frames, inclusive) and the ramp length
-  int first_frame = 0;
-  int last_frame = std::numeric_limits<int>::max();
-  int ramp_frames = 0;
-  // balance
-  std::vector<BalanceFoot> feet;
-  // posture / smoothness: per-DOF stiffness k (1/rad² or 1/m²); `stiffness` for every DOF, the
-  // map overrides by joint name (all its channels) or DOF name ("Hips_Xposition").
-  double stiffness = 1.0;
-  std::map<std::string, double> joint_stiffness;
-  bool smooth_previous_only = false;  ///< smoothness "reference": "previous" (else previous+clip)
-};
-
-const char* AnimationGoalKindName(AnimationGoal::Kind kind);
-
-/// What to do with a clip (an animate goal file, io/animation_file.h).
-struct AnimationSpec {
-  std::string source;      ///< file name for messages
-  double bvh_scale = 1.0;  ///< metres per BVH length unit (for reading the BVH)
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
-  std::optional<int> first_frame;  ///< edited range (inclusive); nullopt: the whole clip
-  std::optional<int> last_frame;
-  ContactDetectionOptions contacts;
-  std::vector<std::string> locked_joints;  ///< joints (all channels) or DOF held at the clip's
-  bool lock_static_channels = true;        ///< hold channels the clip never changes (|Δ| ≤ 1e-9)
-  double body_mass_kg = 73.0;
-  std::string solver = "default";
-  SolverOptions solver_options;      ///< max_iterations, step_tolerance, ... (tolerances: below)
-  double position_tolerance = 1e-4;  ///< m, the per-goal success test (judged by the engine)
-  double rotation_tolerance = 1e-3;  ///< rad
-  std::vector<AnimationGoal> goals;
-
-  /// Defaults of an animate goal file: 25 iterations, step tolerance 1e-9, no restarts.
-  AnimationSpec();
-};
-
-/// Per-run choices that are not part of the goal file.
-struct AnimateOptions {
-  std::optional<BvhLimits> limits;  ///< joint limits (from --limits)
-  std::string solver;               ///< non-empty: overrides spec.solver (--solver)
-};
 
 /// A goal's target in one frame (for the SVG markers).
 struct GoalMarker {
@@ -174,7 +96,7 @@ struct AnimationFrameStats {
 
 /// The edit of a clip.
 struct AnimationResult {
-  BvhClip clip;  ///< the output: same hierarchy, edited motion (frames outside the range copied)
+  Motion clip;  ///< the output: same hierarchy, edited motion (frames outside the range copied)
   int first_frame = 0, last_frame = -1;  ///< the edited range
   std::vector<std::string> goal_names;
   std::vector<std::string> goal_types;
@@ -188,17 +110,7 @@ struct AnimationResult {
 /// a clip with zero frames, a goal naming a frame the BVH lacks ("goals[1].frame: 'LeftFoot' is
 /// neither a joint nor an End Site of the BVH"), a locked joint the BVH lacks, a range outside
 /// the clip, bad goal parameters, an unknown solver. Never throws.
-Expected<AnimationResult> AnimateClip(const BvhClip& clip, const AnimationSpec& spec,
+Expected<AnimationResult> AnimateClip(const Motion& clip, const AnimationSpec& spec,
                                       const AnimateOptions& options = {});
-
-/// Per-frame statistics as CSV: frame,solve_us,solve_cpu_us,iterations,status,solver_status,
-/// <goal name>... (its error, empty where inactive),max_joint_velocity,max_velocity_joint,
-/// root_speed,reason. One header row; fields with commas or quotes are quoted.
-std::string AnimationStatsCsv(const AnimationResult& result);
-
-/// Joint angular speed (rad/s) of every clip joint with rotation channels between two frames of
-/// `clip` (a, b), see AnimationFrameStats::max_joint_velocity; index = clip joint (0 for joints
-/// without rotation channels). Throws std::invalid_argument on frames out of range.
-std::vector<double> JointAngularSpeeds(const BvhClip& clip, int a, int b);
 
 }  // namespace ikopt

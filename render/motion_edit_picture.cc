@@ -1,10 +1,10 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/animation_svg.h"
+#include "render/motion_edit_picture.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "io/stick_figure_svg.h"
+#include "render/stick_figure.h"
 
 namespace ikopt {
 
@@ -20,11 +20,11 @@ std::vector<int> DefaultAnimationSvgFrames(const AnimationResult& result, int co
   return frames;
 }
 
-std::string AnimationSvg(const BvhClip& source, const AnimationResult& result,
+std::string AnimationSvg(const Motion& source, const AnimationResult& result,
                          const std::vector<int>& frames, const Eigen::Vector3d& up,
                          const std::string& title) {
   if (frames.empty()) throw std::invalid_argument("frames: no frame to draw");
-  const BvhSkeleton bvh = MakeBvhSkeleton(result.clip);
+  const FigureSkeleton bvh = MakeFigureSkeleton(result.clip);
   const Skeleton& sk = *bvh.skeleton;
   std::vector<StickFigureColumn> columns;
   for (int t : frames) {

@@ -25,7 +25,7 @@
 // (1 − Σ fractions of the table rows found in the clip) in proportion to their length, each at its
 // midpoint. A figure with no table name at all is therefore distributed entirely by bone length
 // (uniform linear density); if all its bones have zero length, equally over the joints at their
-// origins. The total always equals BvhMassOptions::total_mass_kg.
+// origins. The total always equals FigureMassOptions::total_mass_kg.
 //
 // Thread-safety: reentrant; no shared state.
 #pragma once
@@ -33,14 +33,14 @@
 #include <string>
 #include <vector>
 
-#include "io/bvh.h"
+#include "character/figure.h"
 #include "skeleton/skeleton.h"
 
 namespace ikopt {
 
 /// One row of a segment table: the bone of BVH joint `joint` carries `mass_fraction` of the total
 /// body mass at `com_fraction` along its bone (0 = at the joint, 1 = at the bone's end).
-struct BvhSegmentMass {
+struct SegmentMass {
   std::string joint;          ///< BVH joint name (matched exactly)
   double mass_fraction = 0;   ///< of the total body mass, in [0, 1]
   double com_fraction = 0.5;  ///< along the bone, in [0, 1]
@@ -48,39 +48,41 @@ struct BvhSegmentMass {
 };
 
 /// de Leva (1996) male fractions mapped onto CMU bone names (see the file comment).
-const std::vector<BvhSegmentMass>& CmuSegmentMassTable();
+const std::vector<SegmentMass>& CmuSegmentMassTable();
 
 /// Options of the estimate.
-struct BvhMassOptions {
+struct FigureMassOptions {
   /// Total body mass, kg (> 0). 73 kg is de Leva's male reference subject. Balance goals only
   /// depend on the centre of mass, which does not depend on this number.
   double total_mass_kg = 73.0;
   /// The segment table (default: CmuSegmentMassTable()).
-  std::vector<BvhSegmentMass> table = CmuSegmentMassTable();
+  std::vector<SegmentMass> table = CmuSegmentMassTable();
 };
 
 /// Where each estimated mass came from.
-enum class BvhMassSource { kTable, kLengthFallback, kEqualFallback };
+enum class MassSource { kTable, kLengthFallback, kEqualFallback };
 
 /// The estimate for one BVH joint's bone.
-struct BvhBoneMass {
+struct BoneMass {
   Inertial inertial;  ///< mass (kg) and centre of mass in the joint's link frame (m)
-  BvhMassSource source = BvhMassSource::kTable;
+  MassSource source = MassSource::kTable;
   std::string segment;  ///< table segment name, or "length fallback" / "equal fallback"
 };
 
 /// Bone vector b_J of each clip joint (in J's frame, m): to the farthest child OFFSET or End Site.
-std::vector<Eigen::Vector3d> BvhBoneVectors(const BvhClip& clip);
+std::vector<Eigen::Vector3d> BoneVectors(const Motion& clip);
 
 /// Per-joint mass estimate (index = clip joint index). Throws std::invalid_argument naming the
 /// field ("total_mass_kg", "table[i].mass_fraction", "table[i].com_fraction", "table: fractions
-/// sum to more than 1", "table[i].joint: duplicate") on bad options, or as ValidateBvhClip.
-std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOptions& options = {});
+/// sum to more than 1", "table[i].joint: duplicate") on bad options, or as ValidateMotion.
+std::vector<BoneMass> EstimateFigureMasses(const Motion& clip,
+                                           const FigureMassOptions& options = {});
 
-/// MakeBvhSkeleton (io/bvh.h) with the estimated masses on the links: the same links, joints,
-/// DOF (names and order), frames and channel ↔ DOF map, built by the same rules documented in
-/// io/bvh.h, plus link inertials. Throws as MakeBvhSkeleton and EstimateBvhMasses.
-BvhSkeleton MakeBvhSkeletonWithMasses(const BvhClip& clip, const BvhMassOptions& mass = {},
-                                      const BvhSkeletonOptions& options = {});
+/// MakeFigureSkeleton (character/figure.h) with the estimated masses on the links: the same links,
+/// joints, DOF (names and order), frames and channel ↔ DOF map, built by the same rules documented
+/// in character/figure.h, plus link inertials. Throws as MakeFigureSkeleton and
+/// EstimateFigureMasses.
+FigureSkeleton MakeFigureSkeletonWithMasses(const Motion& clip, const FigureMassOptions& mass = {},
+                                            const FigureSkeletonOptions& options = {});
 
 }  // namespace ikopt

@@ -1,5 +1,5 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/svg.h"
+#include "render/svg.h"
 
 #include <cmath>
 #include <cstdio>
@@ -148,15 +148,6 @@ std::string SvgWriter::str() const {
   for (int i = 0; i < open_groups_; ++i) doc += "</g>\n";
   doc += "</svg>\n";
   return doc;
-}
-
-Expected<bool> SvgWriter::WriteFile(const std::string& path) const {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) return Expected<bool>::Error(path + ": cannot open for writing");
-  f << str();
-  f.close();
-  if (!f) return Expected<bool>::Error(path + ": write failed");
-  return true;
 }
 
 }  // namespace ikopt

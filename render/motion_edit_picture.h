@@ -3,7 +3,7 @@
 // AnimationSvg: the `ikopt animate --svg` strip. For each chosen frame a column with the source
 // pose (grey, dashed: "before") and the edited pose (blue: "after"), the goal targets of that
 // frame as markers (red, labelled with the goal name) and the balance support polygon (green),
-// in front and side views (io/stick_figure_svg.h).
+// in front and side views (render/stick_figure.h).
 //
 // Thread-safety: reentrant.
 #pragma once
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "io/animation.h"
-#include "io/bvh.h"
+#include "character/motion.h"
+#include "character/motion_edit.h"
 
 namespace ikopt {
 
@@ -24,7 +24,7 @@ std::vector<int> DefaultAnimationSvgFrames(const AnimationResult& result, int co
 /// and `result.clip` (its edit). `up` is the world up axis of the BVH. Throws
 /// std::invalid_argument naming "frames" if a frame is outside the edited range or none is
 /// given, and as RenderStickFigures.
-std::string AnimationSvg(const BvhClip& source, const AnimationResult& result,
+std::string AnimationSvg(const Motion& source, const AnimationResult& result,
                          const std::vector<int>& frames,
                          const Eigen::Vector3d& up = Eigen::Vector3d::UnitY(),
                          const std::string& title = "");

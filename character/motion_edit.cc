@@ -1,5 +1,5 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/animation.h"
+#include "character/motion_edit.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,9 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/bvh_mass.h"
+#include "character/figure_masses.h"
+#include "character/support_polygon.h"
 #include "objectives/aim_goal.h"
-#include "objectives/convex_hull.h"
 #include "objectives/direction_goal.h"
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
@@ -21,33 +21,6 @@
 #include "solver/solver.h"
 
 namespace ikopt {
-
-const char* AnimationGoalKindName(AnimationGoal::Kind kind) {
-  switch (kind) {
-    case AnimationGoal::Kind::kFootLock:
-      return "foot_lock";
-    case AnimationGoal::Kind::kPosition:
-      return "position";
-    case AnimationGoal::Kind::kAim:
-      return "aim";
-    case AnimationGoal::Kind::kDirection:
-      return "direction";
-    case AnimationGoal::Kind::kBalance:
-      return "balance";
-    case AnimationGoal::Kind::kPosture:
-      return "posture";
-    case AnimationGoal::Kind::kSmoothness:
-      return "smoothness";
-  }
-  return "unknown";
-}
-
-AnimationSpec::AnimationSpec() {
-  solver_options.max_iterations = 25;
-  solver_options.step_tolerance = 1e-9;
-  solver_options.max_restarts = 0;
-  solver_options.stall_steps = 0;
-}
 
 int AnimationResult::num_converged() const {
   int n = 0;
@@ -111,41 +84,6 @@ struct Compiled {
   double ramp_scale = 1.0;
 };
 
-double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
-  double a = 0.0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const Eigen::Vector2d& u = p[i];
-    const Eigen::Vector2d& v = p[(i + 1) % p.size()];
-    a += u.x() * v.y() - v.x() * u.y();
-  }
-  return 0.5 * a;
-}
-
-// Rotation of the rotation channels of clip joint j in frame t.
-Eigen::Matrix3d JointRotation(const BvhClip& clip, int j, int t) {
-  const BvhJoint& joint = clip.joints[j];
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  for (size_t k = 0; k < joint.channels.size(); ++k) {
-    const BvhChannel c = joint.channels[k];
-    if (IsBvhPositionChannel(c)) continue;
-    const double a = clip.motion(t, joint.first_channel + static_cast<int>(k));
-    R = R * Eigen::AngleAxisd(a, Eigen::Vector3d::Unit(BvhChannelAxis(c))).toRotationMatrix();
-  }
-  return R;
-}
-
-Eigen::Vector3d RootPosition(const BvhClip& clip, int j, int t) {
-  const BvhJoint& joint = clip.joints[j];
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < joint.channels.size(); ++k) {
-    const BvhChannel c = joint.channels[k];
-    if (IsBvhPositionChannel(c)) {
-      p[BvhChannelAxis(c)] = clip.motion(t, joint.first_channel + static_cast<int>(k));
-    }
-  }
-  return p;
-}
-
 // CPU time of the calling thread (excludes time the thread waited for a core), µs.
 double ThreadCpuMicroseconds() {
   timespec ts{};
@@ -169,14 +107,14 @@ std::string Degrees(double rad) {
 
 class Animator {
  public:
-  Animator(const BvhClip& clip, const AnimationSpec& spec, const AnimateOptions& options)
+  Animator(const Motion& clip, const AnimationSpec& spec, const AnimateOptions& options)
       : clip_(clip), spec_(spec), options_(options) {}
 
   Expected<AnimationResult> Run() {
     using E = Expected<AnimationResult>;
     const std::string src = spec_.source.empty() ? "goals" : spec_.source;
     try {
-      ValidateBvhClip(clip_);
+      ValidateMotion(clip_);
     } catch (const std::exception& e) {
       return E::Error("bvh: " + std::string(e.what()));
     }
@@ -193,26 +131,26 @@ class Animator {
                       "] is not within the clip's frames [0, " + std::to_string(n - 1) + "]");
     }
     try {
-      BvhMassOptions mass;
+      FigureMassOptions mass;
       mass.total_mass_kg = spec_.body_mass_kg;
-      bvh_ = MakeBvhSkeletonWithMasses(clip_, mass);
+      figure_ = MakeFigureSkeletonWithMasses(clip_, mass);
     } catch (const std::exception& e) {
       return E::Error(src + ": " + e.what());
     }
-    const Skeleton& sk = *bvh_.skeleton;
+    const Skeleton& sk = *figure_.skeleton;
     const std::string solver_name = options_.solver.empty() ? spec_.solver : options_.solver;
     solver_ = MakeSolver(solver_name);
     if (!solver_) return E::Error(src + ": solver: unknown solver '" + solver_name + "'");
 
     // Source configurations.
     qc_.resize(n);
-    for (int t = 0; t < n; ++t) qc_[t] = bvh_.FrameConfiguration(clip_, t);
+    for (int t = 0; t < n; ++t) qc_[t] = figure_.FrameConfiguration(clip_, t);
 
     // Bounds: the limits, then the locked channels.
     base_bounds_ = std::make_unique<JointBounds>(sk);
     if (options_.limits) {
       try {
-        ApplyBvhLimits(*options_.limits, bvh_, base_bounds_.get());
+        ApplyFigureLimits(*options_.limits, figure_, base_bounds_.get());
       } catch (const std::exception& e) {
         return E::Error(std::string("limits: ") + e.what());
       }
@@ -231,8 +169,8 @@ class Animator {
     }
     if (spec_.lock_static_channels) {
       for (int c = 0; c < clip_.num_channels(); ++c) {
-        const auto col = clip_.motion.col(c);
-        if (col.maxCoeff() - col.minCoeff() <= 1e-9) locked_[bvh_.dof_of_channel[c]] = true;
+        const auto col = clip_.values.col(c);
+        if (col.maxCoeff() - col.minCoeff() <= 1e-9) locked_[figure_.dof_of_channel[c]] = true;
       }
     }
 
@@ -264,7 +202,7 @@ class Animator {
       st.frame = t;
       Eigen::VectorXd q;
       if (std::string err = SolveFrame(t, q_prev, &q, &st); !err.empty()) return E::Error(err);
-      bvh_.SetFrameConfiguration(q, t, &result.clip);
+      figure_.SetFrameConfiguration(q, t, &result.clip);
       q_prev = q;
       result.frames.push_back(std::move(st));
     }
@@ -280,9 +218,10 @@ class Animator {
           st.max_velocity_joint = result.clip.joints[j].name;
         }
       }
-      st.root_speed =
-          (RootPosition(result.clip, root, t) - RootPosition(result.clip, root, t - 1)).norm() /
-          result.clip.frame_time;
+      st.root_speed = (JointChannelTranslation(result.clip, root, t) -
+                       JointChannelTranslation(result.clip, root, t - 1))
+                          .norm() /
+                      result.clip.frame_time;
     }
     return result;
   }
@@ -296,7 +235,7 @@ class Animator {
 
   std::optional<FrameId> ResolveFrame(const std::string& name, const std::string& where,
                                       const std::string& field, std::string* err) const {
-    const auto f = bvh_.skeleton->FindFrame(name);
+    const auto f = figure_.skeleton->FindFrame(name);
     if (!f || name == "world") {
       *err = where + "." + field + ": '" + name +
              "' is neither a joint nor an End Site of the BVH (End Sites are named "
@@ -318,7 +257,7 @@ class Animator {
   std::string Compile(int i) {
     const AnimationGoal& g = spec_.goals[i];
     const std::string where = Where(g, i);
-    const Skeleton& sk = *bvh_.skeleton;
+    const Skeleton& sk = *figure_.skeleton;
     Compiled c;
     c.spec = &g;
     c.name = g.name.empty() ? std::string(AnimationGoalKindName(g.kind)) + "#" + std::to_string(i)
@@ -434,7 +373,7 @@ class Animator {
   }
 
   void ComputeTrajectories() {
-    const Skeleton& sk = *bvh_.skeleton;
+    const Skeleton& sk = *figure_.skeleton;
     Kinematics kin(sk);
     const int n = clip_.num_frames();
     for (Trajectory& tr : trajectories_) tr.p_W.resize(n);
@@ -503,51 +442,22 @@ class Animator {
 
   // The support polygon of the feet down at frame t (world points), empty if degenerate.
   std::vector<Eigen::Vector3d> SupportPolygon(const Compiled& c, int t) const {
-    const Eigen::Vector3d e1 = up_.unitOrthogonal();
-    const Eigen::Vector3d e2 = up_.cross(e1);
-    std::vector<Eigen::Vector2d> pts;
-    double height = 0.0;
-    int count = 0;
+    std::vector<Footprint> feet;
     for (const Compiled::Foot& foot : c.feet) {
       if (!foot.down[t]) continue;
-      std::vector<Eigen::Vector3d> p;
+      Footprint f;
+      f.half_width = foot.half_width;
       for (size_t m = 0; m < foot.trajectories.size(); ++m) {
         const int lg = foot.lock_goal[m];
         if (lg >= 0 && goals_[lg].target_now) {
-          p.push_back(*goals_[lg].target_now);
+          f.p_W.push_back(*goals_[lg].target_now);
         } else {
-          p.push_back(trajectories_[foot.trajectories[m]].p_W[t]);
+          f.p_W.push_back(trajectories_[foot.trajectories[m]].p_W[t]);
         }
       }
-      for (const Eigen::Vector3d& x : p) {
-        height += up_.dot(x);
-        ++count;
-      }
-      const Eigen::Vector2d a(e1.dot(p.front()), e2.dot(p.front()));
-      const Eigen::Vector2d b(e1.dot(p.back()), e2.dot(p.back()));
-      Eigen::Vector2d u = b - a;
-      const double hw = foot.half_width;
-      if (u.norm() < 1e-6) {
-        for (int sx : {-1, 1}) {
-          for (int sy : {-1, 1}) pts.push_back(a + Eigen::Vector2d(sx * hw, sy * hw));
-        }
-        continue;
-      }
-      u.normalize();
-      const Eigen::Vector2d side(-u.y(), u.x());
-      for (const Eigen::Vector3d& x : p) {
-        const Eigen::Vector2d q(e1.dot(x), e2.dot(x));
-        pts.push_back(q + hw * side);
-        pts.push_back(q - hw * side);
-      }
+      feet.push_back(std::move(f));
     }
-    std::vector<Eigen::Vector3d> out;
-    if (count == 0) return out;
-    std::vector<Eigen::Vector2d> hull = ConvexHull(pts);
-    if (hull.size() < 3 || std::abs(PolygonArea(hull)) < 1e-6) return out;
-    height /= count;
-    for (const Eigen::Vector2d& h : hull) out.push_back(h.x() * e1 + h.y() * e2 + height * up_);
-    return out;
+    return FootprintSupportPolygon(feet, up_);
   }
 
   // On the first active frame of a windowed point/axis goal: the edit of its frame so far
@@ -558,12 +468,12 @@ class Animator {
     c->window_open = true;
     c->ramp_offset.setZero();
     c->ramp_rotation.setIdentity();
-    if (q_prev.size() != bvh_.skeleton->num_dofs() || t == 0) return;
+    if (q_prev.size() != figure_.skeleton->num_dofs() || t == 0) return;
     if (!*kin_prev) {
-      kin_prev->emplace(*bvh_.skeleton);
+      kin_prev->emplace(*figure_.skeleton);
       (*kin_prev)->Update(q_prev);
     }
-    Kinematics kin_clip_prev(*bvh_.skeleton);
+    Kinematics kin_clip_prev(*figure_.skeleton);
     kin_clip_prev.Update(qc_[t - 1]);
     c->ramp_offset = (*kin_prev)->PointPosition(c->frame, c->spec->point) -
                      kin_clip_prev.PointPosition(c->frame, c->spec->point);
@@ -572,28 +482,10 @@ class Animator {
   }
 
   // Smallest scale λ ≥ 1 about the polygon's centre that puts `p` inside it (projected along up).
-  double ScaleToContain(const std::vector<Eigen::Vector3d>& poly, const Eigen::Vector3d& p) const {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& v : poly) centre += v;
-    centre /= static_cast<double>(poly.size());
-    double lambda = 1.0;
-    for (size_t k = 0; k < poly.size(); ++k) {
-      const Eigen::Vector3d e = poly[(k + 1) % poly.size()] - poly[k];
-      Eigen::Vector3d n = e.cross(up_);
-      n -= n.dot(up_) * up_;
-      if (n.norm() < 1e-12) continue;
-      n.normalize();
-      const double edge = n.dot(poly[k] - centre);  // > 0: distance of the edge from the centre
-      if (edge <= 1e-12) continue;
-      lambda = std::max(lambda, 1.05 * n.dot(p - centre) / edge);
-    }
-    return lambda;
-  }
-
   std::string SolveFrame(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
                          AnimationFrameStats* st) {
-    const Skeleton& sk = *bvh_.skeleton;
-    const std::shared_ptr<const Skeleton>& skp = bvh_.skeleton;
+    const Skeleton& sk = *figure_.skeleton;
+    const std::shared_ptr<const Skeleton>& skp = figure_.skeleton;
     // Smoothness reference and warm start.
     const bool have_prev = q_prev.size() == sk.num_dofs();
     const Eigen::VectorXd ref_clip =
@@ -712,17 +604,12 @@ class Animator {
                   kin_prev.emplace(sk);
                   kin_prev->Update(q_prev);
                 }
-                c.ramp_scale = ScaleToContain(poly, kin_prev->CenterOfMass());
+                c.ramp_scale = ScaleToContain(poly, kin_prev->CenterOfMass(), up_);
               }
             }
             const double lambda = 1.0 + (1.0 - s) * (c.ramp_scale - 1.0);
             st->support_polygon = poly;  // the feet's polygon (the ramp's scaled one is internal)
-            if (lambda != 1.0) {
-              Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-              for (const Eigen::Vector3d& v : poly) centre += v;
-              centre /= static_cast<double>(poly.size());
-              for (Eigen::Vector3d& v : poly) v = centre + lambda * (v - centre);
-            }
+            if (lambda != 1.0) poly = ScalePolygon(std::move(poly), lambda);
             obj = std::make_shared<SupportPolygonGoal>(sk, poly, std::nullopt, up_);
             break;
           }
@@ -850,12 +737,12 @@ class Animator {
     return "";
   }
 
-  const BvhClip& clip_;
+  const Motion& clip_;
   const AnimationSpec& spec_;
   const AnimateOptions& options_;
   Eigen::Vector3d up_ = Eigen::Vector3d::UnitY();
   int first_ = 0, last_ = 0;
-  BvhSkeleton bvh_;
+  FigureSkeleton figure_;
   std::unique_ptr<Solver> solver_;
   std::vector<Eigen::VectorXd> qc_;
   std::unique_ptr<JointBounds> base_bounds_;
@@ -864,27 +751,9 @@ class Animator {
   std::vector<Trajectory> trajectories_;
 };
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
-std::string CsvNumber(double x) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 }  // namespace
 
-Expected<AnimationResult> AnimateClip(const BvhClip& clip, const AnimationSpec& spec,
+Expected<AnimationResult> AnimateClip(const Motion& clip, const AnimationSpec& spec,
                                       const AnimateOptions& options) {
   try {
     Animator a(clip, spec, options);
@@ -892,36 +761,6 @@ Expected<AnimationResult> AnimateClip(const BvhClip& clip, const AnimationSpec& 
   } catch (const std::exception& e) {
     return Expected<AnimationResult>::Error(std::string("animate: internal error: ") + e.what());
   }
-}
-
-std::vector<double> JointAngularSpeeds(const BvhClip& clip, int a, int b) {
-  if (a < 0 || b < 0 || a >= clip.num_frames() || b >= clip.num_frames()) {
-    throw std::invalid_argument("frame: out of range");
-  }
-  std::vector<double> w(clip.joints.size(), 0.0);
-  const double dt = clip.frame_time * std::max(1, std::abs(b - a));
-  for (int j = 0; j < clip.num_joints(); ++j) {
-    const Eigen::Matrix3d R = JointRotation(clip, j, a).transpose() * JointRotation(clip, j, b);
-    w[j] = Eigen::AngleAxisd(R).angle() / dt;
-  }
-  return w;
-}
-
-std::string AnimationStatsCsv(const AnimationResult& result) {
-  std::ostringstream out;
-  out << "frame,solve_us,solve_cpu_us,iterations,status,solver_status";
-  for (const std::string& g : result.goal_names) out << ',' << CsvField(g);
-  out << ",max_joint_velocity,max_velocity_joint,root_speed,reason\n";
-  for (const AnimationFrameStats& f : result.frames) {
-    out << f.frame << ',' << CsvNumber(f.solve_us) << ',' << CsvNumber(f.solve_cpu_us) << ','
-        << f.iterations << ',' << f.status << ',' << f.solver_status;
-    for (size_t i = 0; i < result.goal_names.size(); ++i) {
-      out << ',' << (i < f.goal_error.size() ? CsvNumber(f.goal_error[i]) : "");
-    }
-    out << ',' << CsvNumber(f.max_joint_velocity) << ',' << CsvField(f.max_velocity_joint) << ','
-        << CsvNumber(f.root_speed) << ',' << CsvField(f.reason) << '\n';
-  }
-  return out.str();
 }
 
 }  // namespace ikopt

@@ -16,7 +16,7 @@
 //   red.stroke_width = 2;
 //   svg.Line(10, 10, 100, 100, red);
 //   svg.Text(20, 30, "a < b & c");  // written as "a &lt; b &amp; c"
-//   std::string doc = svg.str();
+//   std::string doc = svg.str();   // callers write it (io/atomic_file.h)
 //
 // Thread-safety: an SvgWriter is used by one thread at a time; distinct writers are independent.
 #pragma once
@@ -24,8 +24,6 @@
 #include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include "io/expected.h"
 
 namespace ikopt {
 
@@ -78,8 +76,6 @@ class SvgWriter {
 
   /// The complete document (XML declaration, <svg> root with width/height/viewBox).
   std::string str() const;
-  /// Writes str() to a file; the error names the file.
-  Expected<bool> WriteFile(const std::string& path) const;
 
   /// XML escape of a text or attribute value (& < > " ').
   static std::string Escape(const std::string& text);

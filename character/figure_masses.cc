@@ -1,5 +1,5 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/bvh_mass.h"
+#include "character/figure_masses.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@ namespace {
 [[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument(what); }
 
 // One side's rows of the CMU table: side "Left"/"Right", s "L"/"R", hand "lhand"/"rhand".
-void AddLimbRows(std::vector<BvhSegmentMass>* t, const std::string& side, const std::string& s,
+void AddLimbRows(std::vector<SegmentMass>* t, const std::string& side, const std::string& s,
                  const std::string& hand) {
   // Upper arm: shoulder → elbow joint centres; CM 57.72 % from the shoulder.
   t->push_back({side + "Shoulder", 0.0271, 0.5772, "upper arm"});
@@ -38,8 +38,8 @@ void AddLimbRows(std::vector<BvhSegmentMass>* t, const std::string& side, const 
   t->push_back({side + "Collar", 0.0, 0.5, "(in upper trunk)"});
 }
 
-std::vector<BvhSegmentMass> BuildCmuTable() {
-  std::vector<BvhSegmentMass> t;
+std::vector<SegmentMass> BuildCmuTable() {
+  std::vector<SegmentMass> t;
   // Trunk. CMU: Hips (pelvis centre) → LHipJoint/RHipJoint → hip joints; lowerback: Hips →
   // Chest (lumbar, 0.11 m); Chest → Chest2 (lower thorax, 0.11 m); Chest2 → lowerneck (zero) →
   // Neck (upper thorax, 0.09 m); Neck → Head → head top.
@@ -69,29 +69,29 @@ std::vector<BvhSegmentMass> BuildCmuTable() {
 
 }  // namespace
 
-const std::vector<BvhSegmentMass>& CmuSegmentMassTable() {
-  static const std::vector<BvhSegmentMass> table = BuildCmuTable();
+const std::vector<SegmentMass>& CmuSegmentMassTable() {
+  static const std::vector<SegmentMass> table = BuildCmuTable();
   return table;
 }
 
-std::vector<Eigen::Vector3d> BvhBoneVectors(const BvhClip& clip) {
+std::vector<Eigen::Vector3d> BoneVectors(const Motion& clip) {
   std::vector<Eigen::Vector3d> bone(clip.joints.size(), Eigen::Vector3d::Zero());
   for (size_t i = 0; i < clip.joints.size(); ++i) {
-    const BvhJoint& j = clip.joints[i];
+    const MotionJoint& j = clip.joints[i];
     if (j.end_m && j.end_m->norm() > bone[i].norm()) bone[i] = *j.end_m;
     if (j.parent >= 0 && j.offset_m.norm() > bone[j.parent].norm()) bone[j.parent] = j.offset_m;
   }
   return bone;
 }
 
-std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOptions& options) {
-  ValidateBvhClip(clip);
+std::vector<BoneMass> EstimateFigureMasses(const Motion& clip, const FigureMassOptions& options) {
+  ValidateMotion(clip);
   if (!(std::isfinite(options.total_mass_kg) && options.total_mass_kg > 0.0)) {
     Fail("total_mass_kg: must be finite and > 0");
   }
   std::unordered_map<std::string, int> row_of;
   for (size_t r = 0; r < options.table.size(); ++r) {
-    const BvhSegmentMass& row = options.table[r];
+    const SegmentMass& row = options.table[r];
     const std::string field = "table[" + std::to_string(r) + "]";
     if (!(row.mass_fraction >= 0.0 && row.mass_fraction <= 1.0)) {
       Fail(field + ".mass_fraction: must be in [0, 1]");
@@ -103,9 +103,9 @@ std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOpt
       Fail(field + ".joint: duplicate '" + row.joint + "'");
     }
   }
-  const std::vector<Eigen::Vector3d> bone = BvhBoneVectors(clip);
+  const std::vector<Eigen::Vector3d> bone = BoneVectors(clip);
   const int n = clip.num_joints();
-  std::vector<BvhBoneMass> out(n);
+  std::vector<BoneMass> out(n);
   double known = 0.0, unknown_length = 0.0;
   int unknown_count = 0;
   for (int i = 0; i < n; ++i) {
@@ -124,21 +124,21 @@ std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOpt
   const double scale = unknown_count > 0 || known <= 0.0 ? 1.0 : 1.0 / known;
   const double M = options.total_mass_kg;
   for (int i = 0; i < n; ++i) {
-    BvhBoneMass& b = out[i];
+    BoneMass& b = out[i];
     const auto it = row_of.find(clip.joints[i].name);
     if (it != row_of.end()) {
-      const BvhSegmentMass& row = options.table[it->second];
-      b.source = BvhMassSource::kTable;
+      const SegmentMass& row = options.table[it->second];
+      b.source = MassSource::kTable;
       b.segment = row.segment;
       b.inertial.mass = M * row.mass_fraction * scale;
       b.inertial.p_LC = row.com_fraction * bone[i];
     } else if (unknown_length > 0.0) {
-      b.source = BvhMassSource::kLengthFallback;
+      b.source = MassSource::kLengthFallback;
       b.segment = "length fallback";
       b.inertial.mass = M * leftover * bone[i].norm() / unknown_length;
       b.inertial.p_LC = 0.5 * bone[i];
     } else {
-      b.source = BvhMassSource::kEqualFallback;
+      b.source = MassSource::kEqualFallback;
       b.segment = "equal fallback";
       b.inertial.mass = M * leftover / unknown_count;
       b.inertial.p_LC.setZero();
@@ -147,12 +147,12 @@ std::vector<BvhBoneMass> EstimateBvhMasses(const BvhClip& clip, const BvhMassOpt
   return out;
 }
 
-BvhSkeleton MakeBvhSkeletonWithMasses(const BvhClip& clip, const BvhMassOptions& mass,
-                                      const BvhSkeletonOptions& options) {
-  ValidateBvhClip(clip);
+FigureSkeleton MakeFigureSkeletonWithMasses(const Motion& clip, const FigureMassOptions& mass,
+                                            const FigureSkeletonOptions& options) {
+  ValidateMotion(clip);
   std::vector<Inertial> inertials;
-  for (const BvhBoneMass& m : EstimateBvhMasses(clip, mass)) inertials.push_back(m.inertial);
-  return MakeBvhSkeleton(clip, options, inertials);
+  for (const BoneMass& m : EstimateFigureMasses(clip, mass)) inertials.push_back(m.inertial);
+  return MakeFigureSkeleton(clip, options, inertials);
 }
 
 }  // namespace ikopt

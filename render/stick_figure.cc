@@ -1,12 +1,12 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-#include "io/stick_figure_svg.h"
+#include "render/stick_figure.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "io/svg.h"
+#include "render/svg.h"
 #include "skeleton/kinematics.h"
 
 namespace ikopt {

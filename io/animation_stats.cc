@@ -1,0 +1,47 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "io/animation_stats.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace ikopt {
+namespace {
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::string CsvNumber(double x) {
+  if (!std::isfinite(x)) return "";
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+std::string AnimationStatsCsv(const AnimationResult& result) {
+  std::ostringstream out;
+  out << "frame,solve_us,solve_cpu_us,iterations,status,solver_status";
+  for (const std::string& g : result.goal_names) out << ',' << CsvField(g);
+  out << ",max_joint_velocity,max_velocity_joint,root_speed,reason\n";
+  for (const AnimationFrameStats& f : result.frames) {
+    out << f.frame << ',' << CsvNumber(f.solve_us) << ',' << CsvNumber(f.solve_cpu_us) << ','
+        << f.iterations << ',' << f.status << ',' << f.solver_status;
+    for (size_t i = 0; i < result.goal_names.size(); ++i) {
+      out << ',' << (i < f.goal_error.size() ? CsvNumber(f.goal_error[i]) : "");
+    }
+    out << ',' << CsvNumber(f.max_joint_velocity) << ',' << CsvField(f.max_velocity_joint) << ','
+        << CsvNumber(f.root_speed) << ',' << CsvField(f.reason) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace ikopt
