@@ -70,21 +70,7 @@ Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string&
       case urdf::Joint::FIXED: js.type = JointType::kFixed; break;
       case urdf::Joint::FLOATING: {
         js.type = JointType::kFloating;
-        const char* t[3] = {"x", "y", "z"};
-        for (int k = 0; k < 3; ++k) {
-          Channel c;
-          c.translation = true;
-          c.axis = Eigen::Vector3d::Unit(k);
-          c.suffix = t[k];
-          js.channels.push_back(c);
-        }
-        const char* r[3] = {"rz", "ry", "rx"};
-        for (int k = 0; k < 3; ++k) {
-          Channel c;
-          c.axis = Eigen::Vector3d::Unit(2 - k);
-          c.suffix = r[k];
-          js.channels.push_back(c);
-        }
+        js.channels = FloatingJointChannels();
         break;
       }
       case urdf::Joint::PLANAR:

@@ -43,6 +43,26 @@ void CheckLimits(double lower, double upper, const std::string& where) {
 
 }  // namespace
 
+std::vector<Channel> FloatingJointChannels() {
+  std::vector<Channel> channels;
+  const char* translations[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    Channel c;
+    c.translation = true;
+    c.axis = Eigen::Vector3d::Unit(k);
+    c.suffix = translations[k];
+    channels.push_back(c);
+  }
+  const char* rotations[3] = {"rz", "ry", "rx"};
+  for (int k = 0; k < 3; ++k) {
+    Channel c;
+    c.axis = Eigen::Vector3d::Unit(2 - k);
+    c.suffix = rotations[k];
+    channels.push_back(c);
+  }
+  return channels;
+}
+
 const char* JointTypeName(JointType type) {
   switch (type) {
     case JointType::kFixed: return "fixed";
@@ -243,21 +263,7 @@ Skeleton SkeletonBuilder::Build() const {
     fb.type = JointType::kFloating;
     fb.parent_link = wname;
     fb.child_link = links[roots[0]].name;
-    const char* tnames[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      Channel c;
-      c.translation = true;
-      c.axis = Eigen::Vector3d::Unit(k);
-      c.suffix = tnames[k];
-      fb.channels.push_back(c);
-    }
-    const char* rnames[3] = {"rz", "ry", "rx"};
-    for (int k = 0; k < 3; ++k) {
-      Channel c;
-      c.axis = Eigen::Vector3d::Unit(2 - k);
-      c.suffix = rnames[k];
-      fb.channels.push_back(c);
-    }
+    fb.channels = FloatingJointChannels();
     links.insert(links.begin(), Link{wname, {}});
     for (auto& [n, i] : link_index) ++i;
     link_index[wname] = 0;

@@ -49,6 +49,11 @@ struct Channel {
   double upper = std::numeric_limits<double>::infinity();   ///< rad or m
 };
 
+/// The channels of a floating joint as URDF floating joints and floating bases get them:
+/// translations along x, y, z (suffixes "x", "y", "z"), then rotations about z, y, x ("rz",
+/// "ry", "rx"; X_PJ = T(x, y, z) Rz Ry Rx), all unbounded.
+std::vector<Channel> FloatingJointChannels();
+
 /// Mass properties of a link, in the link frame. Inertia tensors are not needed for kinematics
 /// and are not kept.
 struct Inertial {
