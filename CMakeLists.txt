@@ -14,6 +14,12 @@ option(IKOPT_BUILD_BENCH "Build the benchmarks (Google Benchmark, KDL)" ON)
 option(IKOPT_BUILD_TOOLS "Build the ikopt command-line program" ON)
 option(IKOPT_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
 set(IKOPT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+# The real models the tests and benchmarks run on (Panda, UR5e, iiwa14, Atlas, the CMU clip):
+# public data this project did not write, kept outside the repository in ../shared/models. Tests
+# that need a model missing here are reported as skipped, with the path they looked for.
+set(IKOPT_MODELS_DIR "${PROJECT_SOURCE_DIR}/../shared/models" CACHE PATH
+  "Folder of the shared test models (panda/, ur5e/, iiwa14/, atlas/, bvh_cmu/)")
+get_filename_component(IKOPT_MODELS_DIR "${IKOPT_MODELS_DIR}" REALPATH)
 
 if(IKOPT_SANITIZE)
   # Optimisation and debug info come from the build type (the asan and tsan presets: -O1 -g1

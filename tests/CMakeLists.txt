@@ -9,6 +9,7 @@ target_link_libraries(ikopt_test_support PUBLIC ikopt::ikopt GTest::gtest ${oroc
   urdfdom::urdfdom_model)
 target_compile_definitions(ikopt_test_support PUBLIC
   IKOPT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}"
   IKOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   IKOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
@@ -26,7 +27,10 @@ foreach(src ${IKOPT_TEST_SOURCES})
   if(name IN_LIST IKOPT_THREAD_TESTS)
     set(_label threads)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${_label})
+  # A test that calls GTEST_SKIP (a shared model is absent: IKOPT_SKIP_WITHOUT_MODELS) prints
+  # "[  SKIPPED ]" and exits 0; CTest reports it as skipped, not passed.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${_label}
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endforeach()
 
 # Extra CTest entries (install + link test, CLI tests) live in their own file.

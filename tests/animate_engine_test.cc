@@ -35,10 +35,13 @@ namespace fs = std::filesystem;
 
 std::string SourcePath(const std::string& rel) { return std::string(IKOPT_SOURCE_DIR) + "/" + rel; }
 
+constexpr char kClip[] = "bvh_cmu/131_01.bvh";  // in the shared models folder
+
 class Clip131Test : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto c = ReadBvhFile(testing::DataPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
+    if (!testing::MissingModels({kClip}).empty()) return;  // every test skips in SetUp()
+    auto c = ReadBvhFile(testing::ModelPath(kClip), BvhReadOptions::Cmu());
     ASSERT_TRUE(c.ok()) << c.error();
     clip_ = new BvhClip(c.value());
     auto l = ReadBvhLimitsFile(SourcePath("data/limits/cmu_limits.json"), *clip_);
@@ -49,6 +52,7 @@ class Clip131Test : public ::testing::Test {
     delete clip_;
     delete limits_;
   }
+  void SetUp() override { IKOPT_SKIP_WITHOUT_MODELS(kClip); }
   static AnimationSpec Spec(const std::string& example) {
     auto s = ReadAnimationSpecFile(SourcePath("examples/character/" + example));
     EXPECT_TRUE(s.ok()) << s.error();

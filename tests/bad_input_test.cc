@@ -118,6 +118,7 @@ SolverOptions SmallBudget() {
 // ---- NaN / Inf ------------------------------------------------------------------------------
 
 TEST(BadInput, NonFiniteTargetsThrowNamingTheField) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   const FrameId hand = sk->GetFrame("panda_hand");
   for (double bad : {kNaN, kInf, -kInf}) {
@@ -153,6 +154,7 @@ TEST(BadInput, NonFiniteTargetsThrowNamingTheField) {
 }
 
 TEST(BadInput, NonFiniteOrWrongSizeSeedIsInvalidInputNamingSeed) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   const FrameId hand = sk->GetFrame("panda_hand");
   for (const std::string& solver_name : SolverNames()) {
@@ -175,6 +177,7 @@ TEST(BadInput, NonFiniteOrWrongSizeSeedIsInvalidInputNamingSeed) {
 }
 
 TEST(BadInput, NonFiniteLimitsAreRejectedNamingTheJoint) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   JointBounds bounds(*sk);
   ExpectInvalidArgument([&] { bounds.Set(*sk, "panda_joint3", kNaN, 1.0); }, "panda_joint3");
@@ -270,6 +273,7 @@ TEST(BadInput, EmptySkeletonIsRejectedAndZeroDofSkeletonSolvesHonestly) {
 }
 
 TEST(BadInput, GoalOnUnknownFrameThrowsNamingFieldAndName) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   ExpectInvalidArgument([&] { (void)sk->GetFrame("panda_hnd", "goals[0].frame"); },
                         "goals[0].frame");
@@ -323,6 +327,7 @@ TEST(BadInput, ZeroLengthLinksAndCoincidentJointsGiveFiniteResults) {
 // ---- constraints and limits -----------------------------------------------------------------
 
 TEST(BadInput, InfeasibleLinearConstraintsAreNeverReportedConverged) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   const FrameId hand = sk->GetFrame("panda_hand");
   Kinematics kin(*sk);
@@ -358,6 +363,7 @@ TEST(BadInput, InfeasibleLinearConstraintsAreNeverReportedConverged) {
 }
 
 TEST(BadInput, LowerAboveUpperIsRejectedNamingTheJoint) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   JointBounds bounds(*sk);
   ExpectInvalidArgument([&] { bounds.Set(*sk, "panda_joint4", 0.5, -0.5); }, "panda_joint4");
@@ -385,6 +391,7 @@ TEST(BadInput, LowerAboveUpperIsRejectedNamingTheJoint) {
 }
 
 TEST(BadInput, SeedOutsideTheLimitsIsProjectedWithANote) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   const FrameId hand = sk->GetFrame("panda_hand");
   Kinematics kin(*sk);
@@ -410,6 +417,7 @@ TEST(BadInput, SeedOutsideTheLimitsIsProjectedWithANote) {
 }
 
 TEST(BadInput, ZeroIterationAndTinyTimeBudgetsReturnHonestStatus) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   const FrameId hand = sk->GetFrame("panda_hand");
   Problem problem(sk);
@@ -466,7 +474,8 @@ std::string Garbage(std::mt19937_64& rng, size_t n) {
 }
 
 TEST(BadInput, TruncatedAndGarbageUrdfIsAnErrorNamingTheFile) {
-  const std::string full = ReadText(testing::DataPath("panda/panda.urdf"));
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
+  const std::string full = ReadText(testing::ModelPath("panda/panda.urdf"));
   ASSERT_GT(full.size(), 1000u);
   int errors = 0;
   for (size_t cut = 0; cut < full.size(); cut += 97) {
@@ -488,7 +497,8 @@ TEST(BadInput, TruncatedAndGarbageUrdfIsAnErrorNamingTheFile) {
 }
 
 TEST(BadInput, TruncatedAndGarbageBvhIsAnErrorNamingFileAndLine) {
-  const std::string full = ReadText(testing::DataPath("bvh_cmu/131_01.bvh")).substr(0, 20000);
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
+  const std::string full = ReadText(testing::ModelPath("bvh_cmu/131_01.bvh")).substr(0, 20000);
   for (size_t cut = 0; cut < full.size(); cut += 53) {
     const auto r = ReadBvhString(full.substr(0, cut), "cut.bvh");
     // A cut inside the motion block is a frame-count mismatch or a short line; before it,
@@ -721,6 +731,7 @@ void ExpectFiniteEvaluation(const Objective& goal, const Kinematics& kin, const 
 }
 
 TEST(FiniteOutput, EveryRegisteredGoalTypeAtSingularConfigurations) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   // The registry builds goals attained at a configuration; here that configuration is singular:
   // the straight panda (q = 0, outside its limits, which FK does not care about), the mid-limit
   // pose, and the coincident-joint arm.
@@ -756,6 +767,7 @@ TEST(FiniteOutput, EveryRegisteredGoalTypeAtSingularConfigurations) {
 }
 
 TEST(FiniteOutput, HandBuiltDegenerateGoals) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = Panda();
   const FrameId hand = sk->GetFrame("panda_hand");
   const FrameId base = sk->root_frame();

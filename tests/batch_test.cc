@@ -34,6 +34,7 @@ std::vector<Problem> PandaProblems(int count, std::uint64_t seed) {
 }
 
 TEST(Determinism, SameProblemAndSeedGiveBitIdenticalAnswers) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::vector<Problem> problems = PandaProblems(10, 99);
   for (const char* name : {"lm", "ceres", "nlopt"}) {
     SCOPED_TRACE(name);
@@ -54,6 +55,7 @@ TEST(Determinism, SameProblemAndSeedGiveBitIdenticalAnswers) {
 }
 
 TEST(SolveBatch, SameAnswersForOneAndTwoThreadsAsSequentialWithSeedPlusIndex) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::vector<Problem> problems = PandaProblems(24, 5);
   SolverOptions opt;
   opt.seed = 42;
@@ -83,6 +85,7 @@ TEST(SolveBatch, SameAnswersForOneAndTwoThreadsAsSequentialWithSeedPlusIndex) {
 }
 
 TEST(SolveBatch, PointerOverloadMoreThreadsThanProblemsAndNullProblems) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::vector<Problem> problems = PandaProblems(3, 8);
   std::vector<const Problem*> ptrs = {&problems[0], nullptr, &problems[2]};
   const std::vector<SolveResult> res = SolveBatch(ptrs, SolverOptions(), "lm", 8);
@@ -95,6 +98,7 @@ TEST(SolveBatch, PointerOverloadMoreThreadsThanProblemsAndNullProblems) {
 }
 
 TEST(SolveBatch, UnknownSolverNameIsInvalidInputForEveryProblem) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::vector<Problem> problems = PandaProblems(2, 8);
   const std::vector<SolveResult> res = SolveBatch(problems, SolverOptions(), "nope", 2);
   ASSERT_EQ(res.size(), 2u);

@@ -84,7 +84,8 @@ TEST(BenchHarness, SummarizesTimesAndErrors) {
 }
 
 TEST(BenchHarness, KdlChainAndFkMatchOursOnThePanda) {
-  const std::string path = testing::DataPath("panda/panda.urdf");
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
+  const std::string path = testing::ModelPath("panda/panda.urdf");
   std::ifstream f(path);
   std::stringstream ss;
   ss << f.rdbuf();
@@ -292,10 +293,11 @@ TEST(BenchHarness, BadOptionsAreErrorsNamingTheOption) {
 }
 
 TEST(BenchHarness, FloatingBaseTreeChainLocksTheRest) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
   // Atlas left leg, pelvis -> l_foot with a floating base: 6 DOF, ours solves and stays in
   // the limits.
   BenchOptions o;
-  o.model_path = testing::DataPath("atlas/atlas_minimal_contact.urdf");
+  o.model_path = testing::ModelPath("atlas/atlas_minimal_contact.urdf");
   o.floating_base = true;
   o.base = "pelvis";
   o.tip = "l_foot";

@@ -24,7 +24,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string CmuPath() { return testing::DataPath("bvh_cmu/131_01.bvh"); }
+std::string CmuPath() { return testing::ModelPath("bvh_cmu/131_01.bvh"); }
 
 BvhClip LoadCmu() {
   auto clip = ReadBvhFile(CmuPath(), BvhReadOptions::Cmu());
@@ -121,6 +121,7 @@ std::vector<Eigen::Matrix4d> RawForward(const RawBvh& raw, int f) {
 // ---- the CMU file ----------------------------------------------------------------------------
 
 TEST(Bvh, CmuFileParsesWithExpectedCounts) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip clip = LoadCmu();
   EXPECT_EQ(clip.num_joints(), 31);
   EXPECT_EQ(clip.num_channels(), 96);
@@ -166,6 +167,7 @@ TEST(Bvh, CmuFileParsesWithExpectedCounts) {
 }
 
 TEST(Bvh, ReadWriteReadGivesTheSameClip) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip a = LoadCmu();
   const std::string text = WriteBvhString(a);
   const auto b_or = ReadBvhString(text, "written.bvh", BvhReadOptions::Cmu());
@@ -206,6 +208,7 @@ TEST(Bvh, ReadWriteReadGivesTheSameClip) {
 }
 
 TEST(Bvh, SkeletonMapsChannelsToDofs) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip clip = LoadCmu();
   const BvhSkeleton bs = MakeBvhSkeleton(clip);
   const Skeleton& sk = *bs.skeleton;
@@ -247,6 +250,7 @@ TEST(Bvh, SkeletonMapsChannelsToDofs) {
 }
 
 TEST(Bvh, FirstFrameIsAPlausibleHuman) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip clip = LoadCmu();
   const BvhSkeleton bs = MakeBvhSkeleton(clip);
   const Skeleton& sk = *bs.skeleton;
@@ -283,6 +287,7 @@ TEST(Bvh, FirstFrameIsAPlausibleHuman) {
 }
 
 TEST(Bvh, SkeletonFkMatchesIndependentBvhFk) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip clip = LoadCmu();
   const BvhSkeleton bs = MakeBvhSkeleton(clip);
   const Skeleton& sk = *bs.skeleton;

@@ -40,6 +40,7 @@ bool WithinBounds(const Problem& p, const Eigen::VectorXd& q) {
 }
 
 TEST(CeresSolver, EqualityOnUnboundedJointIsHeldExactlyWhileOtherBoundsHold) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   const Eigen::Vector3d target(0.4, 0.2, 0.5);
   Problem p = PandaPositionProblem(target);
@@ -66,6 +67,7 @@ TEST(CeresSolver, EqualityOnUnboundedJointIsHeldExactlyWhileOtherBoundsHold) {
 }
 
 TEST(CeresSolver, TwoEqualitiesWithBoundedJointsOnTheIndependentSide) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   const Eigen::Vector3d target(0.3, -0.3, 0.6);
   Problem p = PandaPositionProblem(target);
@@ -83,6 +85,7 @@ TEST(CeresSolver, TwoEqualitiesWithBoundedJointsOnTheIndependentSide) {
 }
 
 TEST(CeresSolver, EqualityOnBoundedJointsOnlyIsRefusedPointingToNlopt) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p = PandaPositionProblem(Eigen::Vector3d(0.4, 0.2, 0.5));
   p.linear_constraints().Add(*sk, "couple13", {"panda_joint1", "panda_joint3"}, {1.0, -1.0},
@@ -96,6 +99,7 @@ TEST(CeresSolver, EqualityOnBoundedJointsOnlyIsRefusedPointingToNlopt) {
 }
 
 TEST(CeresSolver, InequalityAndHardGoalAreRefused) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   {
     Problem p = PandaPositionProblem(Eigen::Vector3d(0.4, 0.2, 0.5));
@@ -121,6 +125,7 @@ TEST(CeresSolver, InequalityAndHardGoalAreRefused) {
 // Two goals on one tip, one of them an outlier far away. Plain least squares settles halfway;
 // the Huber loss bounds the outlier's pull, so the tip ends much closer to the other goal.
 TEST(CeresSolver, HuberLossLimitsThePullOfAConflictingGoal) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   const Eigen::Vector3d inlier(0.4, 0.2, 0.5), outlier(0.4, 0.2, -3.0);
   Problem p = PandaPositionProblem(inlier);
@@ -142,6 +147,7 @@ TEST(CeresSolver, HuberLossLimitsThePullOfAConflictingGoal) {
 }
 
 TEST(CeresSolver, DoglegAndDoglegOptionSolvePoseTargets) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   const FrameId tip = sk->GetFrame("panda_link8");
   Kinematics kin(*sk);
@@ -163,6 +169,7 @@ TEST(CeresSolver, DoglegAndDoglegOptionSolvePoseTargets) {
 }
 
 TEST(CeresSolver, IterationAndEvaluationBudgetsAreHonoured) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   Problem p = PandaPositionProblem(Eigen::Vector3d(0.4, 0.2, 0.5));
   SolverOptions opt;
   opt.max_iterations = 0;
@@ -180,6 +187,7 @@ TEST(CeresSolver, IterationAndEvaluationBudgetsAreHonoured) {
 }
 
 TEST(CeresSolver, StartPointThatMeetsTheGoalsReturnsAtOnce) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p(sk);
   Kinematics kin(*sk);

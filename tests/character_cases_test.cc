@@ -15,11 +15,13 @@ namespace {
 class LectureCasesTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    figure_ =
-        new Figure(LoadFigure(testing::DataPath("bvh_cmu/131_01.bvh"),
-                              std::string(IKOPT_SOURCE_DIR) + "/data/limits/cmu_limits.json"));
+    if (!testing::MissingModels({kClip}).empty()) return;  // every test skips in SetUp()
+    figure_ = new Figure(LoadFigure(
+        testing::ModelPath(kClip), std::string(IKOPT_SOURCE_DIR) + "/data/limits/cmu_limits.json"));
   }
   static void TearDownTestSuite() { delete figure_; }
+  void SetUp() override { IKOPT_SKIP_WITHOUT_MODELS(kClip); }
+  static constexpr char kClip[] = "bvh_cmu/131_01.bvh";  // in the shared models folder
 
   static void Check(const CaseResult& c, int expected_solves) {
     ASSERT_EQ(static_cast<int>(c.results.size()), expected_solves) << c.name;

@@ -19,7 +19,8 @@ std::string CmuLimitsPath() {
 class CmuLimitsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto c = ReadBvhFile(testing::DataPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
+    IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
+    auto c = ReadBvhFile(testing::ModelPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
     ASSERT_TRUE(c.ok()) << c.error();
     clip_ = c.value();
   }

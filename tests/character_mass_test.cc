@@ -14,7 +14,7 @@ namespace ikopt {
 namespace {
 
 BvhClip Cmu() {
-  auto clip = ReadBvhFile(testing::DataPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
+  auto clip = ReadBvhFile(testing::ModelPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
   EXPECT_TRUE(clip.ok()) << clip.error();
   return clip.value();
 }
@@ -45,6 +45,7 @@ TEST(BvhMass, CmuTableFractionsSumToOne) {
 }
 
 TEST(BvhMass, CmuFigureUsesTheTableForEveryBone) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip clip = Cmu();
   BvhMassOptions opt;
   opt.total_mass_kg = 80.0;
@@ -130,6 +131,7 @@ TEST(BvhMass, BadOptionsNameTheField) {
 }
 
 TEST(BvhMass, MassedSkeletonIsTheBvhSkeletonWithMasses) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const BvhClip clip = Cmu();
   const BvhSkeleton plain = MakeBvhSkeleton(clip);
   const BvhSkeleton massed = MakeBvhSkeletonWithMasses(clip);

@@ -139,6 +139,7 @@ TEST(StickFigureSvg, BadInputNamesTheField) {
 }
 
 TEST(SolveSvg, PandaSolveWithItsTarget) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = std::make_shared<const Skeleton>(testing::LoadModel("panda/panda.urdf"));
   Problem p(sk);
   const Eigen::Vector3d target(0.45, 0.1, 0.4);

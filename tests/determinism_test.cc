@@ -86,6 +86,7 @@ void ExpectIdentical(const std::vector<SolveResult>& a, const std::vector<SolveR
 }
 
 TEST(Determinism, ThousandProblemsTwiceAndOnOneAndTwoThreadsAreBitIdentical) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::vector<Problem> problems = PandaProblems(1000, 2024);
   SolverOptions options;
   options.max_restarts = 5;  // unreachable targets try every restart: keep that cheap
@@ -111,6 +112,7 @@ TEST(Determinism, ThousandProblemsTwiceAndOnOneAndTwoThreadsAreBitIdentical) {
 }
 
 TEST(Determinism, BatchEqualsOneSolverReusedSequentially) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   // A Solve depends only on (problem, options): a single solver object reused for every
   // problem, in reverse order, gives what the batch gives (problem i with seed options.seed + i).
   const std::vector<Problem> problems = PandaProblems(200, 7);
@@ -132,6 +134,7 @@ TEST(Determinism, BatchEqualsOneSolverReusedSequentially) {
 }
 
 TEST(Determinism, DifferentRestartSeedsChangeRestartsOnly) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   // The restart seed matters (the generator is really used): on unreachable targets the
   // attempts after the first differ between seeds, so the best-effort poses differ, while a
   // first-attempt success is unaffected.

@@ -45,6 +45,7 @@ void ExpectErrorContaining(const std::string& text, const std::string& part) {
 }
 
 TEST(GoalFile, ReadsEveryPartOfAProblem) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::string text = R"({
   // comments are allowed
   "description": "reach with a level tool, coupled wrist",
@@ -119,6 +120,7 @@ TEST(GoalFile, ReadsEveryPartOfAProblem) {
 }
 
 TEST(GoalFile, OrientationFormsAgree) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   // The same orientation (a half turn about x) written three ways.
   for (const std::string target :
        {R"({"quaternion_xyzw": [1, 0, 0, 0]})", R"({"rpy": [3.141592653589793, 0, 0]})",
@@ -143,6 +145,7 @@ TEST(GoalFile, OrientationFormsAgree) {
 }
 
 TEST(GoalFile, ErrorsNameFileLineAndPath) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   ExpectError(R"({"goals": [
   {"type": "position", "frame": "panda_hand", "target": [0, 0, 0]},
   {"type": "position", "frame": "panda_hand", "target": [0, 0, 0]},
@@ -172,6 +175,7 @@ TEST(GoalFile, ErrorsNameFileLineAndPath) {
 }
 
 TEST(GoalFile, BadValuesAreRejectedWithTheirField) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const std::string pos = R"("type": "position", "frame": "panda_hand", "target": [0, 0, 0])";
   ExpectErrorContaining(R"({"goals": [{)" + pos + R"(, "weight": -1}]})",
                         "goals[0].weight: must be >= 0, got -1");
@@ -225,6 +229,7 @@ TEST(GoalFile, BadValuesAreRejectedWithTheirField) {
 }
 
 TEST(GoalFile, BadConstraintsBoundsSeedAndSolver) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   ExpectError(R"({"goals": [], "linear_constraints": [
   {"name": "c", "joints": ["panda_joint1", "panda_joint2"], "coefficients": [1]}]})",
               "test.json:2: linear_constraints[0].coefficients: 1 coefficients for 2 joints");
@@ -260,6 +265,7 @@ TEST(GoalFile, BadConstraintsBoundsSeedAndSolver) {
 }
 
 TEST(GoalFile, MissingFileIsAnErrorNotAnException) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const Expected<GoalFile> f = ReadGoalFile("/nonexistent/goals.json", Panda());
   ASSERT_FALSE(f.ok());
   EXPECT_EQ(f.error(), "/nonexistent/goals.json: cannot open file");
@@ -310,6 +316,7 @@ std::vector<DocExample> DocExamples(std::set<std::string>* goal_sections) {
 }
 
 TEST(GoalFile, EveryExampleInTheDocsParses) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   std::set<std::string> sections;
   const std::vector<DocExample> examples = DocExamples(&sections);
   std::set<std::string> examples_per_type;
@@ -349,6 +356,7 @@ TEST(GoalFile, EveryExampleInTheDocsParses) {
 // ---- solving a file and writing the pose --------------------------------------------------
 
 TEST(GoalFile, SolveWriteAndReadBackThePose) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   Kinematics kin(*Panda());
   Eigen::VectorXd q_goal = Panda()->MidConfiguration();
   q_goal[0] = 0.4;
@@ -402,6 +410,7 @@ TEST(GoalFile, SolveWriteAndReadBackThePose) {
 }
 
 TEST(GoalFile, JointValuesBareObjectAndErrors) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const Eigen::VectorXd base = Panda()->MidConfiguration();
   const auto q = ParseJointValues(R"({"panda_joint2": 0.25})", "seed.json", *Panda(), base);
   ASSERT_TRUE(q.ok()) << q.error();
@@ -417,6 +426,7 @@ TEST(GoalFile, JointValuesBareObjectAndErrors) {
 }
 
 TEST(GoalFile, NonFiniteNumbersAreWrittenAsNull) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   SolveResult r;
   r.q = Eigen::VectorXd::Constant(Panda()->num_dofs(), NAN);
   r.status = SolveStatus::kNumericalFailure;

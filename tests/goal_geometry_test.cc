@@ -37,6 +37,7 @@ Eigen::VectorXd Eval(const Objective& g, const Kinematics& kin, Eigen::MatrixXd*
 class PandaGeometry : public ::testing::Test {
  protected:
   void SetUp() override {
+    IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
     q_ = Eigen::VectorXd::Zero(sk_.num_dofs());
     const double ref[] = {0.3, -0.785, 0.2, -2.356, 0.1, 1.571, 0.785};
     for (int i = 0; i < 7; ++i) q_[sk_.GetDof("panda_joint" + std::to_string(i + 1))] = ref[i];
@@ -45,7 +46,7 @@ class PandaGeometry : public ::testing::Test {
     p_ = kin_.FramePosition(hand_);
     R_ = kin_.FrameRotation(hand_);
   }
-  Skeleton sk_ = testing::LoadModel("panda/panda.urdf");
+  Skeleton sk_ = testing::LoadModelOrEmpty("panda/panda.urdf");
   Kinematics kin_{sk_};
   Eigen::VectorXd q_;
   FrameId hand_;
@@ -318,6 +319,7 @@ TEST(SupportPolygonGeometry, TiltedGroundAndHeightTarget) {
 }
 
 TEST(SupportPolygonGeometry, AtlasCentreOfMassOverItsFeet) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
   const Skeleton sk = testing::LoadModel("atlas/atlas_minimal_contact.urdf", true);
   Kinematics kin(sk);
   kin.Update(sk.MidConfiguration());

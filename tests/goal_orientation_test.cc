@@ -35,9 +35,13 @@ Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
 
 class OrientationForms : public ::testing::Test {
  protected:
-  Skeleton sk_ = testing::LoadModel("panda/panda.urdf");
+  void SetUp() override {
+    IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
+    tip_ = sk_.GetFrame("panda_link8");
+  }
+  Skeleton sk_ = testing::LoadModelOrEmpty("panda/panda.urdf");
   Kinematics kin_{sk_};
-  FrameId tip_ = sk_.GetFrame("panda_link8");
+  FrameId tip_;
 };
 
 TEST_F(OrientationForms, BothAreZeroAtTheSameGoalAndAgreeOnTheError) {

@@ -48,8 +48,12 @@ const double kInf = std::numeric_limits<double>::infinity();
 
 class GoalValidation : public ::testing::Test {
  protected:
-  Skeleton sk_ = testing::LoadModel("panda/panda.urdf");
-  FrameId hand_ = sk_.GetFrame("panda_hand");
+  void SetUp() override {
+    IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
+    hand_ = sk_.GetFrame("panda_hand");
+  }
+  Skeleton sk_ = testing::LoadModelOrEmpty("panda/panda.urdf");
+  FrameId hand_;
   FrameId bad_{9999};
   Eigen::Vector3d p_{0.3, 0.1, 0.5}, zero_ = Eigen::Vector3d::Zero(), nan_{0.0, kNaN, 0.0},
                                      inf_{kInf, 0.0, 0.0}, z_ = Eigen::Vector3d::UnitZ();

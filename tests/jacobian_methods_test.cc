@@ -108,6 +108,7 @@ TEST(JacobianMethods, ConvergeOnPlanarTwoLinkArm) {
 }
 
 TEST(JacobianMethods, ConvergeOnSmallPoseOffsetsOnPanda) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const auto sk = std::make_shared<const Skeleton>(testing::LoadModel("panda/panda.urdf"));
   const FrameId tip = sk->GetFrame("panda_link8");
   Kinematics kin(*sk);
@@ -179,6 +180,7 @@ TEST(JacobianMethods, ClampingKeepsAnswersInsideTheLimits) {
 }
 
 TEST(JacobianMethods, NullSpaceTermKeepsTheRedundantArmNearItsRestPose) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   // Panda, position-only goal: 4 redundant DOF. With the posture term the answer stays closer
   // to the seed (the rest pose) than without it; both reach the target.
   const auto sk = std::make_shared<const Skeleton>(testing::LoadModel("panda/panda.urdf"));

@@ -14,15 +14,13 @@
 namespace ikopt {
 namespace {
 
-using testing::DataPath;
-
 struct ChainCase {
   std::string file;
   bool floating;
   std::string base, tip;
 };
 
-// Every chain listed in ../shared/models/README.md (tests/data/MODELS.md).
+// Every chain listed in ../shared/models/README.md.
 std::vector<ChainCase> Chains() {
   return {{"panda/panda.urdf", false, "panda_link0", "panda_link8"},
           {"panda/panda.urdf", false, "panda_link0", "panda_hand"},
@@ -42,12 +40,14 @@ std::vector<ChainCase> Chains() {
 }
 
 TEST(Kinematics, ForwardKinematicsMatchesKdlOnEveryListedChain) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "ur5e/ur5e.urdf", "iiwa14/iiwa14_no_collision.urdf",
+                            "atlas/atlas_minimal_contact.urdf");
   std::mt19937_64 rng(42);
   for (const ChainCase& c : Chains()) {
     SCOPED_TRACE(c.file + " " + c.base + " -> " + c.tip);
     const Skeleton sk = testing::LoadModel(c.file, c.floating);
     Kinematics kin(sk);
-    const auto kdl = testing::MakeKdlChain(DataPath(c.file), c.base, c.tip);
+    const auto kdl = testing::MakeKdlChain(testing::ModelPath(c.file), c.base, c.tip);
     KDL::ChainFkSolverPos_recursive fk(kdl.chain);
     const FrameId base = sk.GetFrame(c.base), tip = sk.GetFrame(c.tip);
     std::vector<int> dof_of_kdl;
@@ -75,6 +75,7 @@ TEST(Kinematics, ForwardKinematicsMatchesKdlOnEveryListedChain) {
 }
 
 TEST(Kinematics, PandaTipAtZeroMatchesPublishedPosition) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   const Skeleton sk = testing::LoadModel("panda/panda.urdf");
   Kinematics kin(sk);
   kin.Update(sk.ZeroConfiguration());
@@ -130,9 +131,11 @@ void CheckJacobians(const Skeleton& sk, int trials, uint64_t seed) {
 
 TEST(Kinematics, JacobiansMatchFiniteDifferencesOnRealModels) {
   for (const auto& m : testing::RealModels()) {
+    IKOPT_SKIP_WITHOUT_MODELS(m.file);
+  }
+  for (const auto& m : testing::RealModels()) {
     SCOPED_TRACE(m.name);
-    const Skeleton sk = testing::LoadModel(m.path.substr(std::string(IKOPT_TEST_DATA_DIR).size() + 1),
-                                           m.floating_base);
+    const Skeleton sk = testing::LoadModel(m.file, m.floating_base);
     CheckJacobians(sk, m.name == "atlas" ? 20 : 100, 7);
   }
 }
@@ -168,6 +171,7 @@ TEST(Kinematics, FloatingBaseAndBallNamesAndSizes) {
 }
 
 TEST(Kinematics, AtlasTreeHasThirtySixDofsAndSubtreeMass) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
   const Skeleton sk = testing::LoadModel("atlas/atlas_minimal_contact.urdf", true);
   EXPECT_EQ(sk.num_dofs(), 36);
   EXPECT_GT(sk.TotalMass(), 100.0);

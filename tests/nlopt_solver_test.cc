@@ -42,6 +42,7 @@ double TipError(const Eigen::VectorXd& q, const Eigen::Vector3d& target = kTarge
 }
 
 TEST(NloptSolver, LinearEqualityViolatedByUnconstrainedAnswerIsHeld) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p = PandaPositionProblem();
   const SolveResult free_res = MakeSolver("lm")->Solve(p, SolverOptions());
@@ -62,6 +63,7 @@ TEST(NloptSolver, LinearEqualityViolatedByUnconstrainedAnswerIsHeld) {
 }
 
 TEST(NloptSolver, LinearInequalityViolatedByUnconstrainedAnswerIsHeld) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p = PandaPositionProblem();
   const SolveResult free_res = MakeSolver("lm")->Solve(p, SolverOptions());
@@ -83,6 +85,7 @@ TEST(NloptSolver, LinearInequalityViolatedByUnconstrainedAnswerIsHeld) {
 }
 
 TEST(NloptSolver, HardGoalIsHeldWhileASoftGoalConflicts) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p(sk);
   p.bounds().Lock(*sk, "panda_finger_joint1", 0.02);
@@ -105,6 +108,7 @@ TEST(NloptSolver, HardGoalIsHeldWhileASoftGoalConflicts) {
 }
 
 TEST(NloptSolver, CompatibleHardAndSoftGoalsConverge) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p(sk);
   p.bounds().Lock(*sk, "panda_finger_joint1", 0.02);
@@ -122,6 +126,7 @@ TEST(NloptSolver, CompatibleHardAndSoftGoalsConverge) {
 }
 
 TEST(NloptSolver, EachAlgorithmRefusesWhatItCannotHold) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   auto expect_refused = [](const Problem& p, const char* name, const char* words) {
     SCOPED_TRACE(name);
@@ -154,6 +159,7 @@ TEST(NloptSolver, EachAlgorithmRefusesWhatItCannotHold) {
 }
 
 TEST(NloptSolver, EveryAlgorithmReachesAPositionTarget) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   for (const char* name : {"nlopt", "nlopt-slsqp", "nlopt-lbfgs", "nlopt-mma", "nlopt-ccsaq"}) {
     SCOPED_TRACE(name);
     Problem p = PandaPositionProblem();
@@ -167,6 +173,7 @@ TEST(NloptSolver, EveryAlgorithmReachesAPositionTarget) {
 }
 
 TEST(NloptSolver, EvaluationBudgetIsHonoured) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   Problem p = PandaPositionProblem();
   SolverOptions opt;
   opt.max_evaluations = 5;
@@ -182,6 +189,7 @@ TEST(NloptSolver, EvaluationBudgetIsHonoured) {
 }
 
 TEST(NloptSolver, NoFreeVariablesIsJudgedAtTheSeed) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = Panda();
   Problem p(sk);
   for (int i = 0; i < sk->num_dofs(); ++i) p.bounds().Lock(*sk, sk->dof_name(i), p.seed()[i]);

@@ -68,9 +68,13 @@ struct FailingResidual {
 
 class CustomGoals : public ::testing::Test {
  protected:
-  Skeleton sk_ = testing::LoadModel("panda/panda.urdf");
+  void SetUp() override {
+    IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
+    hand_ = sk_.GetFrame("panda_hand");
+  }
+  Skeleton sk_ = testing::LoadModelOrEmpty("panda/panda.urdf");
   Kinematics kin_{sk_};
-  FrameId hand_ = sk_.GetFrame("panda_hand");
+  FrameId hand_;
 };
 
 TEST_F(CustomGoals, JetAdapterMatchesTheAnalyticGoals) {
@@ -102,6 +106,7 @@ TEST_F(CustomGoals, JetAdapterMatchesTheAnalyticGoals) {
 }
 
 TEST_F(CustomGoals, JetAdapterPassesTheGradientCheckOnPandaAndAtlas) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
   const Skeleton atlas = testing::LoadModel("atlas/atlas_minimal_contact.urdf", true);
   std::mt19937_64 rng(22);
   for (const Skeleton* sk : {static_cast<const Skeleton*>(&sk_), &atlas}) {

@@ -63,6 +63,7 @@ constexpr int kConfigurations = 50;
 constexpr double kJacobianTolerance = 1e-6;
 
 TEST(ObjectivesConformance, EveryGoalOnEveryModel) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "atlas/atlas_minimal_contact.urdf");
   const std::vector<Model> models = Models();
   for (const GoalFactory& factory : AllGoalFactories()) {
     for (const Model& model : models) {

@@ -98,6 +98,8 @@ INSTANTIATE_TEST_SUITE_P(Backends, BackendTest, ::testing::Values("lm", "ceres",
 // mid-limit seed with restarts. Success is checked here with an independent FK, and every
 // returned θ is checked against the model's limits exactly.
 TEST_P(BackendTest, ReachesRandomPoseTargetsOnRealArms) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "ur5e/ur5e.urdf",
+                            "iiwa14/iiwa14_no_collision.urdf");
   auto solver = MakeBackend();
   SolverOptions opt;  // 1e-5 m, 1e-5 rad, 100 iterations, up to 100 restarts
   for (const ChainCase& c : Arms()) {
@@ -178,6 +180,7 @@ TEST_P(BackendTest, FindsBothElbowBranchesOfPlanarArm) {
 }
 
 TEST_P(BackendTest, LockedJointStaysExactlyAtItsValue) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto solver = MakeBackend();
   auto sk = std::make_shared<const Skeleton>(testing::LoadModel("panda/panda.urdf"));
   const FrameId tip = sk->GetFrame("panda_link8");
@@ -251,6 +254,7 @@ TEST_P(BackendTest, UnreachableTargetStretchesPlanarArmTowardsIt) {
 }
 
 TEST_P(BackendTest, UnreachableTargetPointsPandaAtIt) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto solver = MakeBackend();
   auto sk = std::make_shared<const Skeleton>(testing::LoadModel("panda/panda.urdf"));
   const FrameId tip = sk->GetFrame("panda_link8");

@@ -61,6 +61,7 @@ Problem AtlasProblem(const std::shared_ptr<const Skeleton>& sk) {
 }
 
 TEST(Threads, ManySolversShareOneSkeletonAndOneProblem) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
   auto sk = std::make_shared<const Skeleton>(
       testing::LoadModel("atlas/atlas_minimal_contact.urdf", /*floating_base=*/true));
   const Problem problem = AtlasProblem(sk);
@@ -91,6 +92,7 @@ TEST(Threads, ManySolversShareOneSkeletonAndOneProblem) {
 }
 
 TEST(Threads, BatchOverOneSharedProblemOnManyThreads) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf");
   auto sk = std::make_shared<const Skeleton>(testing::LoadModel("panda/panda.urdf"));
   Kinematics kin(*sk);
   std::mt19937_64 rng(8);
@@ -155,9 +157,10 @@ TEST(Threads, KinematicsWorkspacesShareOneSkeleton) {
 }
 
 TEST(Threads, LoadersRunConcurrently) {
-  const std::string urdf = ReadText(testing::DataPath("panda/panda.urdf"));
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "bvh_cmu/131_01.bvh");
+  const std::string urdf = ReadText(testing::ModelPath("panda/panda.urdf"));
   const std::string bad_urdf = urdf.substr(0, urdf.size() / 2);
-  const std::string bvh = ReadText(testing::DataPath("bvh_cmu/131_01.bvh")).substr(0, 8000);
+  const std::string bvh = ReadText(testing::ModelPath("bvh_cmu/131_01.bvh")).substr(0, 8000);
   std::atomic<int> failures{0};
   std::vector<std::thread> pool;
   for (int t = 0; t < kThreads; ++t) {

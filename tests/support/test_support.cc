@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <kdl/frames.hpp>
 #include <kdl/joint.hpp>
 #include <kdl/segment.hpp>
@@ -18,19 +19,42 @@ std::string DataPath(const std::string& relative) {
   return std::string(IKOPT_TEST_DATA_DIR) + "/" + relative;
 }
 
+std::string ModelPath(const std::string& relative) {
+  return std::string(IKOPT_MODELS_DIR) + "/" + relative;
+}
+
+std::string MissingModels(std::initializer_list<std::string> relative) {
+  for (const std::string& r : relative) {
+    const std::string path = ModelPath(r);
+    if (!std::filesystem::is_regular_file(path)) {
+      return "models not found: " + path + " (set IKOPT_MODELS_DIR)";
+    }
+  }
+  return "";
+}
+
 std::vector<ModelFile> RealModels() {
-  return {{"panda", DataPath("panda/panda.urdf"), false},
-          {"ur5e", DataPath("ur5e/ur5e.urdf"), false},
-          {"iiwa14", DataPath("iiwa14/iiwa14_no_collision.urdf"), false},
-          {"atlas", DataPath("atlas/atlas_minimal_contact.urdf"), true}};
+  std::vector<ModelFile> models = {{"panda", "panda/panda.urdf", "", false},
+                                   {"ur5e", "ur5e/ur5e.urdf", "", false},
+                                   {"iiwa14", "iiwa14/iiwa14_no_collision.urdf", "", false},
+                                   {"atlas", "atlas/atlas_minimal_contact.urdf", "", true}};
+  for (ModelFile& m : models) m.path = ModelPath(m.file);
+  return models;
 }
 
 Skeleton LoadModel(const std::string& relative_path, bool floating_base) {
   UrdfOptions opt;
   opt.floating_base = floating_base;
-  auto sk = LoadUrdfFile(DataPath(relative_path), opt);
+  auto sk = LoadUrdfFile(ModelPath(relative_path), opt);
   if (!sk.ok()) throw std::runtime_error(sk.error());
   return std::move(sk).value();
+}
+
+Skeleton LoadModelOrEmpty(const std::string& relative_path, bool floating_base) {
+  if (!MissingModels({relative_path}).empty()) {
+    return SkeletonBuilder("missing model").AddLink("missing").Build();
+  }
+  return LoadModel(relative_path, floating_base);
 }
 
 Eigen::VectorXd RandomConfiguration(const Skeleton& sk, std::mt19937_64& rng) {

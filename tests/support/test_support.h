@@ -1,10 +1,14 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Shared test helpers: model fixtures from tests/data, seeded random configurations, central
-// finite differences, and an Orocos KDL chain built from the same URDF (reference FK).
+// Shared test helpers: the real models from the shared models folder (IKOPT_MODELS_DIR) and the
+// skip when they are absent, seeded random configurations, central finite differences, and an
+// Orocos KDL chain built from the same URDF (reference FK).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
+#include <initializer_list>
 #include <kdl/chain.hpp>
 #include <random>
 #include <string>
@@ -15,19 +19,49 @@
 
 namespace ikopt::testing {
 
-/// Absolute path of a file in tests/data.
+/// Absolute path of a file in tests/data: inputs the project wrote itself (fuzz regressions,
+/// hand-made files).
 std::string DataPath(const std::string& relative);
 
-/// The real models shipped in tests/data (copied from ../shared/models).
+/// Absolute path of a file in the shared models folder: the CMake cache variable
+/// IKOPT_MODELS_DIR, by default ../shared/models beside the source tree. These models were not
+/// written by this project and are not in the repository; a test that needs one starts with
+/// IKOPT_SKIP_WITHOUT_MODELS.
+std::string ModelPath(const std::string& relative);
+
+/// Empty if every named file exists in the models folder; otherwise the reason to skip,
+/// "models not found: <absolute path> (set IKOPT_MODELS_DIR)", naming the first missing file.
+std::string MissingModels(std::initializer_list<std::string> relative);
+
+/// Skips the current test (GTEST_SKIP: GoogleTest prints "[  SKIPPED ]" with the reason and
+/// CTest counts it as skipped) unless every named model file exists, e.g.
+/// IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "atlas/atlas_minimal_contact.urdf").
+/// Returns from the enclosing function: use it at the top of a TEST body or of a fixture's
+/// SetUp(), never inside a helper whose caller goes on.
+#define IKOPT_SKIP_WITHOUT_MODELS(...)                                                        \
+  do {                                                                                        \
+    const std::string ikopt_missing_models_ = ::ikopt::testing::MissingModels({__VA_ARGS__}); \
+    if (!ikopt_missing_models_.empty()) GTEST_SKIP() << ikopt_missing_models_;                \
+  } while (false)
+
+/// The real models of the shared models folder that the multi-model tests iterate over.
 struct ModelFile {
-  std::string name;   // "panda"
-  std::string path;   // tests/data/panda/panda.urdf
+  std::string name;    // "panda"
+  std::string file;    // "panda/panda.urdf", relative to the models folder
+  std::string path;    // ModelPath(file)
   bool floating_base;  // Atlas: implicit floating base
 };
 std::vector<ModelFile> RealModels();
 
-/// Loads a URDF from tests/data (fails the test with the loader's message on error).
+/// Loads a URDF from the models folder; throws std::runtime_error with the loader's message on
+/// error (a missing file too: skip first with IKOPT_SKIP_WITHOUT_MODELS).
 Skeleton LoadModel(const std::string& relative_path, bool floating_base = false);
+
+/// For fixture members built before SetUp() runs: LoadModel(), or an empty one-link skeleton
+/// named "missing model" if the file is absent. The fixture's SetUp() must then skip with
+/// IKOPT_SKIP_WITHOUT_MODELS before anything looks a frame up (a frame lookup on the stand-in
+/// throws, which fails the test).
+Skeleton LoadModelOrEmpty(const std::string& relative_path, bool floating_base = false);
 
 /// Uniform random configuration within the limits; DOF with an infinite bound draw from
 /// [-pi, pi] (rotation) or [-1, 1] m (translation).
