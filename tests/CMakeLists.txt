@@ -34,7 +34,7 @@ foreach(src ${IKOPT_TEST_SOURCES})
 endforeach()
 
 # Extra CTest entries (install + link test, CLI tests) live in their own file.
-include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake)
 
 # The character-IK lecture cases test links the cases library (examples/character).
 if(TARGET character_cases_test)

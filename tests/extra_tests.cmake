@@ -3,17 +3,24 @@
 
 # ---- the ikopt program (tools/) -------------------------------------------------------------
 # Each entry runs the built binary through tests/cli_test.cmake, which checks the exit code,
-# stdout, and that an error is exactly ONE line on stderr.
+# stdout, that an error is exactly ONE line on stderr, and which files a run wrote (outputs are
+# computed first and written atomically, so a failed run writes nothing).
+# An argument under IKOPT_MODELS_DIR (the shared models, not in the repository) is a model the
+# run needs: when it is absent the script prints "SKIPPED: models not found: <path> ..." and
+# CTest reports the test as skipped.
 if(TARGET ikopt_cli)
   set(_cli_check ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
   set(_cli_tmp ${CMAKE_CURRENT_BINARY_DIR}/cli_test_files)
   file(MAKE_DIRECTORY ${_cli_tmp})
   # ikopt_cli_test(<name> ARGS a|b|c [EXPECT_RC n] [STDOUT_REGEX re] [STDERR_ONE_LINE re]
-  #                [INPUT_TEXT text] [OUT_FILE f] [OUT_REGEX re])
+  #                [INPUT_TEXT text] [WRITTEN f|g] [ABSENT f|g] [OUT_FILE f] [OUT_REGEX re]
+  #                [TIMEOUT s])
   function(ikopt_cli_test name)
-    cmake_parse_arguments(T "" "ARGS;EXPECT_RC;STDOUT_REGEX;STDERR_ONE_LINE;INPUT_TEXT;OUT_FILE;OUT_REGEX" "" ${ARGN})
+    cmake_parse_arguments(T ""
+      "ARGS;EXPECT_RC;STDOUT_REGEX;STDERR_ONE_LINE;INPUT_TEXT;WRITTEN;ABSENT;OUT_FILE;OUT_REGEX;TIMEOUT"
+      "" ${ARGN})
     set(defs -DIKOPT=$<TARGET_FILE:ikopt_cli> "-DARGS=${T_ARGS}")
-    foreach(k EXPECT_RC STDOUT_REGEX STDERR_ONE_LINE OUT_FILE OUT_REGEX)
+    foreach(k EXPECT_RC STDOUT_REGEX STDERR_ONE_LINE WRITTEN ABSENT OUT_FILE OUT_REGEX)
       if(DEFINED T_${k})
         list(APPEND defs "-D${k}=${T_${k}}")
       endif()
@@ -21,16 +28,32 @@ if(TARGET ikopt_cli)
     if(DEFINED T_INPUT_TEXT)
       list(APPEND defs "-DINPUT_FILE=${_cli_tmp}/${name}.input" "-DINPUT_TEXT=${T_INPUT_TEXT}")
     endif()
+    string(REPLACE "|" ";" _args "${T_ARGS}")
+    set(_models "")
+    foreach(a ${_args})
+      string(FIND "${a}" "${IKOPT_MODELS_DIR}/" _at)
+      if(_at EQUAL 0)
+        list(APPEND _models "${a}")
+      endif()
+    endforeach()
+    if(_models)
+      string(REPLACE ";" "|" _models "${_models}")
+      list(APPEND defs "-DMODELS=${_models}")
+    endif()
+    if(NOT DEFINED T_TIMEOUT)
+      set(T_TIMEOUT 120)
+    endif()
     add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${_cli_check}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 120)
+    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT ${T_TIMEOUT}
+      SKIP_REGULAR_EXPRESSION "SKIPPED: models not found")
   endfunction()
 
   # info on the embedded default: the tree, 8 DOF (7 arm + 1 finger; the second finger is a
   # mimic), the 7-DOF arm chain ending at panda_hand_tcp.
   ikopt_cli_test(cli.info_default ARGS info
     STDOUT_REGEX "total DOF: +8\n.*panda_joint1 +revolute +panda_link0 -> panda_link1 +0 +-2.8973 +2.8973 +rad.*panda_finger_joint2 +prismatic.*mimic.*panda_hand_tcp +\\(link\\) +7 DOF")
-  ikopt_cli_test(cli.info_floating_base ARGS info|--model|tests/data/atlas/atlas_minimal_contact.urdf|--floating-base
+  ikopt_cli_test(cli.info_floating_base ARGS info|--model|${IKOPT_MODELS_DIR}/atlas/atlas_minimal_contact.urdf|--floating-base
     STDOUT_REGEX "total DOF: +36\n.*floating_base +floating +world -> pelvis +0 floating_base_x +-inf +inf +m")
   ikopt_cli_test(cli.info_missing_model ARGS info|--model|missing.urdf EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --model missing.urdf: cannot open file\n$")
@@ -88,7 +111,9 @@ endif()
 
 # ---- install + link test (examples/link_as_backend) -----------------------------------------
 # Installs this build into a scratch prefix, builds the example against it with
-# find_package(ikopt CONFIG REQUIRED) and runs it (exit 0 only if the solve converged).
+# find_package(ikopt CONFIG REQUIRED) and runs it (exit 0 only if the solve converged), on the
+# embedded default model and then on the shared UR5e URDF; without the UR5e file the script
+# does everything else and then reports the test as skipped.
 if(TARGET ikopt)
   set(_install_flags "")
   if(IKOPT_SANITIZE)
@@ -98,69 +123,53 @@ if(TARGET ikopt)
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
       -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${_install_flags}"
+      -DUR5E_URDF=${IKOPT_MODELS_DIR}/ur5e/ur5e.urdf
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-  set_tests_properties(install.link_as_backend PROPERTIES LABELS install TIMEOUT 600)
+  set_tests_properties(install.link_as_backend PROPERTIES LABELS install TIMEOUT 600
+    SKIP_REGULAR_EXPRESSION "SKIPPED: models not found")
 endif()
 
 # ---- ikopt animate (character IK on BVH clips) ----------------------------------------------
-# Each entry runs the binary through tests/animate_cli_check.cmake, which also checks that a
-# failed run wrote nothing (the outputs are computed first and written atomically).
+# The same ikopt_cli_test (tests/cli_test.cmake) as above, with a longer timeout; the CMU clip
+# is a shared model (skipped when absent).
 if(TARGET ikopt_cli)
-  set(_anim_check ${CMAKE_CURRENT_SOURCE_DIR}/animate_cli_check.cmake)
   set(_anim_tmp ${CMAKE_CURRENT_BINARY_DIR}/animate_test_files)
   file(MAKE_DIRECTORY ${_anim_tmp})
-  set(_clip tests/data/bvh_cmu/131_01.bvh)
-  # ikopt_animate_test(<name> ARGS a|b [EXPECT_RC n] [STDOUT_REGEX re] [STDERR_ONE_LINE re]
-  #                    [INPUT_TEXT text] [WRITTEN f|g] [ABSENT f|g] [OUT_FILE f] [OUT_REGEX re])
-  function(ikopt_animate_test name)
-    cmake_parse_arguments(T "" "ARGS;EXPECT_RC;STDOUT_REGEX;STDERR_ONE_LINE;INPUT_TEXT;WRITTEN;ABSENT;OUT_FILE;OUT_REGEX" "" ${ARGN})
-    set(defs -DIKOPT=$<TARGET_FILE:ikopt_cli> "-DARGS=${T_ARGS}")
-    foreach(k EXPECT_RC STDOUT_REGEX STDERR_ONE_LINE WRITTEN ABSENT OUT_FILE OUT_REGEX)
-      if(DEFINED T_${k})
-        list(APPEND defs "-D${k}=${T_${k}}")
-      endif()
-    endforeach()
-    if(DEFINED T_INPUT_TEXT)
-      list(APPEND defs "-DINPUT_FILE=${_anim_tmp}/${name}.input" "-DINPUT_TEXT=${T_INPUT_TEXT}")
-    endif()
-    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${_anim_check}
-      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 300)
-  endfunction()
+  set(_clip ${IKOPT_MODELS_DIR}/bvh_cmu/131_01.bvh)
 
   # The whole clip (994 frames), foot locks, CMU limits: statistics, BVH and SVG written.
-  ikopt_animate_test(cli.animate_foot_lock
+  ikopt_cli_test(cli.animate_foot_lock TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--limits|data/limits/cmu_limits.json|--out|${_anim_tmp}/lock.bvh|--stats|${_anim_tmp}/lock.csv|--svg|${_anim_tmp}/lock.svg|--frames|0,200,400
     STDOUT_REGEX "edited: +frames 0\\.\\.993 \\(994\\).*status: +994 converged.*left_toe +LeftToe +10 "
     WRITTEN "${_anim_tmp}/lock.bvh|${_anim_tmp}/lock.csv|${_anim_tmp}/lock.svg"
     OUT_FILE ${_anim_tmp}/lock.csv
     OUT_REGEX "^frame,solve_us,solve_cpu_us,iterations,status,solver_status,left_toe,left_ankle,right_toe,right_ankle,posture#4,smoothness#5,max_joint_velocity,max_velocity_joint,root_speed,reason\n0,")
   # Bad input: clear one-line errors, nothing written.
-  ikopt_animate_test(cli.animate_unknown_joint
+  ikopt_cli_test(cli.animate_unknown_joint TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|@INPUT@|--out|${_anim_tmp}/bad1.bvh|--stats|${_anim_tmp}/bad1.csv
     INPUT_TEXT "{\"bvh_scale\": \"cmu\",\n \"goals\": [\n  {\"type\": \"foot_lock\", \"frame\": \"LeftFoot\"}]}"
     EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --goals .*cli.animate_unknown_joint.input:3: goals\\[0\\]\\.frame: 'LeftFoot' is neither a joint nor an End Site of the BVH.*\n$"
     ABSENT "${_anim_tmp}/bad1.bvh|${_anim_tmp}/bad1.csv")
-  ikopt_animate_test(cli.animate_zero_frames
+  ikopt_cli_test(cli.animate_zero_frames TIMEOUT 300
     ARGS animate|--bvh|@INPUT@|--goals|examples/character/131_01_foot_lock.json|--out|${_anim_tmp}/bad2.bvh
     INPUT_TEXT "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 0\nFrame Time: 0.01\n"
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --bvh .*: the clip has no frames \\(Frames: 0\\)\n$"
     ABSENT "${_anim_tmp}/bad2.bvh")
-  ikopt_animate_test(cli.animate_limits_unknown_channel
+  ikopt_cli_test(cli.animate_limits_unknown_channel TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--limits|@INPUT@|--out|${_anim_tmp}/bad3.bvh|--svg|${_anim_tmp}/bad3.svg
     INPUT_TEXT "{\n  \"LeftKnee\": {\n    \"Xrot\": [-5, 150]\n  }\n}\n"
     EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --limits .*cli.animate_limits_unknown_channel.input:3: LeftKnee.Xrot: unknown channel 'Xrot'.*\n$"
     ABSENT "${_anim_tmp}/bad3.bvh|${_anim_tmp}/bad3.svg")
-  ikopt_animate_test(cli.animate_frames_out_of_range
+  ikopt_cli_test(cli.animate_frames_out_of_range TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--out|${_anim_tmp}/bad4.bvh|--svg|${_anim_tmp}/bad4.svg|--frames|0,5000
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --frames: 5000 is outside the edited range \\[0, 993\\]\n$"
     ABSENT "${_anim_tmp}/bad4.bvh|${_anim_tmp}/bad4.svg")
-  ikopt_animate_test(cli.animate_help ARGS animate|--help
+  ikopt_cli_test(cli.animate_help TIMEOUT 300 ARGS animate|--help
     STDOUT_REGEX "--bvh FILE.*--goals FILE.*--out FILE.*--limits FILE.*--stats FILE.*--svg FILE.*--frames.*--solver NAME")
   # ikopt solve --svg: the seed and the solved pose of the Panda with the goal's target.
-  ikopt_animate_test(cli.solve_svg
+  ikopt_cli_test(cli.solve_svg TIMEOUT 300
     ARGS solve|--goals|data/goals/panda_reach.json|--svg|${_anim_tmp}/solve.svg
     WRITTEN "${_anim_tmp}/solve.svg" OUT_FILE ${_anim_tmp}/solve.svg
     OUT_REGEX "class=\"bone before\".*class=\"bone after\".*class=\"marker\"")

@@ -3,6 +3,9 @@
 # find_package(ikopt CONFIG REQUIRED), and runs the example (exit 0 only if it converged).
 #   -DBUILD_DIR=<ikopt build tree> -DSOURCE_DIR=<ikopt source tree> -DWORK_DIR=<scratch dir>
 #   -DCONFIG=<build type> -DCXX=<C++ compiler> -DCXX_FLAGS=<extra flags, e.g. sanitizers>
+#   -DUR5E_URDF=<the shared UR5e model>: the example's second run; if the file is absent,
+#   every other step still runs and the script ends with "SKIPPED: models not found: <path>
+#   (set IKOPT_MODELS_DIR)", which the test's SKIP_REGULAR_EXPRESSION reports as skipped.
 cmake_minimum_required(VERSION 3.16)
 set(prefix "${WORK_DIR}/prefix")
 set(example_build "${WORK_DIR}/example-build")
@@ -43,5 +46,8 @@ run("configure example" "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/examples/link_as_ba
   "-DCMAKE_CXX_COMPILER=${CXX}" "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
 run("build example" "${CMAKE_COMMAND}" --build "${example_build}" --config "${CONFIG}")
 run("run example (default model)" "${example_build}/link_as_backend")
-run("run example (UR5e URDF)" "${example_build}/link_as_backend"
-  "${SOURCE_DIR}/tests/data/ur5e/ur5e.urdf" tool0)
+if(NOT EXISTS "${UR5E_URDF}")
+  message("SKIPPED: models not found: ${UR5E_URDF} (set IKOPT_MODELS_DIR)")
+  return()
+endif()
+run("run example (UR5e URDF)" "${example_build}/link_as_backend" "${UR5E_URDF}" tool0)
