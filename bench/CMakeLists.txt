@@ -17,11 +17,13 @@ if(NOT benchmark_FOUND)
   find_package(benchmark REQUIRED)
 endif()
 
+# The Panda and Atlas URDFs come from the shared models folder (IKOPT_MODELS_DIR, top-level
+# CMakeLists.txt); a benchmark whose model is absent says so and exits.
+
 # Kinematics: FK and FK + frame Jacobians (Panda, Atlas, a 100-DOF chain).
 add_executable(kinematics_benchmark kinematics_benchmark.cc)
 target_link_libraries(kinematics_benchmark PRIVATE ikopt::ikopt benchmark::benchmark)
-target_compile_definitions(kinematics_benchmark PRIVATE
-  IKOPT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(kinematics_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(kinematics_benchmark PRIVATE ${IKOPT_WARNINGS})
 
 # The scaling study (bench/scaling.h): chains of 2..256 DOF, Atlas with 1..5 goals, Buss & Kim's
@@ -29,7 +31,7 @@ target_compile_options(kinematics_benchmark PRIVATE ${IKOPT_WARNINGS})
 find_package(CLI11 REQUIRED)
 add_executable(scaling_study scaling_main.cc)
 target_link_libraries(scaling_study PRIVATE ikopt_bench CLI11::CLI11)
-target_compile_definitions(scaling_study PRIVATE IKOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(scaling_study PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(scaling_study PRIVATE ${IKOPT_WARNINGS})
 
 # Goals: residual and residual + Jacobian of every goal type on Panda, instances from the same
@@ -46,6 +48,5 @@ target_compile_options(objectives_benchmark PRIVATE ${IKOPT_WARNINGS})
 # Ceres is linked for the TinySolver header only (the library keeps Ceres private).
 add_executable(solver_benchmark solver_benchmark.cc)
 target_link_libraries(solver_benchmark PRIVATE ikopt::ikopt benchmark::benchmark Ceres::ceres)
-target_compile_definitions(solver_benchmark PRIVATE
-  IKOPT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(solver_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(solver_benchmark PRIVATE ${IKOPT_WARNINGS})

@@ -25,8 +25,8 @@
 #include "skeleton/kinematics.h"
 #include "skeleton/skeleton.h"
 
-#ifndef IKOPT_BENCH_DATA_DIR
-#error "IKOPT_BENCH_DATA_DIR (the tests/data folder) must be defined by the build"
+#ifndef IKOPT_MODELS_DIR
+#error "IKOPT_MODELS_DIR (the shared models folder) must be defined by the build"
 #endif
 
 namespace ikopt {
@@ -61,7 +61,7 @@ Model LoadUrdfModel(const std::string& name, const std::string& file, bool float
                     const std::vector<std::string>& tips) {
   UrdfOptions options;
   options.floating_base = floating;
-  auto sk = LoadUrdfFile(std::string(IKOPT_BENCH_DATA_DIR) + "/" + file, options);
+  auto sk = LoadUrdfFile(std::string(IKOPT_MODELS_DIR) + "/" + file, options);
   if (!sk.ok()) {
     std::fprintf(stderr, "kinematics_benchmark: %s\n", sk.error().c_str());
     std::exit(1);

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   CLI::App app{"The ikopt scaling study: chains of 2..256 DOF, Atlas with 1..5 goals, Y trees"};
   std::string out = ".", solvers;
   ikopt::bench::ScalingOptions o;
-  o.atlas_path = std::string(IKOPT_SOURCE_DIR) + "/tests/data/atlas/atlas_minimal_contact.urdf";
+  o.atlas_path = std::string(IKOPT_MODELS_DIR) + "/atlas/atlas_minimal_contact.urdf";
   double timeout_ms = o.timeout_s * 1e3;
   int max_n = 256;
   app.add_option("--out", out, "output folder")->capture_default_str();

@@ -36,8 +36,8 @@
 #include "solver/problem_evaluator.h"
 #include "solver/solver.h"
 
-#ifndef IKOPT_BENCH_DATA_DIR
-#error "IKOPT_BENCH_DATA_DIR (the tests/data folder) must be defined by the build"
+#ifndef IKOPT_MODELS_DIR
+#error "IKOPT_MODELS_DIR (the shared models folder) must be defined by the build"
 #endif
 
 namespace ikopt {
@@ -49,7 +49,7 @@ enum class Set { kNear, kMid, kAt };
 
 std::shared_ptr<const Skeleton> Panda() {
   static const std::shared_ptr<const Skeleton> sk = [] {
-    auto loaded = LoadUrdfFile(std::string(IKOPT_BENCH_DATA_DIR) + "/panda/panda.urdf");
+    auto loaded = LoadUrdfFile(std::string(IKOPT_MODELS_DIR) + "/panda/panda.urdf");
     if (!loaded.ok()) {
       std::fprintf(stderr, "%s\n", loaded.error().c_str());
       std::exit(1);
