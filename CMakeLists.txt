@@ -58,8 +58,9 @@ foreach(m ${IKOPT_MODULES})
   list(APPEND IKOPT_HEADERS ${_hdr})
 endforeach()
 
-# The embedded default model (a copy of the Panda URDF, data/panda, Apache-2.0).
-set(IKOPT_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/data/panda/panda.urdf)
+# The embedded default model: the project's own Panda URDF, written from Franka's published
+# kinematic parameters (data/default_model/panda.urdf says where each number comes from).
+set(IKOPT_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/data/default_model/panda.urdf)
 file(READ ${IKOPT_DEFAULT_MODEL} IKOPT_DEFAULT_MODEL_TEXT)
 configure_file(io/default_model.cc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_model.cc @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${IKOPT_DEFAULT_MODEL})

@@ -50,7 +50,7 @@ void AddModelOptions(CLI::App& command, ModelOptions* options);
 /// Loads the model chosen by the options. Throws CommandError("--model FILE: <loader error>").
 std::shared_ptr<const Skeleton> LoadModel(const ModelOptions& options);
 
-/// "panda (embedded, data/panda/panda.urdf)" or the file path, plus " + floating base".
+/// "panda (embedded, data/default_model/panda.urdf)" or the file path, plus " + floating base".
 std::string ModelLabel(const ModelOptions& options);
 
 /// x with `precision` significant digits ("%.*g"), "inf" / "-inf" for infinities.
