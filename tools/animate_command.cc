@@ -215,7 +215,7 @@ void AddAnimateCommand(CLI::App& app) {
       "Each frame is solved over all channels at once (root floating), warm-started from the\n"
       "previous frame; every frame's status is converged or best-effort with the reason.\n"
       "Outputs are computed first and written atomically: bad input writes nothing.\n"
-      "Example: ikopt animate --bvh tests/data/bvh_cmu/131_01.bvh --goals\n"
+      "Example: ikopt animate --bvh ../shared/models/bvh_cmu/131_01.bvh --goals\n"
       "  examples/character/131_01_foot_lock.json --limits data/limits/cmu_limits.json\n"
       "  --out out.bvh --stats out.csv --svg out.svg\n"
       "Exit code: 0 done (best-effort frames are reported, not errors); 1 bad input; 2 bad\n"

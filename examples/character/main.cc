@@ -2,9 +2,9 @@
 //
 // The lecture's character-IK cases (examples/character/lecture_cases.h) as a program:
 //   character_cases [BVH] [LIMITS] [OUT_DIR]
-// defaults: tests/data/bvh_cmu/131_01.bvh, data/limits/cmu_limits.json, "." (run from the source
-// tree). Prints each case's checks and writes <case>.svg into OUT_DIR. Exit code 0 if every case
-// converged and passed its checks.
+// defaults: ../shared/models/bvh_cmu/131_01.bvh (the shared models beside the clone),
+// data/limits/cmu_limits.json, "." (run from the source tree). Prints each case's checks and
+// writes <case>.svg into OUT_DIR. Exit code 0 if every case converged and passed its checks.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -13,7 +13,7 @@
 #include "io/atomic_file.h"
 
 int main(int argc, char** argv) {
-  const std::string bvh = argc > 1 ? argv[1] : "tests/data/bvh_cmu/131_01.bvh";
+  const std::string bvh = argc > 1 ? argv[1] : "../shared/models/bvh_cmu/131_01.bvh";
   const std::string limits = argc > 2 ? argv[2] : "data/limits/cmu_limits.json";
   const std::string out_dir = argc > 3 ? argv[3] : ".";
   try {
