@@ -41,6 +41,7 @@ add_executable(objectives_benchmark objectives_benchmark.cc
   ${PROJECT_SOURCE_DIR}/tests/support/goal_registry.cc)
 target_include_directories(objectives_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(objectives_benchmark PRIVATE ikopt::ikopt benchmark::benchmark)
+target_compile_definitions(objectives_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(objectives_benchmark PRIVATE ${IKOPT_WARNINGS})
 
 # Solvers: one Panda pose solve per backend from a near seed, the mid-limit seed and an

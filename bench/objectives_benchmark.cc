@@ -1,9 +1,10 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // Goal-evaluation micro-benchmarks: the cost of one goal's residual, and of its residual plus
-// Jacobian, on Panda (the embedded default model, 8 DOF), for EVERY goal type: the instances
-// come from the same registry as the conformance test (tests/support/goal_registry.h), so a
-// new goal type is benchmarked the day it is enrolled.
+// Jacobian, on Panda (the shared models folder's panda.urdf, 8 DOF: the embedded default model
+// has the same kinematics but no masses, which the support-polygon goal needs), for EVERY goal
+// type: the instances come from the same registry as the conformance test
+// (tests/support/goal_registry.h), so a new goal type is benchmarked the day it is enrolled.
 //
 // Forward kinematics is NOT timed: 64 seeded random configurations are updated into 64
 // Kinematics workspaces before the timed loop and cycled through (the goals are active there:
@@ -14,6 +15,8 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -23,6 +26,10 @@
 #include "objectives/objective.h"
 #include "skeleton/kinematics.h"
 #include "tests/support/goal_registry.h"
+
+#ifndef IKOPT_MODELS_DIR
+#error "IKOPT_MODELS_DIR (the shared models folder) must be defined by the build"
+#endif
 
 namespace ikopt {
 namespace {
@@ -35,7 +42,12 @@ struct Workspaces {
 const Workspaces& Panda() {
   static const Workspaces* w = [] {
     auto* out = new Workspaces;
-    out->skeleton = std::make_shared<const Skeleton>(LoadDefaultModel());
+    auto loaded = LoadUrdfFile(std::string(IKOPT_MODELS_DIR) + "/panda/panda.urdf");
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "objectives_benchmark: %s\n", loaded.error().c_str());
+      std::exit(1);
+    }
+    out->skeleton = std::make_shared<const Skeleton>(std::move(loaded).value());
     std::mt19937_64 rng(20240601);
     for (int k = 0; k < 64; ++k) {
       out->kin.emplace_back(*out->skeleton);
