@@ -15,7 +15,7 @@ namespace ikopt {
 namespace {
 
 Motion Cmu() {
-  auto clip = ReadBvhFile(testing::DataPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
+  auto clip = ReadBvhFile(testing::ModelPath("bvh_cmu/131_01.bvh"), BvhReadOptions::Cmu());
   EXPECT_TRUE(clip.ok()) << clip.error();
   return clip.value();
 }
@@ -46,6 +46,7 @@ TEST(BvhMass, CmuTableFractionsSumToOne) {
 }
 
 TEST(BvhMass, CmuFigureUsesTheTableForEveryBone) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const Motion clip = Cmu();
   FigureMassOptions opt;
   opt.total_mass_kg = 80.0;
@@ -131,6 +132,7 @@ TEST(BvhMass, BadOptionsNameTheField) {
 }
 
 TEST(BvhMass, MassedSkeletonIsTheBvhSkeletonWithMasses) {
+  IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const Motion clip = Cmu();
   const FigureSkeleton plain = MakeFigureSkeleton(clip);
   const FigureSkeleton massed = MakeFigureSkeletonWithMasses(clip);
