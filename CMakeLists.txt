@@ -74,6 +74,8 @@ endif()
 
 # ---- install + package config -------------------------------------------------------------
 include(CMakePackageConfigHelpers)
+# io/json_*.h are the private JSON layer of the readers (nlohmann_json behind them): never installed.
+list(FILTER IKOPT_HEADERS EXCLUDE REGEX "/io/json_[^/]*\\.h$")
 foreach(h ${IKOPT_HEADERS})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})
   get_filename_component(dir ${rel} DIRECTORY)
