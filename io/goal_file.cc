@@ -2,7 +2,6 @@
 #include "io/goal_file.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -10,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
+#include "io/json_document.h"
+#include "io/json_fields.h"
 #include "objectives/aim_goal.h"
 #include "objectives/banded_goal.h"
 #include "objectives/direction_goal.h"
@@ -37,229 +36,25 @@ namespace {
 using json = nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// ---- line numbers of JSON values ----------------------------------------------------------
-// nlohmann does not keep positions, so after it has validated the text this small scanner walks
-// it once more and records the line of every value by its path ("goals[2].target"). It also
-// finds duplicate keys, which nlohmann would silently collapse.
-class LineIndex {
- public:
-  explicit LineIndex(const std::string& text) : s_(text) {
-    SkipSpace();
-    Value("");
-  }
-  /// Line (1-based) of the value at `path`, or of its nearest recorded ancestor; 0 if none.
-  int Line(std::string path) const {
-    for (;;) {
-      const auto it = lines_.find(path);
-      if (it != lines_.end()) return it->second;
-      if (path.empty()) return 0;
-      const size_t cut = path.find_last_of(".[");
-      path = cut == std::string::npos ? std::string() : path.substr(0, cut);
-    }
-  }
-  const std::optional<std::string>& duplicate() const { return duplicate_; }
-
- private:
-  bool More() const { return i_ < s_.size(); }
-  void SkipSpace() {
-    while (More()) {
-      const char c = s_[i_];
-      if (c == '\n') {
-        ++line_;
-        ++i_;
-      } else if (std::isspace(static_cast<unsigned char>(c))) {
-        ++i_;
-      } else if (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '/') {
-        while (More() && s_[i_] != '\n') ++i_;
-      } else if (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '*') {
-        i_ += 2;
-        while (More() && !(s_[i_] == '*' && i_ + 1 < s_.size() && s_[i_ + 1] == '/')) {
-          if (s_[i_] == '\n') ++line_;
-          ++i_;
-        }
-        i_ = std::min(s_.size(), i_ + 2);
-      } else {
-        return;
-      }
-    }
-  }
-  std::string String() {
-    std::string out;
-    ++i_;  // opening quote
-    while (More() && s_[i_] != '"') {
-      if (s_[i_] == '\\' && i_ + 1 < s_.size()) out += s_[i_++];
-      out += s_[i_++];
-    }
-    ++i_;  // closing quote
-    return out;
-  }
-  void Value(const std::string& path) {
-    if (!More()) return;
-    if (!lines_.emplace(path, line_).second && !duplicate_) duplicate_ = path;
-    const char c = s_[i_];
-    if (c == '{' || c == '[') {
-      const bool object = c == '{';
-      const char close = object ? '}' : ']';
-      ++i_;
-      SkipSpace();
-      if (More() && s_[i_] == close) {
-        ++i_;
-        return;
-      }
-      for (int index = 0; More(); ++index) {
-        SkipSpace();
-        std::string child;
-        if (object) {
-          if (!More() || s_[i_] != '"') return;
-          const std::string key = String();
-          child = path.empty() ? key : path + "." + key;
-          SkipSpace();
-          if (!More() || s_[i_] != ':') return;
-          ++i_;
-          SkipSpace();
-        } else {
-          child = path + "[" + std::to_string(index) + "]";
-        }
-        Value(child);
-        SkipSpace();
-        if (!More()) return;
-        if (s_[i_] == ',') {
-          ++i_;
-          continue;
-        }
-        if (s_[i_] == close) ++i_;
-        return;
-      }
-    } else if (c == '"') {
-      String();
-    } else {
-      while (More() && s_[i_] != ',' && s_[i_] != ']' && s_[i_] != '}' &&
-             !std::isspace(static_cast<unsigned char>(s_[i_])) && s_[i_] != '/') {
-        ++i_;
-      }
-    }
-  }
-
-  const std::string& s_;
-  size_t i_ = 0;
-  int line_ = 1;
-  std::unordered_map<std::string, int> lines_;
-  std::optional<std::string> duplicate_;
-};
-
-// ---- errors --------------------------------------------------------------------------------
-// Internal only: thrown by the field readers, caught at the entry points and turned into an
-// Expected error with file and line.
-struct FieldError {
-  std::string path, message;
-};
-
-[[noreturn]] void Fail(const std::string& path, const std::string& message) {
-  throw FieldError{path, message};
-}
-
-std::string Sub(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-std::string Index(const std::string& path, size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
+using json_fields::Bool;
+using json_fields::CheckKeys;
+using json_fields::Fail;
+using json_fields::Find;
+using json_fields::Index;
+using json_fields::Integer;
+using json_fields::NonNegative;
+using json_fields::Number;
+using json_fields::NumberOrNull;
+using json_fields::Numbers;
+using json_fields::Positive;
+using json_fields::Quote;
+using json_fields::Required;
+using json_fields::RequireObject;
+using json_fields::String;
+using json_fields::Sub;
+using json_fields::Vec3;
 
 // ---- typed field readers -------------------------------------------------------------------
-const json* Find(const json& obj, const char* key) {
-  const auto it = obj.find(key);
-  return it == obj.end() ? nullptr : &*it;
-}
-
-void RequireObject(const json& j, const std::string& path) {
-  if (!j.is_object()) Fail(path, "expected an object");
-}
-
-// Every key of `obj` must be in `allowed`.
-void CheckKeys(const json& obj, const std::string& path, std::initializer_list<const char*> a,
-               std::initializer_list<const char*> b = {}) {
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    bool known = false;
-    for (const char* k : a) known |= it.key() == k;
-    for (const char* k : b) known |= it.key() == k;
-    if (!known) {
-      std::string list;
-      for (const char* k : a) list += std::string(list.empty() ? "" : ", ") + k;
-      for (const char* k : b) list += std::string(list.empty() ? "" : ", ") + k;
-      Fail(Sub(path, it.key()), "unknown key (expected one of: " + list + ")");
-    }
-  }
-}
-
-const json& Required(const json& obj, const std::string& path, const char* key) {
-  const json* j = Find(obj, key);
-  if (!j) Fail(Sub(path, key), "missing");
-  return *j;
-}
-
-double Number(const json& j, const std::string& path) {
-  if (!j.is_number()) Fail(path, "expected a number");
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) Fail(path, "not finite");
-  return v;
-}
-
-// A number or null (null = `if_null`, used for infinite bounds).
-double NumberOrNull(const json& j, const std::string& path, double if_null) {
-  if (j.is_null()) return if_null;
-  return Number(j, path);
-}
-
-double NonNegative(const json& j, const std::string& path) {
-  const double v = Number(j, path);
-  if (v < 0.0) Fail(path, "must be >= 0, got " + j.dump());
-  return v;
-}
-
-double Positive(const json& j, const std::string& path) {
-  const double v = Number(j, path);
-  if (!(v > 0.0)) Fail(path, "must be > 0, got " + j.dump());
-  return v;
-}
-
-bool Bool(const json& j, const std::string& path) {
-  if (!j.is_boolean()) Fail(path, "expected true or false");
-  return j.get<bool>();
-}
-
-std::string String(const json& j, const std::string& path) {
-  if (!j.is_string()) Fail(path, "expected a string");
-  return j.get<std::string>();
-}
-
-long long Integer(const json& j, const std::string& path, long long lo, long long hi) {
-  if (!j.is_number_integer()) Fail(path, "expected an integer");
-  if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
-    Fail(path, "must be <= " + std::to_string(hi));
-  }
-  const long long v = j.get<long long>();
-  if (v < lo || v > hi) {
-    Fail(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return v;
-}
-
-Eigen::VectorXd Numbers(const json& j, const std::string& path, int n) {
-  if (!j.is_array() || static_cast<int>(j.size()) != n) {
-    Fail(path, "expected " + std::to_string(n) + " numbers");
-  }
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) {
-    if (!j[i].is_number()) Fail(path, "expected " + std::to_string(n) + " numbers");
-    v[i] = Number(j[i], Index(path, i));
-  }
-  return v;
-}
-
-Eigen::Vector3d Vec3(const json& j, const std::string& path) { return Numbers(j, path, 3); }
-
 Eigen::Vector3d OptionalVec3(const json& obj, const std::string& path, const char* key,
                              const Eigen::Vector3d& fallback = Eigen::Vector3d::Zero()) {
   const json* j = Find(obj, key);
@@ -811,86 +606,13 @@ void ParseGoals(const json& goals, const Context& cx, Problem* p) {
   }
 }
 
-std::string Located(const std::string& source, const LineIndex& lines, const FieldError& e) {
-  const int line = lines.Line(e.path);
-  std::string where = source;
-  if (line > 0) where += ":" + std::to_string(line);
-  return where + ": " + (e.path.empty() ? "" : e.path + ": ") + e.message;
-}
-
-// Parses JSON text (comments allowed); a syntax error names file, line and column.
-Expected<json> ParseJson(const std::string& text, const std::string& source) {
-  // Nesting is bounded: LineIndex walks the text recursively, and no goal file needs more than
-  // a handful of levels (a deeper file would otherwise overflow the stack).
-  constexpr int kMaxDepth = 100;
-  bool too_deep = false;
-  const auto depth_check = [&too_deep](int depth, json::parse_event_t, json&) {
-    if (depth > kMaxDepth) too_deep = true;
-    return true;
-  };
-  try {
-    json j = json::parse(text, depth_check, true, /*ignore_comments=*/true);
-    if (too_deep) {
-      return Expected<json>::Error(source + ": JSON nested deeper than " +
-                                   std::to_string(kMaxDepth) + " levels");
-    }
-    return j;
-  } catch (const json::parse_error& e) {
-    const size_t upto = std::min(e.byte, text.size());
-    int line = 1, col = 1;
-    for (size_t i = 0; i + 1 < upto; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    std::string what = e.what();
-    const size_t cut =
-        what.find(": ");  // drop "[json.exception.parse_error.101] parse error at ..."
-    if (cut != std::string::npos) what = what.substr(cut + 2);
-    return Expected<json>::Error(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                                 ": invalid JSON: " + what);
-  } catch (const json::exception& e) {
-    // E.g. out_of_range.406 "number overflow parsing '1e999'": no byte position is given, so
-    // the line is that of the first occurrence of the quoted token.
-    std::string what = e.what();
-    const size_t cut = what.find("] ");
-    if (cut != std::string::npos) what = what.substr(cut + 2);
-    std::string where = source;
-    const size_t q1 = what.find('\''), q2 = q1 == std::string::npos ? q1 : what.find('\'', q1 + 1);
-    if (q2 != std::string::npos && q2 > q1 + 1) {
-      const size_t at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
-      if (at != std::string::npos) {
-        where += ":" + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n'));
-      }
-    }
-    return Expected<json>::Error(where + ": invalid JSON: " + what);
-  }
-}
-
-Expected<std::string> ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Expected<std::string>::Error(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Expected<std::string>::Error(path + ": read error");
-  return ss.str();
-}
-
 }  // namespace
 
 Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string& source_name,
                                  std::shared_ptr<const Skeleton> skeleton) {
   if (!skeleton) return Expected<GoalFile>::Error(source_name + ": no skeleton given");
-  Expected<json> parsed = ParseJson(json_text, source_name);
-  if (!parsed.ok()) return Expected<GoalFile>::Error(parsed.error());
-  const json& root = *parsed;
-  const LineIndex lines(json_text);
-  try {
-    if (lines.duplicate()) Fail(*lines.duplicate(), "duplicate key");
-    RequireObject(root, "");
+  return ReadJson<GoalFile>(json_text, source_name, [&skeleton](const JsonDocument& doc) {
+    const json& root = doc.root();
     CheckKeys(root, "",
               {"goals", "bounds", "locked", "linear_constraints", "seed", "solver", "comment",
                "description"});
@@ -913,15 +635,11 @@ Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string
     if (const json* j = Find(root, "solver")) ParseSolver(*j, "solver", &out);
     ParseGoals(Required(root, "", "goals"), cx, &p);
     return out;
-  } catch (const FieldError& e) {
-    return Expected<GoalFile>::Error(Located(source_name, lines, e));
-  } catch (const std::exception& e) {
-    return Expected<GoalFile>::Error(source_name + ": " + e.what());
-  }
+  });
 }
 
 Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const Skeleton> skeleton) {
-  Expected<std::string> text = ReadText(path);
+  Expected<std::string> text = ReadJsonText(path);
   if (!text.ok()) return Expected<GoalFile>::Error(text.error());
   return ParseGoalFile(*text, path, std::move(skeleton));
 }
@@ -941,11 +659,8 @@ Expected<Eigen::VectorXd> ParseJointValues(const std::string& json_text,
                                             std::to_string(base.size()) + " values for " +
                                             std::to_string(skeleton.num_dofs()) + " DOF");
   }
-  Expected<json> parsed = ParseJson(json_text, source_name);
-  if (!parsed.ok()) return Expected<Eigen::VectorXd>::Error(parsed.error());
-  const LineIndex lines(json_text);
-  try {
-    const json& root = *parsed;
+  return ReadJson<Eigen::VectorXd>(json_text, source_name, [&](const JsonDocument& doc) {
+    const json& root = doc.root();
     RequireObject(root, "");
     // A pose file (the writer's format) or a bare {"name": value} object.
     const json* joints = Find(root, "joints");
@@ -960,14 +675,12 @@ Expected<Eigen::VectorXd> ParseJointValues(const std::string& json_text,
       q[*i] = Number(*it, p);
     }
     return q;
-  } catch (const FieldError& e) {
-    return Expected<Eigen::VectorXd>::Error(Located(source_name, lines, e));
-  }
+  });
 }
 
 Expected<Eigen::VectorXd> ReadJointValuesFile(const std::string& path, const Skeleton& skeleton,
                                               const Eigen::VectorXd& base) {
-  Expected<std::string> text = ReadText(path);
+  Expected<std::string> text = ReadJsonText(path);
   if (!text.ok()) return Expected<Eigen::VectorXd>::Error(text.error());
   return ParseJointValues(*text, path, skeleton, base);
 }

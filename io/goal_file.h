@@ -11,8 +11,9 @@
 //   "reach.json:9: goals[0].frame: unknown frame 'panda_hnd'"
 // Unknown keys are errors too (a misspelt "weigth" is never silently ignored).
 //
-// JSON is parsed with nlohmann_json inside io/goal_file.cc only; this header needs Eigen and
-// ikopt. Thread-safety: every function is reentrant (no shared state).
+// JSON is parsed by io/json_document.h (private, nlohmann_json behind it), as for every JSON file
+// of ikopt: a duplicate key, a number out of range, nesting beyond 100 levels and syntax errors
+// are errors at their line too. This header needs Eigen and ikopt. Thread-safety: every function is reentrant (no shared state).
 #pragma once
 
 #include <Eigen/Core>
