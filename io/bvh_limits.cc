@@ -2,13 +2,12 @@
 #include "io/bvh_limits.h"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
-#include "io/json_locations.h"
+#include "io/json_document.h"
+#include "io/json_fields.h"
 
 namespace ikopt {
 namespace {
@@ -64,19 +63,11 @@ std::string ChannelList(const BvhJoint& j) {
 Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::string& source_name,
                                    const BvhClip& clip) {
   using E = Expected<BvhLimits>;
-  json doc;
-  try {
-    doc = json::parse(json_text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    return E::Error(source_name + ":" +
-                    std::to_string(JsonLocations::LineOfOffset(json_text, e.byte)) +
-                    ": not valid JSON: " + e.what());
-  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number such as 1e999
-    return E::Error(source_name + ": not valid JSON: " + e.what());
-  }
-  const JsonLocations lines(json_text);
-  auto error = [&](const std::string& path, const std::string& what) {
-    return E::Error(lines.Where(source_name, path) + ": " + what);
+  const Expected<JsonDocument> parsed = JsonDocument::Parse(json_text, source_name);
+  if (!parsed.ok()) return E::Error(parsed.error());
+  const json& doc = parsed->root();
+  auto error = [&parsed](const std::string& path, const std::string& what) {
+    return E::Error(parsed->Message(path, what));
   };
   if (!doc.is_object())
     return error("", "expected an object {\"<joint>\": {\"<channel>\": [lower, upper]}}");
@@ -84,22 +75,21 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     const std::string& key = it.key();
     if (IsCommentKey(key)) {
-      if (!IsComment(it.value()))
-        return error(key, key + ": expected a string or an array of strings");
+      if (!IsComment(it.value())) return error(key, "expected a string or an array of strings");
       const std::string text = CommentText(it.value());
       if (key == "comment") out.comment = text;
       continue;
     }
     const std::optional<int> ji = clip.FindJoint(key);
-    if (!ji) return error(key, "'" + key + "': no joint of that name in the BVH");
+    if (!ji) return error(key, "no joint of that name in the BVH");
     const BvhJoint& joint = clip.joints[*ji];
     if (!it.value().is_object()) {
-      return error(key, key + ": expected an object {\"<channel>\": [lower, upper]}");
+      return error(key, "expected an object {\"<channel>\": [lower, upper]}");
     }
     for (auto ch = it.value().begin(); ch != it.value().end(); ++ch) {
-      const std::string path = key + "." + ch.key();
+      const std::string path = json_fields::Sub(key, ch.key());
       if (ch.key() == "comment") {
-        if (!IsComment(ch.value())) return error(path, path + ": expected a string");
+        if (!IsComment(ch.value())) return error(path, "expected a string");
         continue;
       }
       std::optional<BvhChannel> channel;
@@ -109,14 +99,14 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
         if (ch.key() == BvhChannelName(c)) channel = c;
       }
       if (!channel) {
-        return error(path, path + ": unknown channel '" + ch.key() +
+        return error(path, "unknown channel '" + ch.key() +
                                "' (expected Xposition, Yposition, Zposition, Xrotation, "
                                "Yrotation or Zrotation)");
       }
       bool has = false;
       for (BvhChannel c : joint.channels) has = has || c == *channel;
       if (!has) {
-        return error(path, path + ": joint '" + key + "' has no channel " + ch.key() +
+        return error(path, "joint '" + key + "' has no channel " + ch.key() +
                                " (its channels: " + ChannelList(joint) + ")");
       }
       const bool deg = !IsBvhPositionChannel(*channel);
@@ -127,10 +117,10 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
       const double inf = std::numeric_limits<double>::infinity();
       if (!v.is_array() || v.size() != 2 || !ReadBound(v[0], -inf, deg, &lim.lower) ||
           !ReadBound(v[1], inf, deg, &lim.upper)) {
-        return error(path, path + ": expected [lower, upper] (numbers or null), in " +
+        return error(path, "expected [lower, upper] (numbers or null), in " +
                                std::string(deg ? "degrees" : "metres"));
       }
-      if (lim.lower > lim.upper) return error(path, path + ": lower > upper");
+      if (lim.lower > lim.upper) return error(path, "lower > upper");
       out.limits.push_back(lim);
     }
   }
@@ -138,11 +128,9 @@ Expected<BvhLimits> ParseBvhLimits(const std::string& json_text, const std::stri
 }
 
 Expected<BvhLimits> ReadBvhLimitsFile(const std::string& path, const BvhClip& clip) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Expected<BvhLimits>::Error(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseBvhLimits(ss.str(), path, clip);
+  Expected<std::string> text = ReadJsonText(path);
+  if (!text.ok()) return Expected<BvhLimits>::Error(text.error());
+  return ParseBvhLimits(*text, path, clip);
 }
 
 void ApplyBvhLimits(const BvhLimits& limits, const BvhSkeleton& bvh, JointBounds* bounds) {

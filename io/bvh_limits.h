@@ -17,9 +17,10 @@
 // lower ≤ upper; null is unbounded. Limits are given in the channel's own terms: the BVH Euler
 // angle as written in the file, not an anatomical angle.
 //
-// Errors are values naming file, line and key: an unknown joint ("limits.json:7: 'LeftKnie': no
+// Errors are values naming file, line and key: an unknown joint ("limits.json:7: LeftKnie: no
 // joint of that name in the BVH"), an unknown channel name, a channel the joint does not have, a
-// value that is not [lower, upper] numbers, lower > upper.
+// value that is not [lower, upper] numbers, lower > upper; and, as in every JSON file (the layer
+// io/json_document.h), a duplicate key, a number out of range, nesting beyond 100 levels.
 //
 // Thread-safety: reentrant.
 #pragma once

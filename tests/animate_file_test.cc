@@ -98,8 +98,8 @@ TEST(AnimateFile, ErrorsNameFileLineAndPath) {
                     "\"offset\": [0,0,0]}]}")
                 .find("exactly one of \"target\" and \"offset\""),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{\"goals\": [{\"type\": \"foot_lock\"}]}").find("missing \"frame\""),
-            std::string::npos);
+  EXPECT_EQ(ErrorOf("{\"goals\": [{\"type\": \"foot_lock\"}]}"),
+            "walk.json:1: goals[0].frame: missing");
   EXPECT_NE(ErrorOf("{\"goals\": [{\"type\": \"foot_lock\", \"frame\": \"a\", \"weight\": -1}]}")
                 .find("goals[0].weight: must be >= 0"),
             std::string::npos);
@@ -113,8 +113,8 @@ TEST(AnimateFile, ErrorsNameFileLineAndPath) {
   EXPECT_NE(ErrorOf("{\"goals\": [{\"type\": \"smoothness\", \"reference\": \"next\"}]}")
                 .find("goals[0].reference"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{}").find("missing \"goals\""), std::string::npos);
-  EXPECT_EQ(ErrorOf("{\n\"goals\": [\n").rfind("walk.json:3: not valid JSON", 0), 0u);
+  EXPECT_EQ(ErrorOf("{}"), "walk.json:1: goals: missing");
+  EXPECT_EQ(ErrorOf("{\n\"goals\": [\n").rfind("walk.json:3: invalid JSON at column 1: ", 0), 0u);
   auto missing = ReadAnimationSpecFile("/nonexistent.json");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error(), "/nonexistent.json: cannot open file");

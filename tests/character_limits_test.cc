@@ -87,7 +87,7 @@ TEST_F(CmuLimitsTest, AppliedAsBoundsOnTheChannelDofs) {
 TEST_F(CmuLimitsTest, UnknownJointNamesFileLineAndKey) {
   const std::string e =
       ErrorOf("{\n  \"comment\": \"x\",\n  \"LeftKnie\": {\"Xrotation\": [0, 1]}\n}");
-  EXPECT_EQ(e, "lim.json:3: 'LeftKnie': no joint of that name in the BVH");
+  EXPECT_EQ(e, "lim.json:3: LeftKnie: no joint of that name in the BVH");
 }
 
 TEST_F(CmuLimitsTest, UnknownChannelNamesFileLineAndKey) {
@@ -113,7 +113,7 @@ TEST_F(CmuLimitsTest, BadValues) {
   EXPECT_NE(ErrorOf("{\"LeftKnee\": [0, 1]}").find("expected an object"), std::string::npos);
   EXPECT_NE(ErrorOf("{\"comment\": 3}").find("comment"), std::string::npos);
   const std::string syntax = ErrorOf("{\n\"LeftKnee\": {\"Xrotation\": [0, 1]\n}");
-  EXPECT_EQ(syntax.rfind("lim.json:3: not valid JSON", 0), 0u) << syntax;
+  EXPECT_EQ(syntax.rfind("lim.json:3: invalid JSON at column 2: ", 0), 0u) << syntax;
   auto missing = ReadBvhLimitsFile("/nonexistent/limits.json", clip_);
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error(), "/nonexistent/limits.json: cannot open file");

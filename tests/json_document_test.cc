@@ -2,7 +2,8 @@
 //
 // The private JSON layer of io/ (io/json_document.h, io/json_fields.h): lines by JSON path, the
 // one wording of errors, and the parse-time checks (nesting depth, duplicate keys, numbers beyond
-// the double range, syntax).
+// the double range, syntax). Then every JSON reader built on it (goal file, pose/seed file,
+// animate goal file, BVH limits file) rejects the same bad texts with the same words.
 #include "io/json_document.h"
 
 #include <gtest/gtest.h>
@@ -13,7 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "io/animation_file.h"
+#include "io/bvh.h"
+#include "io/bvh_limits.h"
+#include "io/goal_file.h"
 #include "io/json_fields.h"
+#include "io/urdf_loader.h"
 
 namespace ikopt {
 namespace {
@@ -216,6 +222,96 @@ TEST(JsonFields, CheckValuesWithOneWording) {
   EXPECT_EQ(error([&] { CheckKeys(j["a"], "a", {"x"}); }), "a: expected an object");
   EXPECT_EQ(Integer(j["n"], "n", -5, 5), -1);
   EXPECT_EQ(NumberOrNull(Json(nullptr), "x", 7.0), 7.0);
+}
+
+// ---- every reader on the layer -------------------------------------------------------------
+
+// A two-joint BVH (j0, j1), for the limits reader.
+constexpr const char* kTwoJointBvh =
+    "HIERARCHY\nROOT j0\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n"
+    "  JOINT j1\n  {\n    OFFSET 0 1 0\n    CHANNELS 1 Zrotation\n"
+    "    End Site\n    {\n      OFFSET 0 1 0\n    }\n  }\n}\n"
+    "MOTION\nFrames: 1\nFrame Time: 0.01\n0 0 0 0\n";
+
+struct JsonReader {
+  std::string name;
+  std::string key;  // a top-level key whose value the reader would read
+  // Parses text as `source`; the error, or "" if it parsed.
+  std::function<std::string(const std::string& text, const std::string& source)> parse;
+  // Reads the file at `path`; the error, or "" if it read.
+  std::function<std::string(const std::string& path)> read;
+};
+
+template <typename T>
+std::string ErrorOf(const Expected<T>& r) {
+  return r.ok() ? "" : r.error();
+}
+
+std::vector<JsonReader> Readers() {
+  static const auto panda = std::make_shared<const Skeleton>(LoadDefaultModel());
+  static const auto clip = ReadBvhString(kTwoJointBvh, "two.bvh");
+  EXPECT_TRUE(clip.ok()) << clip.error();
+  const Eigen::VectorXd mid = panda->MidConfiguration();
+  return {
+      {"goal file", "seed",
+       [](const std::string& t, const std::string& s) {
+         return ErrorOf(ParseGoalFile(t, s, panda));
+       },
+       [](const std::string& p) { return ErrorOf(ReadGoalFile(p, panda)); }},
+      {"pose/seed file", "joints",
+       [mid](const std::string& t, const std::string& s) {
+         return ErrorOf(ParseJointValues(t, s, *panda, mid));
+       },
+       [mid](const std::string& p) { return ErrorOf(ReadJointValuesFile(p, *panda, mid)); }},
+      {"animate goal file", "contacts",
+       [](const std::string& t, const std::string& s) { return ErrorOf(ParseAnimationSpec(t, s)); },
+       [](const std::string& p) { return ErrorOf(ReadAnimationSpecFile(p)); }},
+      {"limits file", "j1",
+       [](const std::string& t, const std::string& s) {
+         return ErrorOf(ParseBvhLimits(t, s, clip.value()));
+       },
+       [](const std::string& p) { return ErrorOf(ReadBvhLimitsFile(p, clip.value())); }},
+  };
+}
+
+TEST(JsonReaders, HundredThousandDeepFileIsRejectedAtItsLine) {
+  for (const JsonReader& r : Readers()) {
+    SCOPED_TRACE(r.name);
+    const std::string deep = "{\n\"" + r.key + "\":\n" + Nested(100000, '[', ']') + "}";
+    EXPECT_EQ(r.parse(deep, "deep.json"), "deep.json:3: nesting deeper than 100 levels");
+    const std::string deep_objects = "{\"" + r.key + "\": " + NestedObjects(100000) + "}";
+    EXPECT_EQ(r.parse(deep_objects, "deep.json"), "deep.json:1: nesting deeper than 100 levels");
+  }
+}
+
+TEST(JsonReaders, DuplicateKeyIsRejectedAtItsLine) {
+  for (const JsonReader& r : Readers()) {
+    SCOPED_TRACE(r.name);
+    const std::string dup = "{\"" + r.key + "\": {\n  \"a\": 1,\n  \"a\": 2}}";
+    EXPECT_EQ(r.parse(dup, "dup.json"), "dup.json:3: " + r.key + ".a: duplicate key");
+    const std::string top = "{\"" + r.key + "\": {},\n\"" + r.key + "\": {}}";
+    EXPECT_EQ(r.parse(top, "dup.json"), "dup.json:2: " + r.key + ": duplicate key");
+  }
+}
+
+TEST(JsonReaders, OutOfRangeNumberIsRejectedAtItsLine) {
+  for (const JsonReader& r : Readers()) {
+    SCOPED_TRACE(r.name);
+    const std::string big = "{\"" + r.key + "\": {\n  \"a\": [0,\n  -1e400]}}";
+    EXPECT_EQ(r.parse(big, "big.json"), "big.json:3: " + r.key + ".a[1]: number out of range");
+    EXPECT_EQ(r.parse("{\"" + r.key + "\": 1e999}", "big.json"),
+              "big.json:1: " + r.key + ": number out of range");
+  }
+}
+
+TEST(JsonReaders, SyntaxErrorAndMissingFileAreWordedTheSameWay) {
+  for (const JsonReader& r : Readers()) {
+    SCOPED_TRACE(r.name);
+    const std::string e = r.parse("{\"" + r.key + "\": {\n  \"a\": 1,,\n}}", "bad.json");
+    EXPECT_TRUE(std::regex_match(e, std::regex("bad\\.json:2: invalid JSON at column 10: .*")))
+        << e;
+    EXPECT_EQ(r.read("/nonexistent/x.json"), "/nonexistent/x.json: cannot open file");
+  }
 }
 
 }  // namespace
