@@ -13,8 +13,8 @@
 //               ValidateBvhClip, writes text that reads back with the same joints, channels and
 //               frames, and becomes a skeleton (or the documented name-clash refusal) whose FK
 //               and Jacobians run.
-//   CheckGoalFile: ParseGoalFile (on the embedded Panda) gives a problem or an error naming
-//               the source; a problem is solved with a small budget (Solve must not throw; for
+//   CheckGoalFile: ParseGoalFile (on the embedded Panda) gives a problem or an error worded
+//               "<source>:<line>: ..." or "<source>: ..."; a problem is solved with a small budget (Solve must not throw; for
 //               a problem it accepts, the configuration is finite and within the bounds), and
 //               the pose file written from the result is valid JSON.
 #pragma once
@@ -106,9 +106,20 @@ inline std::string CheckGoalFile(const std::string& text) {
       std::make_shared<const Skeleton>(LoadDefaultModel());
   const auto file = ParseGoalFile(text, "fuzz.json", panda);
   if (!file.ok()) {
-    if (file.error().rfind("fuzz.json", 0) != 0)
-      return "error does not name the source: " + file.error();
-    return "";
+    // The one wording of the JSON layer (io/json_document.h): "fuzz.json:<line>: ..." or, where
+    // no line applies, "fuzz.json: ...".
+    const std::string& e = file.error();
+    const std::string source = "fuzz.json";
+    if (e.rfind(source, 0) != 0) return "error does not name the source: " + e;
+    size_t i = source.size();
+    if (i < e.size() && e[i] == ':') {
+      ++i;
+      const size_t digits = i;
+      while (i < e.size() && e[i] >= '0' && e[i] <= '9') ++i;
+      if (i > digits && i < e.size() && e[i] == ':') ++i;
+      if (i < e.size() && e[i] == ' ') return "";
+    }
+    return "error not worded \"<file>:<line>: ...\" or \"<file>: ...\": " + e;
   }
   // A small budget whatever the file asks for: the check is about robustness, not quality.
   SolverOptions options = file->options;
