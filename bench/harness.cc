@@ -148,6 +148,8 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
     return E::Error("--timeout-ms: must be > 0");
   }
   if (!std::isfinite(o.eps) || !(o.eps > 0.0)) return E::Error("--eps: must be > 0");
+  if (o.max_restarts < -1) return E::Error("max_restarts: must be >= 0, or -1 for the time cap");
+  const bool budgeted = o.max_restarts >= 0;
   std::vector<std::string> names;
   try {
     names = ResolveSolverNames(o.solvers, o.exclude);
@@ -202,6 +204,7 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   report.trials = o.trials;
   report.eps = o.eps;
   report.timeout_s = o.timeout_s;
+  report.max_restarts = o.max_restarts;
   report.seed = o.seed;
   for (int i : c.dofs) report.joint_names.push_back(sk.dof_name(i));
 
@@ -251,7 +254,8 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
           kdl_to_chain.push_back(static_cast<int>(it - report.joint_names.begin()));
         }
       }
-      KdlSolver solver(*kdl_model, km, o.eps, o.timeout_s, o.seed);
+      const int kdl_iterations = budgeted ? kBudgetIterationsPerAttempt * (1 + o.max_restarts) : 0;
+      KdlSolver solver(*kdl_model, km, o.eps, o.timeout_s, o.seed, kdl_iterations);
       Eigen::VectorXd seed_kdl(n), q_chain(n);
       for (int j = 0; j < n; ++j) seed_kdl[j] = seed_chain[kdl_to_chain[j]];
       for (int t = 0; t < o.trials; ++t) {
@@ -281,8 +285,13 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
       SolverOptions so;
       so.position_tolerance = o.eps;
       so.rotation_tolerance = o.eps;
-      so.time_limit_s = o.timeout_s;
-      so.max_restarts = 1000000;  // the time cap is the limit, as in TRAC-IK's protocol
+      if (budgeted) {
+        so.max_iterations = kBudgetIterationsPerAttempt;
+        so.max_restarts = o.max_restarts;
+      } else {
+        so.time_limit_s = o.timeout_s;
+        so.max_restarts = 1000000;  // the time cap is the limit, as in TRAC-IK's protocol
+      }
       Eigen::VectorXd q_chain(n);
       for (int t = 0; t < o.trials; ++t) {
         SolveRecord& rec = rep.records[t];
@@ -352,13 +361,29 @@ std::string MeanRatio(const BenchReport& r, const SolverReport& s) {
   return "-";
 }
 
+// What stops one solve: "cap 5 ms" (TRAC-IK's protocol) or "budget 3 restarts".
+std::string StopRule(const BenchReport& r) {
+  if (r.max_restarts >= 0) return "budget " + std::to_string(r.max_restarts) + " restarts";
+  return "cap " + Fmt("%g", r.timeout_s * 1e3) + " ms";
+}
+
+// The end of the time axis, us: the cap, or under a budget the slowest solve.
+double TimeAxisEndUs(const BenchReport& r) {
+  if (r.max_restarts < 0) return r.timeout_s * 1e6;
+  double t = 1.0;
+  for (const SolverReport& s : r.results) {
+    for (const SolveRecord& rec : s.records) t = std::max(t, rec.time_us);
+  }
+  return t;
+}
+
 }  // namespace
 
 std::string ToTable(const BenchReport& r) {
   std::ostringstream out;
   out << "model " << r.model << ", chain " << r.base << " -> " << r.tip << " (" << r.dof
-      << " DOF), " << r.trials << " trials, eps " << Fmt("%g", r.eps) << " m / rad, cap "
-      << Fmt("%g", r.timeout_s * 1e3) << " ms, seed " << r.seed << "\n";
+      << " DOF), " << r.trials << " trials, eps " << Fmt("%g", r.eps) << " m / rad, " << StopRule(r)
+      << ", seed " << r.seed << "\n";
   const std::vector<std::string> head = {"solver",         "solved",        "rate %", "mean us",
                                          "mean / default", "median us",     "p99 us", "max pos err",
                                          "max rot err",    "outside limits"};
@@ -651,9 +676,9 @@ std::string ToSvg(const BenchReport& r) {
   head.size = 15;
   head.weight = "bold";
   char hdr[512];
-  std::snprintf(
-      hdr, sizeof(hdr), "%s, %s -> %s (%d DOF): %d trials, eps %g, cap %g ms (TRAC-IK protocol)",
-      r.model.c_str(), r.base.c_str(), r.tip.c_str(), r.dof, r.trials, r.eps, r.timeout_s * 1e3);
+  std::snprintf(hdr, sizeof(hdr), "%s, %s -> %s (%d DOF): %d trials, eps %g, %s (TRAC-IK protocol)",
+                r.model.c_str(), r.base.c_str(), r.tip.c_str(), r.dof, r.trials, r.eps,
+                StopRule(r).c_str());
   svg.Text(10, 22, hdr, head);
   std::vector<std::string> labels;
   std::vector<double> rate, mean;
@@ -667,6 +692,7 @@ std::string ToSvg(const BenchReport& r) {
                "%.1f", true);
   // Share of trials solved within t.
   std::vector<PlotSeries> series;
+  const double t_end_us = TimeAxisEndUs(r);
   double t_min = INFINITY;
   for (const SolverReport& s : r.results) {
     PlotSeries p;
@@ -686,7 +712,7 @@ std::string ToSvg(const BenchReport& r) {
       p.y.push_back(100.0 * static_cast<double>(i + 1) / r.trials);
     }
     if (!t.empty()) {
-      p.x.push_back(std::max(t.back(), r.timeout_s * 1e6));
+      p.x.push_back(std::max(t.back(), t_end_us));
       p.y.push_back(p.y.back());
     }
     series.push_back(std::move(p));
@@ -698,7 +724,7 @@ std::string ToSvg(const BenchReport& r) {
   ax.log_x = true;
   ax.y_min = 0;
   ax.y_max = 100;
-  ax.x_max = std::pow(10.0, std::ceil(std::log10(r.timeout_s * 1e6 * 1.0001)));
+  ax.x_max = std::pow(10.0, std::ceil(std::log10(t_end_us * 1.0001)));
   if (std::isfinite(t_min))
     ax.x_min = std::pow(10.0, std::floor(std::log10(std::max(t_min, 1e-3))));
   DrawLinePlot(&svg, 0, 40 + bars_h, width, plot_h, ax, series);

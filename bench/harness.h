@@ -10,6 +10,8 @@
 // harness itself with ikopt's FK (checked against KDL's in the tests) on the returned joint
 // values, whatever the solver claims; one solve is capped at `timeout_s`; times are wall-clock
 // (std::chrono::steady_clock) around the solve call only, and the mean counts failures.
+// For tests and reproducible runs, `max_restarts` >= 0 replaces the time cap by a work budget
+// (below): the solve counts then depend on the inputs only, not on the machine's speed or load.
 //
 // For ikopt's solvers the problem is one PoseGoal on the tip frame (length scale 1) with the
 // target in the world frame, every DOF not between base and tip locked at its mid-limit value
@@ -51,7 +53,16 @@ struct BenchOptions {
   double eps = 1e-5;                 ///< strict success threshold, m and rad (> 0)
   std::uint64_t seed = 0;            ///< seed of the random configurations (and of restarts)
   bool keep_answers = true;          ///< keep the joint values of every solve (for --dump)
+  /// -1 (the default, and `ikopt bench`): the time cap stops a solve, as in TRAC-IK's protocol.
+  /// >= 0: a deterministic budget instead, the clock stops nothing: ikopt's solvers make at
+  /// most this many random restarts (SolverOptions::max_restarts, kBudgetIterationsPerAttempt
+  /// iterations per attempt), KDL's at most kBudgetIterationsPerAttempt × (1 + max_restarts)
+  /// iterations (KdlSolver's max_iterations; kdl-rr restarts within them as usual).
+  int max_restarts = -1;
 };
+
+/// Iterations of one attempt under a deterministic budget (BenchOptions::max_restarts >= 0).
+constexpr int kBudgetIterationsPerAttempt = 100;
 
 /// Every solver `--solvers all` runs: SolverNames() then KdlSolverNames().
 std::vector<std::string> AllSolverNames();
@@ -91,6 +102,7 @@ struct BenchReport {
   int dof = 0;  ///< chain DOF
   int trials = 0;
   double eps = 0.0, timeout_s = 0.0;
+  int max_restarts = -1;  ///< BenchOptions::max_restarts (>= 0: budget, no time cap)
   std::uint64_t seed = 0;
   std::vector<std::string> joint_names;    ///< chain DOF names, in chain order
   std::vector<Eigen::Isometry3d> targets;  ///< X_BT per trial

@@ -49,6 +49,9 @@ struct KdlChainModel::Impl {
 
 namespace {
 
+// LMA runs this many iterations per CartToJnt call, between two checks of the stop.
+constexpr int kLmaIterationsPerCall = 10;
+
 KDL::Frame ToKdl(const urdf::Pose& p) {
   return KDL::Frame(
       KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
@@ -161,12 +164,17 @@ struct KdlSolver::State {
 };
 
 KdlSolver::KdlSolver(const KdlChainModel& model, KdlMethod method, double eps, double timeout_s,
-                     std::uint64_t seed)
-    : model_(&model), method_(method), eps_(eps), timeout_s_(timeout_s) {
+                     std::uint64_t seed, int max_iterations)
+    : model_(&model),
+      method_(method),
+      eps_(eps),
+      timeout_s_(timeout_s),
+      max_iterations_(max_iterations) {
   if (!std::isfinite(eps) || !(eps > 0.0)) throw std::invalid_argument("eps: must be > 0");
   if (!std::isfinite(timeout_s) || !(timeout_s > 0.0)) {
     throw std::invalid_argument("timeout: must be > 0");
   }
+  if (max_iterations < 0) throw std::invalid_argument("max_iterations: must be >= 0");
   const KDL::Chain& chain = model.impl().chain;
   state_ = std::make_unique<State>(chain);
   const unsigned n = chain.getNrOfJoints();
@@ -182,7 +190,8 @@ KdlSolver::KdlSolver(const KdlChainModel& model, KdlMethod method, double eps, d
   const double kdl_eps = 0.5 * eps;
   if (method == KdlMethod::kLma) {
     Eigen::Matrix<double, 6, 1> L = Eigen::Matrix<double, 6, 1>::Ones();
-    state_->lma = std::make_unique<KDL::ChainIkSolverPos_LMA>(chain, L, kdl_eps, 10);
+    state_->lma =
+        std::make_unique<KDL::ChainIkSolverPos_LMA>(chain, L, kdl_eps, kLmaIterationsPerCall);
   } else {
     state_->nr = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(chain, state_->q_min, state_->q_max,
                                                                state_->fk, state_->vel, 1, kdl_eps);
@@ -201,6 +210,12 @@ Eigen::VectorXd KdlSolver::Solve(const Eigen::Isometry3d& X_BT, const Eigen::Vec
   const KDL::Frame target = ToKdl(X_BT);
   last_converged_ = false;
   last_restarts_ = 0;
+  // The stop: the iteration budget if there is one, else the time cap.
+  int iterations = 0;
+  auto out_of_budget = [&](int done) {
+    iterations += done;
+    return max_iterations_ > 0 ? iterations >= max_iterations_ : Clock::now() >= deadline;
+  };
   auto random_restart = [&] {
     for (unsigned i = 0; i < n; ++i) {
       double lo = s.q_min(i), hi = s.q_max(i);
@@ -220,7 +235,7 @@ Eigen::VectorXd KdlSolver::Solve(const Eigen::Isometry3d& X_BT, const Eigen::Vec
         break;
       }
       if (rc != KDL::SolverI::E_MAX_ITERATIONS_EXCEEDED) break;  // stalled
-      if (Clock::now() >= deadline) break;
+      if (out_of_budget(kLmaIterationsPerCall)) break;
     }
   } else {
     const bool restarts = method_ == KdlMethod::kNrJlRestarts;
@@ -239,7 +254,7 @@ Eigen::VectorXd KdlSolver::Solve(const Eigen::Isometry3d& X_BT, const Eigen::Vec
       if (rc != KDL::SolverI::E_MAX_ITERATIONS_EXCEEDED) break;  // child solver failure
       const double step = (s.q_out.data - s.q.data).cwiseAbs().maxCoeff();
       s.q = s.q_out;
-      if (Clock::now() >= deadline) break;
+      if (out_of_budget(1)) break;
       if (restarts) {
         s.fk.JntToCart(s.q, F);
         const KDL::Twist d = KDL::diff(F, target);

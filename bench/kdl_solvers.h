@@ -23,6 +23,9 @@
 // passes the strict test (|Δp| < ε and |Δθ| < ε, norms), which the harness then checks itself
 // with an independent FK. The time cap is checked after every NR iteration (NR_JL is called
 // with maxiter = 1, which continues from its last answer exactly) and every 10 LMA iterations.
+// An iteration budget (max_iterations > 0) replaces the time cap where results must not depend
+// on the machine's speed (tests): the same checks then count iterations (NR steps, including
+// those after a restart; LMA's in its calls of 10) instead of reading the clock.
 // Answers are returned as KDL leaves them: LMA's may lie outside the joint limits.
 //
 // Thread-safety: a KdlSolver is used by one thread at a time.
@@ -77,13 +80,16 @@ class KdlChainModel {
   std::unique_ptr<Impl> impl_;
 };
 
-/// One KDL position-IK solver with a time cap. The model must outlive the solver.
+/// One KDL position-IK solver with a time cap or an iteration budget. The model must outlive
+/// the solver.
 class KdlSolver {
  public:
   /// eps: strict success threshold (m and rad; KDL gets eps/2, see the file comment);
-  /// timeout_s > 0: cap of one Solve. Throws std::invalid_argument naming "eps"/"timeout".
+  /// timeout_s > 0: cap of one Solve; max_iterations > 0: the iteration budget of one Solve in
+  /// place of the cap (0: the cap). Throws std::invalid_argument naming "eps", "timeout" or
+  /// "max_iterations".
   KdlSolver(const KdlChainModel& model, KdlMethod method, double eps, double timeout_s,
-            std::uint64_t seed = 0);
+            std::uint64_t seed = 0, int max_iterations = 0);
   ~KdlSolver();
 
   std::string name() const { return KdlMethodName(method_); }
@@ -100,6 +106,7 @@ class KdlSolver {
   const KdlChainModel* model_;
   KdlMethod method_;
   double eps_, timeout_s_;
+  int max_iterations_;
   std::unique_ptr<State> state_;
   bool last_converged_ = false;
   int last_restarts_ = 0;

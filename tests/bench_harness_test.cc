@@ -130,7 +130,7 @@ TEST(BenchHarness, KdlSolversReachAnEasyTarget) {
   const Eigen::Isometry3d X_BT = model->Fk(q_target);
   for (KdlMethod m : {KdlMethod::kNrJl, KdlMethod::kLma, KdlMethod::kNrJlRestarts}) {
     SCOPED_TRACE(KdlMethodName(m));
-    KdlSolver solver(*model, m, 1e-5, 0.05, 1);
+    KdlSolver solver(*model, m, 1e-5, 0.05, 1, /*max_iterations=*/1000);  // not the clock
     const Eigen::VectorXd q = solver.Solve(X_BT, mid);
     EXPECT_TRUE(solver.last_converged());
     const Eigen::Isometry3d X = model->Fk(q);
@@ -138,7 +138,12 @@ TEST(BenchHarness, KdlSolversReachAnEasyTarget) {
     EXPECT_LT(Eigen::AngleAxisd(X_BT.linear().transpose() * X.linear()).angle(), 1e-5);
   }
   EXPECT_THROW(KdlSolver(*model, KdlMethod::kLma, 0.0, 0.005), std::invalid_argument);
+  EXPECT_THROW(KdlSolver(*model, KdlMethod::kLma, 1e-5, 0.005, 0, -1), std::invalid_argument);
 }
+
+// The runs of these tests are capped by work, not by the clock (BenchOptions::max_restarts), so
+// their counts are the same on a loaded machine or a sanitizer build as on an idle one.
+constexpr int kRestarts = 10;
 
 class BenchRunTest : public ::testing::Test {
  protected:
@@ -146,7 +151,7 @@ class BenchRunTest : public ::testing::Test {
     BenchOptions o;
     o.trials = 40;
     o.solvers = {"lm", "dls", "kdl-nr-jl", "kdl-lma", "kdl-rr"};
-    o.timeout_s = 0.002;
+    o.max_restarts = kRestarts;
     o.seed = 11;
     auto r = RunBench(o);
     ASSERT_TRUE(r.ok()) << r.error();
@@ -198,8 +203,40 @@ TEST_F(BenchRunTest, JsonHasTheDocumentedFieldsWithConsistentValues) {
     }
   }
   EXPECT_EQ(defaults, 1);
-  // Our default solver does solve most of these (a real check that success is not vacuous).
-  EXPECT_GE(static_cast<int>(j["results"][0]["solved"]), 36);
+  // Our default solver does solve these (a real check that success is not vacuous): 40 of 40
+  // within 10 restarts, one spared for another standard library's last bits of sin and cos.
+  EXPECT_GE(static_cast<int>(j["results"][0]["solved"]), 39);
+  // So does KDL's NR_JL with random restarts (40 of 40) within the same budget.
+  for (const auto& e : j["results"]) {
+    if (e["solver"] == "kdl-rr") {
+      EXPECT_GE(static_cast<int>(e["solved"]), 38);
+    }
+  }
+}
+
+TEST(BenchHarness, BudgetedRunsAreReproducible) {
+  // Under a work budget nothing depends on the clock: two runs give the same answers, bit for
+  // bit (times aside).
+  BenchOptions o;
+  o.trials = 10;
+  o.solvers = {"default", "kdl-lma", "kdl-rr"};
+  o.max_restarts = 2;
+  o.seed = 5;
+  const auto a = RunBench(o), b = RunBench(o);
+  ASSERT_TRUE(a.ok()) << a.error();
+  ASSERT_TRUE(b.ok()) << b.error();
+  ASSERT_EQ(a->results.size(), 3u);
+  ASSERT_EQ(b->results.size(), 3u);
+  for (size_t s = 0; s < a->results.size(); ++s) {
+    const SolverReport &x = a->results[s], &y = b->results[s];
+    EXPECT_EQ(x.solver, y.solver);
+    EXPECT_EQ(x.solved, y.solved) << x.solver;
+    ASSERT_EQ(x.records.size(), y.records.size());
+    for (size_t t = 0; t < x.records.size(); ++t) {
+      EXPECT_EQ(x.records[t].success, y.records[t].success) << x.solver << " trial " << t;
+      EXPECT_EQ(x.records[t].q, y.records[t].q) << x.solver << " trial " << t;
+    }
+  }
 }
 
 TEST_F(BenchRunTest, SuccessesAreCheckedAgainstTheTargetsWithKdlFk) {
@@ -254,6 +291,10 @@ TEST_F(BenchRunTest, TableAndSvgNameEverySolver) {
   ASSERT_NE(report_, nullptr);
   const std::string table = ToTable(*report_);
   const std::string svg = ToSvg(*report_);
+  // They say what stopped the solves: the budget here, not a time cap.
+  const std::string budget = "budget " + std::to_string(kRestarts) + " restarts";
+  EXPECT_NE(table.find(budget), std::string::npos);
+  EXPECT_NE(svg.find(budget), std::string::npos);
   for (const SolverReport& s : report_->results) {
     EXPECT_NE(table.find(s.solver), std::string::npos);
     EXPECT_NE(svg.find(">" + s.solver + "<"), std::string::npos) << s.solver;
@@ -289,6 +330,12 @@ TEST(BenchHarness, BadOptionsAreErrorsNamingTheOption) {
   r = RunBench(o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("--model"), std::string::npos);
+  o = {};
+  o.trials = 2;
+  o.max_restarts = -2;
+  r = RunBench(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("max_restarts"), std::string::npos);
 }
 
 TEST(BenchHarness, FloatingBaseTreeChainLocksTheRest) {
@@ -301,12 +348,12 @@ TEST(BenchHarness, FloatingBaseTreeChainLocksTheRest) {
   o.tip = "l_foot";
   o.trials = 10;
   o.solvers = {"default", "kdl-lma"};
-  o.timeout_s = 0.005;
+  o.max_restarts = kRestarts;
   auto r = RunBench(o);
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ(r->dof, 6);
   EXPECT_EQ(r->results[0].limit_violations, 0);
-  EXPECT_GE(r->results[0].solved, 8);
+  EXPECT_GE(r->results[0].solved, 9);  // 10 of 10
 }
 
 TEST(ScalingStudy, FitsGrowthExponents) {
