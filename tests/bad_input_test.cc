@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -723,36 +724,49 @@ void ExpectFiniteEvaluation(const Objective& goal, const Kinematics& kin, const 
 TEST(FiniteOutput, EveryRegisteredGoalTypeAtSingularConfigurations) {
   // The registry builds goals attained at a configuration; here that configuration is singular:
   // the straight panda (q = 0, outside its limits, which FK does not care about), the mid-limit
-  // pose, and the coincident-joint arm.
+  // pose, and the coincident-joint arm. Every factory must build its goal at each of them: a
+  // refusal is a failure naming the goal type, never a skipped case (both skeletons have mass,
+  // so even the support polygon has all it needs).
   const auto panda = Panda();
   const auto coincident = CoincidentArm();
+  const std::vector<testing::GoalFactory> factories = testing::AllGoalFactories();
+  constexpr int kRepetitions = 4;
   std::mt19937_64 rng(11);
-  int checked = 0;
+  std::map<std::string, int> checked;  // goal type -> goals built and evaluated
+  int cases = 0;
   for (const auto& sk : {panda, coincident}) {
-    Kinematics kin(*sk);
+    ASSERT_TRUE(sk->has_mass()) << sk->name();
+    Kinematics kin(*sk), moved(*sk);
     for (const Eigen::VectorXd& q : {sk->ZeroConfiguration(), sk->MidConfiguration()}) {
       kin.Update(q);
-      for (const testing::GoalFactory& factory : testing::AllGoalFactories()) {
-        // The registry's support-polygon factory needs a skeleton with mass (both have it).
-        ASSERT_TRUE(sk->has_mass());
-        for (int rep = 0; rep < 4; ++rep) {
+      // A perturbed configuration, where the goals are no longer attained.
+      moved.Update(q + Eigen::VectorXd::Constant(q.size(), 1e-9));
+      ++cases;
+      for (const testing::GoalFactory& factory : factories) {
+        const std::string what = sk->name() + " " + factory.type;
+        for (int rep = 0; rep < kRepetitions; ++rep) {
           ObjectivePtr goal;
           try {
             goal = factory.make(*sk, kin, rng);
-          } catch (const std::invalid_argument&) {
-            continue;  // e.g. a support polygon on a skeleton without mass: documented refusal
+          } catch (const std::invalid_argument& e) {
+            ADD_FAILURE() << what << ": the factory refused to build a goal: " << e.what();
+            continue;
           }
-          ExpectFiniteEvaluation(*goal, kin, sk->name() + " " + factory.type);
-          // And at a perturbed configuration, where the goal is no longer attained.
-          Kinematics moved(*sk);
-          moved.Update(q + Eigen::VectorXd::Constant(q.size(), 1e-9));
-          ExpectFiniteEvaluation(*goal, moved, sk->name() + " " + factory.type + " moved");
-          ++checked;
+          ASSERT_NE(goal, nullptr) << what;
+          EXPECT_EQ(goal->type(), factory.type);
+          ExpectFiniteEvaluation(*goal, kin, what);
+          ExpectFiniteEvaluation(*goal, moved, what + " moved");
+          ++checked[factory.type];
         }
       }
     }
   }
-  EXPECT_GT(checked, 60);
+  // Every goal type of the registry, in every case, every repetition.
+  ASSERT_GE(factories.size(), 15u);
+  EXPECT_EQ(checked.size(), factories.size());
+  for (const testing::GoalFactory& factory : factories) {
+    EXPECT_EQ(checked[factory.type], cases * kRepetitions) << factory.type;
+  }
 }
 
 TEST(FiniteOutput, HandBuiltDegenerateGoals) {
