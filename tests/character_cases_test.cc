@@ -2,8 +2,12 @@
 //
 // The lecture's character-IK cases (examples/character/lecture_cases.h) on the CMU figure: each
 // converges, meets every goal (residuals below tolerance, checked again by independent
-// geometry), and writes its stick-figure SVG into docs/img/ (shown in docs/character.md).
+// geometry), and writes its stick-figure SVG into the build tree (<build>/tests/character_cases/,
+// to look at; the source tree may be read-only). The pictures in docs/img/ (docs/character.md)
+// come from the program examples/character (scripts/docs-images), not from this test.
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "examples/character/lecture_cases.h"
 #include "io/atomic_file.h"
@@ -36,14 +40,17 @@ class LectureCasesTest : public ::testing::Test {
     for (const CaseCheck& k : c.checks) {
       EXPECT_TRUE(k.ok()) << c.name << ": " << k.what << " = " << k.value << " > " << k.limit;
     }
-    // The SVG: well-formed enough to count on, two poses per column, written for the docs.
+    // The SVG: well-formed enough to count on, two poses per column.
     EXPECT_EQ(c.svg.rfind("<?xml", 0), 0u);
     EXPECT_NE(c.svg.find("</svg>"), std::string::npos);
     EXPECT_NE(c.svg.find("class=\"bone after\""), std::string::npos);
     EXPECT_NE(c.svg.find("class=\"bone before\""), std::string::npos);
-    const std::string path =
-        std::string(IKOPT_SOURCE_DIR) + "/docs/img/character_" + c.name + ".svg";
-    auto w = WriteFileAtomically(path, c.svg);
+    const std::filesystem::path dir =
+        std::filesystem::path(IKOPT_BINARY_DIR) / "tests" / "character_cases";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    ASSERT_FALSE(ec) << dir << ": " << ec.message();
+    auto w = WriteFileAtomically((dir / ("character_" + c.name + ".svg")).string(), c.svg);
     EXPECT_TRUE(w.ok()) << w.error();
   }
 
