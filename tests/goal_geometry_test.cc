@@ -28,6 +28,20 @@
 namespace ikopt {
 namespace {
 
+// Every random draw of this file: uniform in [lo, hi) from the raw bits of a seeded
+// std::mt19937_64, the same numbers with every standard library (std::rand, Eigen's Random()
+// and the std:: distributions are not).
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+}
+
+Eigen::Vector3d UniformInCube(std::mt19937_64& rng, double half_side) {
+  const double x = Uniform(rng, -half_side, half_side);
+  const double y = Uniform(rng, -half_side, half_side);
+  const double z = Uniform(rng, -half_side, half_side);
+  return Eigen::Vector3d(x, y, z);
+}
+
 Eigen::VectorXd Eval(const Objective& g, const Kinematics& kin, Eigen::MatrixXd* J = nullptr) {
   Eigen::VectorXd r;
   EvaluateObjective(g, kin, &r, J);
@@ -74,7 +88,7 @@ TEST_F(PandaGeometry, AimIsZeroIffTheAxisPointsAtTheTarget) {
   // Any target off the ray is not attained.
   std::mt19937_64 rng(3);
   for (int i = 0; i < 100; ++i) {
-    const Eigen::Vector3d t = p_ + Eigen::Vector3d::Random() * 0.8;
+    const Eigen::Vector3d t = p_ + UniformInCube(rng, 0.8);
     const Eigen::Vector3d u = (t - p_).normalized();
     const AimGoal g(sk_, hand_, axis_F, t);
     const double angle = std::acos(std::clamp(u.dot(a_W), -1.0, 1.0));
@@ -263,7 +277,7 @@ TEST(SupportPolygonGeometry, ZeroIffTheProjectionIsInside) {
   for (const auto& poly : {cw, ccw}) {
     const SupportPolygonGoal g(sk, poly);
     std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    auto u = [](std::mt19937_64& g) { return Uniform(g, -0.3, 0.3); };
     int inside_seen = 0, outside_seen = 0;
     for (int i = 0; i < 400; ++i) {
       Eigen::VectorXd q = Eigen::VectorXd::Zero(sk.num_dofs());
@@ -407,9 +421,12 @@ TEST_F(PandaGeometry, JointLimitAvoidanceIsZeroInTheMiddleBand) {
 
 TEST_F(PandaGeometry, VectorPairErrorIsTheRotationAngle) {
   std::mt19937_64 rng(11);
-  std::normal_distribution<double> gauss;
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Quaterniond qg(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
+    Eigen::Vector4d v;
+    do {
+      for (int k = 0; k < 4; ++k) v[k] = Uniform(rng, -1.0, 1.0);
+    } while (v.norm() < 0.1 || v.norm() > 1.0);  // uniform directions in the unit 4-ball
+    const Eigen::Quaterniond qg(v[0], v[1], v[2], v[3]);
     const Eigen::Matrix3d R_WG = qg.normalized().toRotationMatrix();
     const VectorPairOrientationGoal g(sk_, hand_, R_WG);
     const Eigen::VectorXd r = Eval(g, kin_);
