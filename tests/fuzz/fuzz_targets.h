@@ -7,12 +7,16 @@
 // for ANY input; it returns "" if they hold, else what was violated (the fuzzers then trap).
 // A crash, sanitizer report or escaping exception is a finding in itself.
 //   CheckUrdf:  LoadUrdfString gives a skeleton or a non-empty error naming the source; a
-//               skeleton runs FK, every frame Jacobian and the centre of mass (also with a
-//               floating base).
+//               skeleton passes CheckSkeletonOutputs (also with a floating base).
 //   CheckBvh:   ReadBvhString gives a clip or an error "<source>:<line>: ..."; a clip passes
 //               ValidateBvhClip, writes text that reads back with the same joints, channels and
-//               frames, and becomes a skeleton (or the documented name-clash refusal) whose FK
-//               and Jacobians run.
+//               frames, and becomes a skeleton (or the documented name-clash refusal) that
+//               passes CheckSkeletonOutputs (also at the clip's first frame).
+//   CheckSkeletonOutputs: finite input gives finite output (objectives/objective.h relies on
+//               it): at the skeleton's mid-limit and zero configurations and at configurations
+//               within the limits (the lower and upper limits and seeded random draws between
+//               them), every frame pose, the frame Jacobians (of the first max_frames frames),
+//               the centre of mass and its Jacobian are finite.
 //   CheckGoalFile: ParseGoalFile (on the embedded Panda) gives a problem or an error naming
 //               the source; a problem is solved with a small budget (Solve must not throw; for
 //               a problem it accepts, the configuration is finite and within the bounds), and
@@ -20,10 +24,13 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "io/bvh.h"
 #include "io/goal_file.h"
@@ -33,18 +40,75 @@
 
 namespace ikopt::fuzz {
 
-inline void ExerciseSkeleton(const Skeleton& sk, const Eigen::VectorXd& q, int max_frames) {
+// FK, Jacobians and centre of mass at q; "" if all are finite, else what is not.
+inline std::string CheckOutputsAt(const Skeleton& sk, const Eigen::VectorXd& q, int max_frames,
+                                  const std::string& where) {
   Kinematics kin(sk);
   kin.Update(q);
   Eigen::MatrixXd J;
-  const int frames = std::min(sk.num_frames(), max_frames);
-  for (int f = 0; f < frames; ++f) {
+  for (int f = 0; f < sk.num_frames(); ++f) {
     const FrameId id{f};
-    (void)kin.FramePose(id);
-    kin.FrameJacobian(id, &J);
+    if (!kin.FramePose(id).matrix().allFinite()) {
+      return "non-finite pose of frame '" + sk.frame(id).name + "' at " + where;
+    }
+    if (f < max_frames) {
+      kin.FrameJacobian(id, &J);
+      if (!J.allFinite())
+        return "non-finite Jacobian of frame '" + sk.frame(id).name + "' at " + where;
+    }
   }
-  (void)kin.CenterOfMass();
+  if (!kin.CenterOfMass().allFinite()) return "non-finite centre of mass at " + where;
   kin.CenterOfMassJacobian(&J);
+  if (!J.allFinite()) return "non-finite centre-of-mass Jacobian at " + where;
+  return "";
+}
+
+// Runs CheckOutputsAt at q_extra (if not empty), the mid-limit and zero configurations, the
+// lower and upper limits and two random configurations between them (seeded: a replayed
+// input meets the same configurations). An infinite limit counts as ±π rad or ±1 m from the
+// other one, or from 0 when both are infinite. Each value is (1 − t)·lo + t·hi, which cannot
+// overflow for finite limits.
+inline std::string CheckSkeletonOutputs(const Skeleton& sk, int max_frames,
+                                        const Eigen::VectorXd& q_extra = Eigen::VectorXd()) {
+  if (q_extra.size() > 0) {
+    const std::string e = CheckOutputsAt(sk, q_extra, max_frames, "the given configuration");
+    if (!e.empty()) return e;
+  }
+  for (const auto& [q, where] : {std::pair(sk.MidConfiguration(), "the mid-limit configuration"),
+                                 std::pair(sk.ZeroConfiguration(), "the zero configuration")}) {
+    const std::string e = CheckOutputsAt(sk, q, max_frames, where);
+    if (!e.empty()) return e;
+  }
+  const int n = sk.num_dofs();
+  Eigen::VectorXd lo(n), hi(n);
+  for (int i = 0; i < n; ++i) {
+    const double span = sk.dof_is_translation(i) ? 1.0 : M_PI;
+    lo[i] = sk.lower_limits()[i];
+    hi[i] = sk.upper_limits()[i];
+    if (!std::isfinite(lo[i]) && !std::isfinite(hi[i])) {
+      lo[i] = -span;
+      hi[i] = span;
+    } else if (!std::isfinite(lo[i])) {
+      lo[i] = hi[i] - 2.0 * span;
+    } else if (!std::isfinite(hi[i])) {
+      hi[i] = lo[i] + 2.0 * span;
+    }
+  }
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 4; ++k) {
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) {
+      const double t = k == 0 ? 0.0 : k == 1 ? 1.0 : static_cast<double>(rng() >> 11) * 0x1.0p-53;
+      q[i] = (1.0 - t) * lo[i] + t * hi[i];
+    }
+    const std::string where =
+        k == 0   ? "the lower limits"
+        : k == 1 ? "the upper limits"
+                 : "random configuration " + std::to_string(k - 1) + " within the limits";
+    const std::string e = CheckOutputsAt(sk, q, max_frames, where);
+    if (!e.empty()) return e;
+  }
+  return "";
 }
 
 inline std::string CheckUrdf(const std::string& text) {
@@ -57,8 +121,8 @@ inline std::string CheckUrdf(const std::string& text) {
         return "error does not name the source: " + sk.error();
       return "";
     }
-    ExerciseSkeleton(*sk, sk->MidConfiguration(), 256);
-    ExerciseSkeleton(*sk, sk->ZeroConfiguration(), 256);
+    const std::string e = CheckSkeletonOutputs(*sk, 256);
+    if (!e.empty()) return std::string(floating ? "floating base: " : "") + e;
   }
   return "";
 }
@@ -96,9 +160,8 @@ inline std::string CheckBvh(const std::string& text) {
     return "";  // documented: a joint named like the world link or an End Site frame
   }
   const Eigen::VectorXd q =
-      clip->num_frames() > 0 ? bs.FrameConfiguration(*clip, 0) : bs.skeleton->ZeroConfiguration();
-  ExerciseSkeleton(*bs.skeleton, q, 64);
-  return "";
+      clip->num_frames() > 0 ? bs.FrameConfiguration(*clip, 0) : Eigen::VectorXd();
+  return CheckSkeletonOutputs(*bs.skeleton, 64, q);
 }
 
 inline std::string CheckGoalFile(const std::string& text) {
