@@ -392,25 +392,13 @@ LocalOutcome CeresSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
   Impl& s = *impl_;
   try {
     if (s.ev != &ev) Prepare(ev);
-    if (!s.error.empty()) {
-      out.stop = LocalOutcome::Stop::kNumerical;
-      out.message = s.error;
-      return out;
-    }
+    if (!s.error.empty()) return FailedAttempt(x0, s.error);
     const int k = ev.num_variables();
     std::copy(x0.data(), x0.data() + k, s.x.begin());
     if (s.manifold) s.manifold->Project(s.x.data());
     s.cache.Invalidate();
     if (!s.problem) {  // no variables, no residuals or no freedom left by the equalities
-      out.x = Eigen::Map<const Eigen::VectorXd>(s.x.data(), k);
-      Eigen::VectorXd r;
-      if (!ev.Evaluate(out.x, &r, nullptr)) {
-        out.stop = LocalOutcome::Stop::kNumerical;
-        out.message = name() + ": non-finite residual at the start point";
-      } else {
-        out.stop = ev.GoalsMet(r) ? LocalOutcome::Stop::kGoalsMet : LocalOutcome::Stop::kStationary;
-      }
-      return out;
+      return OutcomeAtStartPoint(ev, Eigen::Map<const Eigen::VectorXd>(s.x.data(), k), name());
     }
     s.callback.Arm(&s.cache, &ev, &budget);
     s.options.max_num_iterations = std::max(0, budget.max_iterations);
@@ -465,13 +453,9 @@ LocalOutcome CeresSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
     // only against round-off at a bound.
     out.x = out.x.cwiseMax(ev.lower()).cwiseMin(ev.upper());
   } catch (const std::exception& e) {
-    out.stop = LocalOutcome::Stop::kNumerical;
-    out.message = name() + ": " + e.what();
-    out.x = x0;
+    return FailedAttempt(x0, name() + ": " + e.what());
   } catch (...) {
-    out.stop = LocalOutcome::Stop::kNumerical;
-    out.message = name() + ": unknown exception";
-    out.x = x0;
+    return FailedAttempt(x0, name() + ": unknown exception");
   }
   return out;
 }

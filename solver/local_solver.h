@@ -37,6 +37,18 @@ struct LocalOutcome {
   std::string message;  ///< backend detail (e.g. NLopt's return code)
 };
 
+/// The attempt that failed without a point to show (the backend could not be set up for the
+/// problem, or it threw): kNumerical at the start point x0, with `message`.
+LocalOutcome FailedAttempt(const Eigen::VectorXd& x0, const std::string& message);
+
+/// The attempt of a backend with nothing to move (no free variable, or no freedom left by the
+/// equalities): the start point x itself, judged on the stacked residual (one evaluation).
+/// kNumerical with "<solver>: non-finite residual at the start point" if a term is not finite
+/// there, kGoalsMet if every goal is met, else kStationary. Constraints are not looked at: a
+/// backend that has them turns kGoalsMet into kStationary where they do not hold.
+LocalOutcome OutcomeAtStartPoint(ProblemEvaluator& ev, const Eigen::VectorXd& x,
+                                 const std::string& solver);
+
 class LocalSolver {
  public:
   virtual ~LocalSolver() = default;

@@ -339,19 +339,11 @@ LocalOutcome NloptSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
   Impl& s = *impl_;
   try {
     if (s.ev_key != &ev) Prepare(ev);
-    if (!s.error.empty()) {
-      out.stop = LocalOutcome::Stop::kNumerical;
-      out.message = s.error;
-      return out;
-    }
+    if (!s.error.empty()) return FailedAttempt(x0, s.error);
     if (s.k == 0) {
-      Eigen::VectorXd r;
-      if (!ev.Evaluate(x0, &r, nullptr)) {
-        out.stop = LocalOutcome::Stop::kNumerical;
-        out.message = name_ + ": non-finite residual";
-      } else {
-        out.stop = ev.GoalsMet(r) && s.ConstraintsHeld(x0) ? LocalOutcome::Stop::kGoalsMet
-                                                           : LocalOutcome::Stop::kStationary;
+      out = OutcomeAtStartPoint(ev, x0, name_);
+      if (out.stop == LocalOutcome::Stop::kGoalsMet && !s.ConstraintsHeld(x0)) {
+        out.stop = LocalOutcome::Stop::kStationary;
       }
       return out;
     }
@@ -430,13 +422,9 @@ LocalOutcome NloptSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
     // NLopt keeps iterates in the box; this guards against round-off at a bound only.
     out.x = out.x.cwiseMax(ev.lower()).cwiseMin(ev.upper());
   } catch (const std::exception& e) {
-    out.stop = LocalOutcome::Stop::kNumerical;
-    out.message = name_ + ": " + e.what();
-    out.x = x0;
+    return FailedAttempt(x0, name_ + ": " + e.what());
   } catch (...) {
-    out.stop = LocalOutcome::Stop::kNumerical;
-    out.message = name_ + ": unknown exception";
-    out.x = x0;
+    return FailedAttempt(x0, name_ + ": unknown exception");
   }
   return out;
 }
