@@ -11,8 +11,7 @@ namespace ikopt {
 
 AimGoal::AimGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& axis_F,
                  const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_FQ)
-    : frame_(frame), p_WT_(p_WT), p_FQ_(p_FQ) {
-  CheckFrame(skeleton, frame, "aim.frame");
+    : FrameGoal(skeleton, frame, "aim.frame"), p_WT_(p_WT), p_FQ_(p_FQ) {
   a_F_ = check::UnitVector(axis_F, "aim.axis");
   check::Finite(p_WT, "aim.target");
   check::Finite(p_FQ, "aim.point");
@@ -20,8 +19,8 @@ AimGoal::AimGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d&
 
 void AimGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                        Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame_);
-  const Eigen::Vector3d p_WQ = kin.FramePosition(frame_) + R_WF * p_FQ_;
+  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame());
+  const Eigen::Vector3d p_WQ = kin.FramePosition(frame()) + R_WF * p_FQ_;
   const Eigen::Vector3d a_W = R_WF * a_F_;
   const Eigen::Vector3d d = p_WT_ - p_WQ;
   const double rho = d.norm();
@@ -29,11 +28,11 @@ void AimGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
   const Eigen::Vector3d u = d / (far ? rho : kMinDistance);
   r = a_W - u;
   if (J) {
-    kin.AddDirectionJacobian(frame_, a_W, *J);
+    kin.AddDirectionJacobian(frame(), a_W, *J);
     const Eigen::Matrix3d P =
         far ? Eigen::Matrix3d((Eigen::Matrix3d::Identity() - u * u.transpose()) / rho)
             : Eigen::Matrix3d(Eigen::Matrix3d::Identity() / kMinDistance);
-    AddTransformedPointJacobian(kin, frame_, p_WQ, P, *J);
+    AddTransformedPointJacobian(kin, frame(), p_WQ, P, *J);
   }
 }
 

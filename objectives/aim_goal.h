@@ -17,11 +17,11 @@
 // Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class AimGoal final : public Objective {
+class AimGoal final : public FrameGoal {
  public:
   /// Closer than this (m) to the target, the aim direction fades to zero (see above).
   static constexpr double kMinDistance = 1e-6;
@@ -37,17 +37,11 @@ class AimGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
 
-  FrameId frame() const { return frame_; }
   const Eigen::Vector3d& axis() const { return a_F_; }
   const Eigen::Vector3d& target() const { return p_WT_; }
 
  private:
-  FrameId frame_;
   Eigen::Vector3d a_F_, p_WT_, p_FQ_;
 };
 

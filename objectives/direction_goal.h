@@ -13,11 +13,11 @@
 // Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class DirectionGoal final : public Objective {
+class DirectionGoal final : public FrameGoal {
  public:
   /// Both vectors are normalised. Throws std::invalid_argument naming the field
   /// ("direction.frame", "direction.axis", "direction.direction") on an unknown frame, a
@@ -30,15 +30,8 @@ class DirectionGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
-
-  FrameId frame() const { return frame_; }
 
  private:
-  FrameId frame_;
   Eigen::Vector3d a_F_, d_W_;
 };
 

@@ -13,11 +13,11 @@
 // Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class HalfSpaceGoal final : public Objective {
+class HalfSpaceGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument naming the field ("half_space.frame", "half_space.normal",
   /// "half_space.offset", "half_space.point") on an unknown frame, zero-length normal, NaN/Inf.
@@ -29,15 +29,8 @@ class HalfSpaceGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
-
-  FrameId frame() const { return frame_; }
 
  private:
-  FrameId frame_;
   Eigen::Vector3d n_W_, p_FQ_;
   double c_;
 };

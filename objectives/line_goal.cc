@@ -8,8 +8,7 @@ namespace ikopt {
 
 LineGoal::LineGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& p_WO,
                    const Eigen::Vector3d& d_W, const Eigen::Vector3d& p_FQ)
-    : frame_(frame), p_WO_(p_WO), p_FQ_(p_FQ) {
-  CheckFrame(skeleton, frame, "line.frame");
+    : FrameGoal(skeleton, frame, "line.frame"), p_WO_(p_WO), p_FQ_(p_FQ) {
   check::Finite(p_WO, "line.origin");
   d_W_ = check::UnitVector(d_W, "line.direction");
   check::Finite(p_FQ, "line.point");
@@ -18,9 +17,9 @@ LineGoal::LineGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3
 
 void LineGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                         Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Vector3d p_WQ = kin.PointPosition(frame_, p_FQ_);
+  const Eigen::Vector3d p_WQ = kin.PointPosition(frame(), p_FQ_);
   r = P_ * (p_WQ - p_WO_);
-  if (J) AddTransformedPointJacobian(kin, frame_, p_WQ, P_, *J);
+  if (J) AddTransformedPointJacobian(kin, frame(), p_WQ, P_, *J);
 }
 
 GoalError LineGoal::ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const {

@@ -10,11 +10,11 @@
 // Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class LineGoal final : public Objective {
+class LineGoal final : public FrameGoal {
  public:
   /// d_W is normalised. Throws std::invalid_argument naming the field ("line.frame",
   /// "line.origin", "line.direction", "line.point") on an unknown frame, a zero-length
@@ -27,15 +27,8 @@ class LineGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
-
-  FrameId frame() const { return frame_; }
 
  private:
-  FrameId frame_;
   Eigen::Vector3d p_WO_, d_W_, p_FQ_;
   Eigen::Matrix3d P_;  // I − d̂ d̂ᵀ
 };

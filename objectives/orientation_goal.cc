@@ -8,18 +8,17 @@ namespace ikopt {
 
 OrientationGoal::OrientationGoal(const Skeleton& skeleton, FrameId frame,
                                  const Eigen::Matrix3d& R_WG)
-    : frame_(frame), R_WG_(R_WG) {
-  CheckFrame(skeleton, frame, "orientation.frame");
+    : FrameGoal(skeleton, frame, "orientation.frame"), R_WG_(R_WG) {
   check::Rotation(R_WG, "orientation.target");
 }
 
 void OrientationGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                                Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame_);
+  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame());
   const Eigen::Vector3d phi = so3::Log(R_WG_.transpose() * R_WF);
   r = phi;
   if (J) {
-    kin.AddAngularJacobian(frame_, *J);
+    kin.AddAngularJacobian(frame(), *J);
     const Eigen::Matrix3d M = so3::RightJacobianInverse(phi) * R_WF.transpose();
     // Column by column: no m × n temporary on the heap in the hot path.
     for (Eigen::Index j = 0; j < J->cols(); ++j) {

@@ -7,11 +7,11 @@
 // For Zhao–Badler's orthonormal-vector form see objectives/vector_pair_orientation_goal.h.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class OrientationGoal final : public Objective {
+class OrientationGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument if frame is invalid or R_WG is not a finite rotation.
   OrientationGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Matrix3d& R_WG);
@@ -21,13 +21,8 @@ class OrientationGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
 
  private:
-  FrameId frame_;
   Eigen::Matrix3d R_WG_;
 };
 

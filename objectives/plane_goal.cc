@@ -10,8 +10,7 @@ namespace ikopt {
 
 PlaneGoal::PlaneGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& n_W,
                      double offset, const Eigen::Vector3d& p_FQ)
-    : frame_(frame), p_FQ_(p_FQ), c_(offset) {
-  CheckFrame(skeleton, frame, "plane.frame");
+    : FrameGoal(skeleton, frame, "plane.frame"), p_FQ_(p_FQ), c_(offset) {
   n_W_ = check::UnitVector(n_W, "plane.normal");
   check::Finite(offset, "plane.offset");
   check::Finite(p_FQ, "plane.point");
@@ -19,9 +18,9 @@ PlaneGoal::PlaneGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vecto
 
 void PlaneGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                          Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Vector3d p_WQ = kin.PointPosition(frame_, p_FQ_);
+  const Eigen::Vector3d p_WQ = kin.PointPosition(frame(), p_FQ_);
   r[0] = n_W_.dot(p_WQ) - c_;
-  if (J) AddProjectedPointJacobian(kin, frame_, p_WQ, n_W_, J->row(0));
+  if (J) AddProjectedPointJacobian(kin, frame(), p_WQ, n_W_, J->row(0));
 }
 
 GoalError PlaneGoal::ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const {

@@ -10,11 +10,11 @@
 // Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class PlaneGoal final : public Objective {
+class PlaneGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument naming the field ("plane.frame", "plane.normal",
   /// "plane.offset", "plane.point") on an unknown frame, a zero-length normal or NaN/Inf.
@@ -26,17 +26,11 @@ class PlaneGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
 
-  FrameId frame() const { return frame_; }
   const Eigen::Vector3d& normal() const { return n_W_; }
   double offset() const { return c_; }
 
  private:
-  FrameId frame_;
   Eigen::Vector3d n_W_, p_FQ_;
   double c_;
 };

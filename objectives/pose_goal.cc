@@ -8,8 +8,7 @@ namespace ikopt {
 
 PoseGoal::PoseGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Isometry3d& X_WT,
                    double length_scale, const Eigen::Isometry3d& X_FE)
-    : frame_(frame), X_WT_(X_WT), X_FE_(X_FE), L_(length_scale) {
-  CheckFrame(skeleton, frame, "pose.frame");
+    : FrameGoal(skeleton, frame, "pose.frame"), X_WT_(X_WT), X_FE_(X_FE), L_(length_scale) {
   check::Finite(X_WT.translation(), "pose.target.position");
   check::Rotation(X_WT.linear(), "pose.target.orientation");
   check::Finite(X_FE.translation(), "pose.offset.position");
@@ -20,8 +19,8 @@ PoseGoal::PoseGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Isometr
 
 void PoseGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                         Eigen::Ref<Eigen::MatrixXd>* J) const {
-  Eigen::Matrix3d R_WE = kin.FrameRotation(frame_);
-  Eigen::Vector3d p_WE = kin.FramePosition(frame_);
+  Eigen::Matrix3d R_WE = kin.FrameRotation(frame());
+  Eigen::Vector3d p_WE = kin.FramePosition(frame());
   if (has_offset_) {
     p_WE += R_WE * X_FE_.translation();
     R_WE = R_WE * X_FE_.linear();
@@ -30,7 +29,7 @@ void PoseGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
   r.head<3>() = p_WE - X_WT_.translation();
   r.tail<3>() = L_ * phi;
   if (J) {
-    kin.AddFrameJacobian(frame_, p_WE, *J);
+    kin.AddFrameJacobian(frame(), p_WE, *J);
     const Eigen::Matrix3d M = L_ * so3::RightJacobianInverse(phi) * R_WE.transpose();
     // Column by column: no 3 × n temporary on the heap in the hot path.
     for (Eigen::Index j = 0; j < J->cols(); ++j) {

@@ -10,11 +10,11 @@
 // OrientationGoal (bottom, exact log Jacobian); kink at a half-turn rotation error.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class PoseGoal final : public Objective {
+class PoseGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument if frame is invalid, X_WT or X_FE not finite/proper, or
   /// length_scale not > 0.
@@ -27,17 +27,11 @@ class PoseGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
 
-  FrameId frame() const { return frame_; }
   const Eigen::Isometry3d& target() const { return X_WT_; }
   double length_scale() const { return L_; }
 
  private:
-  FrameId frame_;
   Eigen::Isometry3d X_WT_, X_FE_;
   double L_;
   bool has_offset_;

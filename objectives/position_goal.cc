@@ -15,17 +15,16 @@ void CheckFrame(const Skeleton& skeleton, FrameId frame, const std::string& fiel
 
 PositionGoal::PositionGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& p_WT,
                            const Eigen::Vector3d& p_FQ)
-    : frame_(frame), p_WT_(p_WT), p_FQ_(p_FQ) {
-  CheckFrame(skeleton, frame, "position.frame");
+    : FrameGoal(skeleton, frame, "position.frame"), p_WT_(p_WT), p_FQ_(p_FQ) {
   check::Finite(p_WT, "position.target");
   check::Finite(p_FQ, "position.point");
 }
 
 void PositionGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                             Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Vector3d p = kin.PointPosition(frame_, p_FQ_);
+  const Eigen::Vector3d p = kin.PointPosition(frame(), p_FQ_);
   r = p - p_WT_;
-  if (J) kin.AddPointJacobian(frame_, p, *J);
+  if (J) kin.AddPointJacobian(frame(), p, *J);
 }
 
 GoalError PositionGoal::ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const {

@@ -6,11 +6,11 @@
 // Potential P = |r|² (Zhao–Badler's position goal, ∇P = 2(p − r)). Smooth everywhere.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class PositionGoal final : public Objective {
+class PositionGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument naming the field if frame is invalid or any input not finite.
   PositionGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& p_WT,
@@ -21,16 +21,10 @@ class PositionGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
 
-  FrameId frame() const { return frame_; }
   const Eigen::Vector3d& target() const { return p_WT_; }
 
  private:
-  FrameId frame_;
   Eigen::Vector3d p_WT_, p_FQ_;
 };
 

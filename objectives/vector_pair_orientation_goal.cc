@@ -11,20 +11,19 @@ namespace ikopt {
 
 VectorPairOrientationGoal::VectorPairOrientationGoal(const Skeleton& skeleton, FrameId frame,
                                                      const Eigen::Matrix3d& R_WG)
-    : frame_(frame), R_WG_(R_WG) {
-  CheckFrame(skeleton, frame, "vector_pair_orientation.frame");
+    : FrameGoal(skeleton, frame, "vector_pair_orientation.frame"), R_WG_(R_WG) {
   check::Rotation(R_WG, "vector_pair_orientation.target");
 }
 
 void VectorPairOrientationGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                                          Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame_);
+  const Eigen::Matrix3d R_WF = kin.FrameRotation(frame());
   const Eigen::Vector3d x_W = R_WF.col(0), y_W = R_WF.col(1);
   r.head<3>() = x_W - R_WG_.col(0);
   r.tail<3>() = y_W - R_WG_.col(1);
   if (J) {
-    kin.AddDirectionJacobian(frame_, x_W, J->topRows<3>());
-    kin.AddDirectionJacobian(frame_, y_W, J->bottomRows<3>());
+    kin.AddDirectionJacobian(frame(), x_W, J->topRows<3>());
+    kin.AddDirectionJacobian(frame(), y_W, J->bottomRows<3>());
   }
 }
 

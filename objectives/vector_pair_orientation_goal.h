@@ -19,11 +19,11 @@
 // Thread-safety: immutable; Evaluate may run concurrently with distinct Kinematics.
 #pragma once
 
-#include "objectives/objective.h"
+#include "objectives/frame_goal.h"
 
 namespace ikopt {
 
-class VectorPairOrientationGoal final : public Objective {
+class VectorPairOrientationGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument naming the field if frame is invalid or R_WG is not a finite
   /// proper rotation ("vector_pair_orientation.target").
@@ -34,16 +34,10 @@ class VectorPairOrientationGoal final : public Objective {
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
-  bool AppendFrames(std::vector<FrameId>* frames) const override {
-    frames->push_back(frame_);
-    return true;
-  }
 
-  FrameId frame() const { return frame_; }
   const Eigen::Matrix3d& target() const { return R_WG_; }
 
  private:
-  FrameId frame_;
   Eigen::Matrix3d R_WG_;
 };
 
