@@ -14,6 +14,7 @@
 #pragma once
 
 #include "objectives/frame_goal.h"
+#include "objectives/plane_goal.h"
 
 namespace ikopt {
 
@@ -31,8 +32,7 @@ class HalfSpaceGoal final : public FrameGoal {
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
  private:
-  Eigen::Vector3d n_W_, p_FQ_;
-  double c_;
+  FramePointPlane plane_;
 };
 
 }  // namespace ikopt

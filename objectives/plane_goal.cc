@@ -8,19 +8,28 @@
 
 namespace ikopt {
 
+FramePointPlane::FramePointPlane(const Eigen::Vector3d& n_W_in, double offset,
+                                 const Eigen::Vector3d& p_FQ_in, const std::string& type)
+    : n_W(check::UnitVector(n_W_in, type + ".normal")), c(offset), p_FQ(p_FQ_in) {
+  check::Finite(offset, type + ".offset");
+  check::Finite(p_FQ_in, type + ".point");
+}
+
+double FramePointPlane::SignedDistance(const Kinematics& kin, FrameId frame,
+                                       Eigen::Vector3d* p_WQ) const {
+  *p_WQ = kin.PointPosition(frame, p_FQ);
+  return n_W.dot(*p_WQ) - c;
+}
+
 PlaneGoal::PlaneGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Vector3d& n_W,
                      double offset, const Eigen::Vector3d& p_FQ)
-    : FrameGoal(skeleton, frame, "plane.frame"), p_FQ_(p_FQ), c_(offset) {
-  n_W_ = check::UnitVector(n_W, "plane.normal");
-  check::Finite(offset, "plane.offset");
-  check::Finite(p_FQ, "plane.point");
-}
+    : FrameGoal(skeleton, frame, "plane.frame"), plane_(n_W, offset, p_FQ, "plane") {}
 
 void PlaneGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                          Eigen::Ref<Eigen::MatrixXd>* J) const {
-  const Eigen::Vector3d p_WQ = kin.PointPosition(frame(), p_FQ_);
-  r[0] = n_W_.dot(p_WQ) - c_;
-  if (J) AddProjectedPointJacobian(kin, frame(), p_WQ, n_W_, J->row(0));
+  Eigen::Vector3d p_WQ;
+  r[0] = plane_.SignedDistance(kin, frame(), &p_WQ);
+  if (J) AddProjectedPointJacobian(kin, frame(), p_WQ, plane_.n_W, J->row(0));
 }
 
 GoalError PlaneGoal::ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const {

@@ -14,6 +14,22 @@
 
 namespace ikopt {
 
+/// What PlaneGoal and HalfSpaceGoal share: the world plane {x : n̂·x = c} (n̂ unit, in W; c in
+/// m) and the point Q fixed in the goal's frame F (p_FQ, m, in F).
+struct FramePointPlane {
+  /// n̂ = n_W / |n_W|. Throws std::invalid_argument naming the field ("<type>.normal",
+  /// "<type>.offset", "<type>.point") on a zero-length normal or NaN/Inf.
+  FramePointPlane(const Eigen::Vector3d& n_W, double offset, const Eigen::Vector3d& p_FQ,
+                  const std::string& type);
+  /// s = n̂·p_WQ(θ) − c (m), the signed distance of Q from the plane (positive on the side n̂
+  /// points to); p_WQ receives Q's world position (m). Precondition: kin was Update()d.
+  double SignedDistance(const Kinematics& kin, FrameId frame, Eigen::Vector3d* p_WQ) const;
+
+  Eigen::Vector3d n_W;   ///< n̂, unit, in W
+  double c;              ///< m
+  Eigen::Vector3d p_FQ;  ///< m, in F
+};
+
 class PlaneGoal final : public FrameGoal {
  public:
   /// Throws std::invalid_argument naming the field ("plane.frame", "plane.normal",
@@ -27,12 +43,11 @@ class PlaneGoal final : public FrameGoal {
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
-  const Eigen::Vector3d& normal() const { return n_W_; }
-  double offset() const { return c_; }
+  const Eigen::Vector3d& normal() const { return plane_.n_W; }
+  double offset() const { return plane_.c; }
 
  private:
-  Eigen::Vector3d n_W_, p_FQ_;
-  double c_;
+  FramePointPlane plane_;
 };
 
 }  // namespace ikopt
