@@ -88,7 +88,8 @@ include(CMakePackageConfigHelpers)
 set(IKOPT_PUBLIC_HEADERS
   common/expected.h
   skeleton/ids.h skeleton/skeleton.h skeleton/kinematics.h
-  objectives/objective.h objectives/check.h objectives/so3.h objectives/jacobian_ops.h
+  objectives/objective.h objectives/frame_goal.h objectives/check.h objectives/so3.h
+  objectives/jacobian_ops.h
   objectives/gradient_check.h objectives/autodiff_goal.h objectives/convex_hull.h
   objectives/position_goal.h objectives/orientation_goal.h objectives/pose_goal.h
   objectives/vector_pair_orientation_goal.h objectives/aim_goal.h objectives/direction_goal.h

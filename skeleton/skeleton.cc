@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 
@@ -28,8 +29,30 @@ Eigen::Vector3d UnitAxis(const Eigen::Vector3d& axis, const std::string& where) 
   return axis / n;
 }
 
+// Magnitude checks (SkeletonBuilder::kMax*): beyond them forward kinematics could overflow.
+std::string Sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%g", v);
+  return b;
+}
+
+void CheckLength(const Eigen::Vector3d& p, const std::string& where, const std::string& what) {
+  if (p.cwiseAbs().maxCoeff() > SkeletonBuilder::kMaxLength) {
+    Fail(where + ": " + what + " farther than " + Sci(SkeletonBuilder::kMaxLength) + " m");
+  }
+}
+
+void CheckLimitMagnitude(double v, const std::string& where, const std::string& what) {
+  if (std::isfinite(v) && std::abs(v) > SkeletonBuilder::kMaxLimit) {
+    Fail(where + ": " + what + " " + Sci(v) + " beyond ±" + Sci(SkeletonBuilder::kMaxLimit) +
+         " (leave the limit out for an unbounded joint)");
+  }
+}
+
 void CheckLimits(double lower, double upper, const std::string& where) {
   if (std::isnan(lower) || std::isnan(upper)) Fail(where + ": limit is NaN");
+  CheckLimitMagnitude(lower, where, "lower limit");
+  CheckLimitMagnitude(upper, where, "upper limit");
   // [+inf, +inf] or [-inf, -inf] would pass "lower <= upper" yet hold no finite value.
   if (lower == std::numeric_limits<double>::infinity() ||
       upper == -std::numeric_limits<double>::infinity()) {
@@ -97,8 +120,9 @@ std::vector<Channel> EulerChannels(const std::string& order) {
 Eigen::VectorXd Skeleton::MidConfiguration() const {
   Eigen::VectorXd q(num_dofs());
   for (int i = 0; i < num_dofs(); ++i) {
-    q[i] = (std::isfinite(lower_[i]) && std::isfinite(upper_[i])) ? 0.5 * (lower_[i] + upper_[i])
-                                                                   : 0.0;
+    q[i] = (std::isfinite(lower_[i]) && std::isfinite(upper_[i]))
+               ? 0.5 * lower_[i] + 0.5 * upper_[i]  // (lower + upper) / 2 could overflow
+               : 0.0;
     if (!std::isfinite(lower_[i]) && std::isfinite(upper_[i])) q[i] = std::min(0.0, upper_[i]);
     if (std::isfinite(lower_[i]) && !std::isfinite(upper_[i])) q[i] = std::max(0.0, lower_[i]);
   }
@@ -224,6 +248,10 @@ Skeleton SkeletonBuilder::Build() const {
     if (!std::isfinite(l.inertial.mass) || l.inertial.mass < 0.0 || !l.inertial.p_LC.allFinite()) {
       Fail("link '" + l.name + "': inertial mass must be finite and >= 0, centre finite");
     }
+    if (l.inertial.mass > kMaxMass) {
+      Fail("link '" + l.name + "': inertial mass above " + Sci(kMaxMass) + " kg");
+    }
+    CheckLength(l.inertial.p_LC, "link '" + l.name + "'", "inertial centre");
   }
 
   // Find the root before adding an optional floating base.
@@ -290,6 +318,7 @@ Skeleton SkeletonBuilder::Build() const {
     const std::string where = "joint '" + js.name + "'";
     if (!AllFinite(js.X_PJ)) Fail(where + ": origin is not finite (NaN or Inf)");
     CheckRotation(js.X_PJ.linear(), where);
+    CheckLength(js.X_PJ.translation(), where, "origin");
     Expanded& e = expanded[j];
     switch (js.type) {
       case JointType::kFixed: break;
@@ -344,6 +373,8 @@ Skeleton SkeletonBuilder::Build() const {
       if (!std::isfinite(js.mimic_multiplier) || !std::isfinite(js.mimic_offset)) {
         Fail(where + ": mimic multiplier/offset not finite");
       }
+      CheckLimitMagnitude(js.mimic_multiplier, where, "mimic multiplier");
+      CheckLimitMagnitude(js.mimic_offset, where, "mimic offset");
     }
   }
 
@@ -523,6 +554,7 @@ Skeleton SkeletonBuilder::Build() const {
     }
     if (!AllFinite(uf.X_LF)) Fail(where + ": pose is not finite");
     CheckRotation(uf.X_LF.linear(), where);
+    CheckLength(uf.X_LF.translation(), where, "pose");
     FrameInfo fi;
     fi.name = uf.name;
     fi.is_link = false;

@@ -204,9 +204,17 @@ class Skeleton {
 /// Build() checks the description and throws std::invalid_argument naming the joint, link or
 /// field at fault: duplicate names, a joint naming a missing link, a link with two parents, a
 /// cycle, several roots, non-finite origins/axes/limits, zero-length axes, lower > upper, a
-/// mimic naming an unknown or multi-DOF joint.
+/// mimic naming an unknown or multi-DOF joint; and magnitudes no physical figure has, which
+/// would let forward kinematics overflow to ±inf for finite joint values within the limits:
+/// an origin, frame offset or centre of mass farther than kMaxLength, a finite limit or a
+/// mimic multiplier/offset beyond kMaxLimit in magnitude (leave a limit out for "unbounded"),
+/// a link mass above kMaxMass.
 class SkeletonBuilder {
  public:
+  static constexpr double kMaxLength = 1e9;  ///< m
+  static constexpr double kMaxLimit = 1e12;  ///< rad or m
+  static constexpr double kMaxMass = 1e12;   ///< kg
+
   explicit SkeletonBuilder(std::string name = "skeleton") : name_(std::move(name)) {}
 
   /// Adds a link (optionally with mass data). The root is the link that is no joint's child.

@@ -239,6 +239,68 @@ TEST(BadInput, NonFiniteOriginOrAxisIsRejectedNamingTheJoint) {
   }
 }
 
+// Finite but absurd magnitudes (found by the fuzz targets' finiteness check): two origins of
+// 1e308 m in a chain, limits of 1e308, masses of 1e308 kg made FK, the mid configuration or
+// the centre of mass overflow to ±inf. The builder refuses them naming the joint or link.
+TEST(BadInput, MagnitudesThatOverflowKinematicsAreRejectedNamingTheJoint) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"<joint name='j1' type='fixed'><parent link='a'/><child link='b'/>"
+       "<origin xyz='1e308 0 0'/></joint>",
+       "joint 'j1': origin farther than 1e+09 m"},
+      {"<joint name='j1' type='prismatic'><parent link='a'/><child link='b'/>"
+       "<limit lower='1e308' upper='1.5e308' effort='1' velocity='1'/></joint>",
+       "joint 'j1': lower limit 1e+308 beyond"},
+      {"<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>"
+       "<limit lower='-1' upper='1e13' effort='1' velocity='1'/></joint>",
+       "joint 'j1': upper limit 1e+13 beyond"},
+  };
+  for (const auto& [joint, message] : cases) {
+    const std::string urdf = "<robot name='r'><link name='a'/><link name='b'/>" + joint + "</robot>";
+    const auto loaded = LoadUrdfString(urdf, "huge.urdf");
+    ASSERT_FALSE(loaded.ok()) << joint;
+    EXPECT_NE(loaded.error().find("huge.urdf"), std::string::npos) << loaded.error();
+    EXPECT_NE(loaded.error().find(message), std::string::npos) << loaded.error();
+  }
+  {
+    SkeletonBuilder b;
+    Inertial heavy;
+    heavy.mass = 1e308;
+    b.AddLink("a").AddLink("b", heavy);
+    JointSpec js;
+    js.name = "j";
+    js.type = JointType::kRevolute;
+    js.parent_link = "a";
+    js.child_link = "b";
+    b.AddJoint(js);
+    ExpectInvalidArgument([&] { (void)b.Build(); }, "link 'b': inertial mass above");
+  }
+  {
+    SkeletonBuilder b;
+    b.AddLink("a").AddFrame("tip", "a", Eigen::Isometry3d(Eigen::Translation3d(0, 0, -2e9)));
+    ExpectInvalidArgument([&] { (void)b.Build(); }, "tip");
+  }
+  // At the bounds the figure is accepted, and its mid configuration and FK are finite.
+  SkeletonBuilder b;
+  b.AddLink("a").AddLink("b").AddLink("c");
+  for (const char* name : {"j1", "j2"}) {
+    JointSpec js;
+    js.name = name;
+    js.type = JointType::kPrismatic;
+    js.parent_link = name == std::string("j1") ? "a" : "b";
+    js.child_link = name == std::string("j1") ? "b" : "c";
+    js.X_PJ.translation() = Eigen::Vector3d(SkeletonBuilder::kMaxLength, 0, 0);
+    js.lower = SkeletonBuilder::kMaxLimit / 2;
+    js.upper = SkeletonBuilder::kMaxLimit;
+    b.AddJoint(js);
+  }
+  const Skeleton sk = b.Build();
+  const Eigen::VectorXd mid = sk.MidConfiguration();
+  EXPECT_DOUBLE_EQ(mid[0], 0.75 * SkeletonBuilder::kMaxLimit);
+  Kinematics kin(sk);
+  kin.Update(mid);
+  EXPECT_TRUE(kin.FramePosition(sk.GetFrame("c")).allFinite());
+}
+
 // ---- structure ------------------------------------------------------------------------------
 
 TEST(BadInput, EmptySkeletonIsRejectedAndZeroDofSkeletonSolvesHonestly) {
