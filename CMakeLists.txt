@@ -64,8 +64,15 @@ set(IKOPT_DEFAULT_MODEL ${CMAKE_CURRENT_SOURCE_DIR}/data/default_model/panda.urd
 file(READ ${IKOPT_DEFAULT_MODEL} IKOPT_DEFAULT_MODEL_TEXT)
 configure_file(io/default_model.cc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_model.cc @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${IKOPT_DEFAULT_MODEL})
+# The default segment-mass table (bone names are data: de Leva 1996 on CMU bone names).
+set(IKOPT_DEFAULT_MASS_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/data/masses/de_leva_cmu.json)
+file(READ ${IKOPT_DEFAULT_MASS_TABLE} IKOPT_DEFAULT_MASS_TABLE_TEXT)
+configure_file(io/default_mass_table.cc.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/default_mass_table.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${IKOPT_DEFAULT_MASS_TABLE})
 
-add_library(ikopt ${IKOPT_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_model.cc)
+add_library(ikopt ${IKOPT_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_model.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/default_mass_table.cc)
 add_library(ikopt::ikopt ALIAS ikopt)
 target_include_directories(ikopt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -106,7 +113,7 @@ set(IKOPT_PUBLIC_HEADERS
   render/svg.h render/stick_figure.h render/solve_picture.h render/motion_edit_picture.h
   render/plot_colors.h render/line_plot.h render/bar_chart.h
   io/urdf_loader.h io/default_model.h io/bvh.h io/bvh_limits.h io/goal_file.h
-  io/animation_file.h io/animation_stats.h io/atomic_file.h)
+  io/animation_file.h io/animation_stats.h io/atomic_file.h io/mass_table_file.h)
 set(IKOPT_INTERNAL_HEADERS "")
 foreach(h ${IKOPT_HEADERS})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})

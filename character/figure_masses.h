@@ -1,25 +1,21 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Mass estimates for BVH figures. A BVH file carries no masses, but balance goals (centre of mass
-// over the support polygon, objectives/support_polygon_goal.h) need them. This file estimates
-// one point mass per bone from a published body-segment table and builds the BVH skeleton with
-// those masses.
+// Mass estimates for motion-capture figures. A BVH file carries no masses, but balance goals
+// (centre of mass over the support polygon, objectives/support_polygon_goal.h) need them. This
+// file estimates one point mass per bone from a body-segment table and builds the figure
+// skeleton with those masses.
 //
-// Bones. The bone of BVH joint J is the segment from J's origin to the farthest of its children's
-// OFFSETs and its End Site (all fixed in J's frame); a joint whose children all sit at its origin
-// (CMU's Hips, Chest2, LeftWrist, ...) has a zero-length bone. A bone's mass sits at
+// Bones. The bone of joint J is the segment from J's origin to the farthest of its children's
+// offsets and its end point (all fixed in J's frame); a joint whose children all sit at its
+// origin (CMU's Hips, Chest2, LeftWrist, ...) has a zero-length bone. A bone's mass sits at
 //   p_LC = com_fraction · b_J       (in J's link frame L, m),  b_J the bone vector,
 // so it moves with J's rotation, as the bone does.
 //
-// The table (CmuSegmentMassTable): de Leva (1996), "Adjustments to Zatsiorsky–Seluyanov's segment
-// inertia parameters", J. Biomech. 29(9):1223–1230, Table 4, male: mass fractions of the total
-// body mass (head and neck 6.94 %, upper / middle / lower trunk 15.96 / 16.33 / 11.17 %, upper arm
-// 2.71 %, forearm 1.62 %, hand 0.61 %, thigh 14.16 %, shank 4.33 %, foot 1.37 %; they sum to 100 %)
-// and the longitudinal centre-of-mass positions, mapped onto the bone names of the CMU database
-// BVH conversions (Hips, LHipJoint, LeftHip, ..., see the .cc for the table and the reasoning of
-// each row). Segments that CMU splits into several bones, or whose landmarks CMU lacks (the heel),
-// are placed as documented there; bones the table lists with 0 (collars, fingers, toes, ...) carry
-// no mass because de Leva counts them in a neighbouring segment.
+// The table is data, not code: rows name bones (SegmentMass), and a table is read from a file
+// (io/mass_table_file.h). The one shipped, data/masses/de_leva_cmu.json, maps de Leva (1996),
+// "Adjustments to Zatsiorsky–Seluyanov's segment inertia parameters", J. Biomech.
+// 29(9):1223–1230, Table 4 (male), onto the bone names of the CMU database's BVH conversions,
+// with the reasoning of each row; `ikopt animate` uses it by default.
 //
 // Fallback. Bones whose name is not in the table share the mass the table leaves unassigned
 // (1 − Σ fractions of the table rows found in the clip) in proportion to their length, each at its
@@ -38,25 +34,23 @@
 
 namespace ikopt {
 
-/// One row of a segment table: the bone of BVH joint `joint` carries `mass_fraction` of the total
+/// One row of a segment table: the bone of joint `joint` carries `mass_fraction` of the total
 /// body mass at `com_fraction` along its bone (0 = at the joint, 1 = at the bone's end).
 struct SegmentMass {
-  std::string joint;          ///< BVH joint name (matched exactly)
+  std::string joint;          ///< joint name (matched exactly)
   double mass_fraction = 0;   ///< of the total body mass, in [0, 1]
   double com_fraction = 0.5;  ///< along the bone, in [0, 1]
   std::string segment;        ///< the table's segment name, for reports ("thigh", ...)
 };
 
-/// de Leva (1996) male fractions mapped onto CMU bone names (see the file comment).
-const std::vector<SegmentMass>& CmuSegmentMassTable();
 
 /// Options of the estimate.
 struct FigureMassOptions {
   /// Total body mass, kg (> 0). 73 kg is de Leva's male reference subject. Balance goals only
   /// depend on the centre of mass, which does not depend on this number.
   double total_mass_kg = 73.0;
-  /// The segment table (default: CmuSegmentMassTable()).
-  std::vector<SegmentMass> table = CmuSegmentMassTable();
+  /// The segment table; empty: every bone by its length (see Fallback above).
+  std::vector<SegmentMass> table;
 };
 
 /// Where each estimated mass came from.

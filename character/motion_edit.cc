@@ -133,6 +133,7 @@ class Animator {
     try {
       FigureMassOptions mass;
       mass.total_mass_kg = spec_.body_mass_kg;
+      mass.table = spec_.mass_table;
       figure_ = MakeFigureSkeletonWithMasses(clip_, mass);
     } catch (const std::exception& e) {
       return E::Error(src + ": " + e.what());

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "character/figure_limits.h"
+#include "character/figure_masses.h"
 #include "character/foot_contacts.h"
 #include "solver/solver_options.h"
 
@@ -83,6 +84,10 @@ struct AnimationSpec {
   std::vector<std::string> locked_joints;  ///< joints (all channels) or DOF held at the clip's
   bool lock_static_channels = true;        ///< hold channels the clip never changes (|Δ| ≤ 1e-9)
   double body_mass_kg = 73.0;
+  /// Segment masses of the figure (character/figure_masses.h); empty: every bone by its length.
+  /// An animate goal file sets the default table, data/masses/de_leva_cmu.json
+  /// (io/mass_table_file.h); `ikopt animate --masses FILE` another.
+  std::vector<SegmentMass> mass_table;
   std::string solver = "default";
   SolverOptions solver_options;      ///< max_iterations, step_tolerance, ... (tolerances: below)
   double position_tolerance = 1e-4;  ///< m, the per-goal success test (judged by the engine)

@@ -6,6 +6,7 @@
 #include "io/bvh.h"
 #include "io/json_document.h"
 #include "io/json_fields.h"
+#include "io/mass_table_file.h"
 
 namespace ikopt {
 namespace {
@@ -236,6 +237,7 @@ class Reader {
     const json& doc = doc_.root();
     AnimationSpec spec;
     spec.source = doc_.source();
+    spec.mass_table = DefaultSegmentMassTable();
     CheckKeys(doc, "",
               {"comment", "description", "bvh_scale", "up", "range", "contacts", "locked_joints",
                "lock_static_channels", "body_mass_kg", "solver", "goals"});

@@ -25,6 +25,7 @@
 #include "io/atomic_file.h"
 #include "io/bvh.h"
 #include "io/bvh_limits.h"
+#include "io/mass_table_file.h"
 #include "render/motion_edit_picture.h"
 #include "render/stick_figure.h"
 #include "skeleton/kinematics.h"
@@ -227,7 +228,9 @@ TEST_F(Clip131Test, WholeFigureMeetsEveryGoalWhereItIsActive) {
   EXPECT_GE(r.num_converged(), static_cast<int>(0.95 * r.frames.size()));
 
   // Independent checks on the output (massed skeleton, own FK).
-  const FigureSkeleton bvh = MakeFigureSkeletonWithMasses(r.clip);
+  FigureMassOptions masses;
+  masses.table = DefaultSegmentMassTable();
+  const FigureSkeleton bvh = MakeFigureSkeletonWithMasses(r.clip, masses);
   Kinematics kin(*bvh.skeleton);
   const FrameId head = bvh.skeleton->GetFrame("Head");
   const FrameId wrist = bvh.skeleton->GetFrame("RightWrist");

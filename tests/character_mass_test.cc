@@ -8,6 +8,7 @@
 
 #include "character/figure_masses.h"
 #include "io/bvh.h"
+#include "io/mass_table_file.h"
 #include "skeleton/kinematics.h"
 #include "tests/support/test_support.h"
 
@@ -36,7 +37,8 @@ Motion Unknown() {
 
 TEST(BvhMass, CmuTableFractionsSumToOne) {
   double sum = 0.0;
-  for (const SegmentMass& row : CmuSegmentMassTable()) {
+  ASSERT_EQ(DefaultSegmentMassTable().size(), 31u);  // one row per CMU bone
+  for (const SegmentMass& row : DefaultSegmentMassTable()) {
     EXPECT_GE(row.mass_fraction, 0.0) << row.joint;
     EXPECT_GE(row.com_fraction, 0.0) << row.joint;
     EXPECT_LE(row.com_fraction, 1.0) << row.joint;
@@ -50,6 +52,7 @@ TEST(BvhMass, CmuFigureUsesTheTableForEveryBone) {
   const Motion clip = Cmu();
   FigureMassOptions opt;
   opt.total_mass_kg = 80.0;
+  opt.table = DefaultSegmentMassTable();
   const std::vector<BoneMass> m = EstimateFigureMasses(clip, opt);
   ASSERT_EQ(static_cast<int>(m.size()), clip.num_joints());
   double total = 0.0;
@@ -108,6 +111,51 @@ TEST(BvhMass, MixedNamesShareWhatTheTableLeaves) {
   EXPECT_NEAR(m[2].inertial.mass, 4.0, 1e-12);
 }
 
+TEST(BvhMass, EmptyTableDistributesByBoneLength) {
+  const Motion clip = Unknown();
+  FigureMassOptions opt;  // no table: every bone by its length
+  opt.total_mass_kg = 4.0;
+  const std::vector<BoneMass> m = EstimateFigureMasses(clip, opt);
+  EXPECT_NEAR(m[1].inertial.mass, 3.0, 1e-12);
+  EXPECT_NEAR(m[2].inertial.mass, 1.0, 1e-12);
+  EXPECT_EQ(m[2].source, MassSource::kLengthFallback);
+}
+
+TEST(MassTableFile, ReadsRowsInOrderAndRejectsBadRowsNamingFileLineAndField) {
+  const auto ok = ParseSegmentMassTable(
+      "// a comment\n{\"comment\": \"test\", \"segments\": [\n"
+      "  {\"joint\": \"a\", \"mass_fraction\": 0.25, \"com_fraction\": 0.5, \"segment\": \"s\"},\n"
+      "  {\"joint\": \"b\", \"mass_fraction\": 0, \"com_fraction\": 1}]}\n",
+      "m.json");
+  ASSERT_TRUE(ok.ok()) << ok.error();
+  ASSERT_EQ(ok->size(), 2u);
+  EXPECT_EQ((*ok)[0].joint, "a");
+  EXPECT_EQ((*ok)[0].mass_fraction, 0.25);
+  EXPECT_EQ((*ok)[0].segment, "s");
+  EXPECT_EQ((*ok)[1].com_fraction, 1.0);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"{\"segments\": [\n{\"joint\": \"a\", \"mass_fraction\": 1.5, \"com_fraction\": 0}]}",
+       "m.json:2: segments[0].mass_fraction: must be in [0, 1]"},
+      {"{\"segments\": [\n{\"joint\": \"a\", \"mass_fraction\": 0.1,\n \"com_fraction\": -1}]}",
+       "m.json:3: segments[0].com_fraction: must be in [0, 1]"},
+      {"{\"segments\": [{\"joint\": \"a\", \"mass_fraction\": 0.1, \"com_fraction\": 0},\n"
+       "{\"joint\": \"a\", \"mass_fraction\": 0.1, \"com_fraction\": 0}]}",
+       "m.json:2: segments[1].joint: 'a' is listed twice"},
+      {"{\"segments\": [{\"joint\": \"a\", \"mass_fraction\": 0.7, \"com_fraction\": 0},\n"
+       "{\"joint\": \"b\", \"mass_fraction\": 0.7, \"com_fraction\": 0}]}",
+       "m.json:1: segments: mass fractions sum to more than 1"},
+      {"{\"segments\": [{\"joint\": \"a\", \"mass\": 0.1}]}", "m.json:1: segments[0]"},
+      {"{\"rows\": []}", "m.json:1: rows: unknown key"},
+  };
+  for (const auto& [text, message] : bad) {
+    const auto r = ParseSegmentMassTable(text, "m.json");
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_EQ(r.error().rfind(message, 0), 0u) << r.error();
+  }
+  EXPECT_EQ(ReadSegmentMassTableFile("/nonexistent/m.json").error(),
+            "/nonexistent/m.json: cannot open file");
+}
+
 TEST(BvhMass, BadOptionsNameTheField) {
   const Motion clip = Unknown();
   FigureMassOptions opt;
@@ -135,7 +183,9 @@ TEST(BvhMass, MassedSkeletonIsTheBvhSkeletonWithMasses) {
   IKOPT_SKIP_WITHOUT_MODELS("bvh_cmu/131_01.bvh");
   const Motion clip = Cmu();
   const FigureSkeleton plain = MakeFigureSkeleton(clip);
-  const FigureSkeleton massed = MakeFigureSkeletonWithMasses(clip);
+  FigureMassOptions de_leva;
+  de_leva.table = DefaultSegmentMassTable();
+  const FigureSkeleton massed = MakeFigureSkeletonWithMasses(clip, de_leva);
   const Skeleton& a = *plain.skeleton;
   const Skeleton& b = *massed.skeleton;
   ASSERT_EQ(a.num_dofs(), b.num_dofs());

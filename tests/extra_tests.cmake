@@ -164,12 +164,18 @@ if(TARGET ikopt_cli)
     EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --limits .*cli.animate_limits_unknown_channel.input:3: LeftKnee.Xrot: unknown channel 'Xrot'.*\n$"
     ABSENT "${_anim_tmp}/bad3.bvh|${_anim_tmp}/bad3.svg")
+  ikopt_cli_test(cli.animate_masses_bad_fraction TIMEOUT 300
+    ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--masses|@INPUT@|--out|${_anim_tmp}/bad5.bvh|--stats|${_anim_tmp}/bad5.csv
+    INPUT_TEXT "{\"segments\": [\n  {\"joint\": \"LeftHip\", \"mass_fraction\": 1.2, \"com_fraction\": 0.4}]}\n"
+    EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --masses .*cli.animate_masses_bad_fraction.input:2: segments\\[0\\]\\.mass_fraction: must be in \\[0, 1\\]\n$"
+    ABSENT "${_anim_tmp}/bad5.bvh|${_anim_tmp}/bad5.csv")
   ikopt_cli_test(cli.animate_frames_out_of_range TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--out|${_anim_tmp}/bad4.bvh|--svg|${_anim_tmp}/bad4.svg|--frames|0,5000
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --frames: 5000 is outside the edited range \\[0, 993\\]\n$"
     ABSENT "${_anim_tmp}/bad4.bvh|${_anim_tmp}/bad4.svg")
   ikopt_cli_test(cli.animate_help TIMEOUT 300 ARGS animate|--help
-    STDOUT_REGEX "--bvh FILE.*--goals FILE.*--out FILE.*--limits FILE.*--stats FILE.*--svg FILE.*--frames.*--solver NAME")
+    STDOUT_REGEX "--bvh FILE.*--goals FILE.*--out FILE.*--limits FILE.*--masses FILE.*--stats FILE.*--svg FILE.*--frames.*--solver NAME")
   # ikopt solve --svg: the seed and the solved pose of the Panda with the goal's target.
   ikopt_cli_test(cli.solve_svg TIMEOUT 300
     ARGS solve|--goals|data/goals/panda_reach.json|--svg|${_anim_tmp}/solve.svg

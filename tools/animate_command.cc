@@ -1,7 +1,7 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // `ikopt animate --bvh FILE --goals FILE.json --out FILE.bvh [--limits FILE.json]
-//                [--stats FILE.csv] [--svg FILE] [--frames a,b,c] [--solver NAME]`:
+//                [--masses FILE.json] [--stats FILE.csv] [--svg FILE] [--frames a,b,c] [--solver NAME]`:
 // edits a BVH clip frame by frame with whole-figure IK (character/motion_edit.h; goal-file format
 // in docs/character.md).
 //
@@ -23,6 +23,7 @@
 #include "io/atomic_file.h"
 #include "io/bvh.h"
 #include "io/bvh_limits.h"
+#include "io/mass_table_file.h"
 #include "render/motion_edit_picture.h"
 #include "skeleton/kinematics.h"
 #include "solver/solver.h"
@@ -33,7 +34,8 @@ namespace ikopt::cli {
 namespace {
 
 struct AnimateCliOptions {
-  std::string bvh_path, goals_path, out_path, limits_path, stats_path, svg_path, frames, solver;
+  std::string bvh_path, goals_path, out_path, limits_path, masses_path, stats_path, svg_path,
+      frames, solver;
 };
 
 std::vector<int> ParseFrames(const std::string& text) {
@@ -89,6 +91,11 @@ void RunAnimate(const AnimateCliOptions& opt) {
   if (!clip.ok()) throw CommandError("--bvh " + clip.error());
   if (clip->num_frames() == 0) {
     throw CommandError("--bvh " + opt.bvh_path + ": the clip has no frames (Frames: 0)");
+  }
+  if (!opt.masses_path.empty()) {
+    Expected<std::vector<SegmentMass>> table = ReadSegmentMassTableFile(opt.masses_path);
+    if (!table.ok()) throw CommandError("--masses " + table.error());
+    spec->mass_table = table.value();
   }
   AnimateOptions aopt;
   aopt.solver = opt.solver;
@@ -153,6 +160,10 @@ void RunAnimate(const AnimateCliOptions& opt) {
             << " channels)\n"
             << "goals:       " << opt.goals_path << " (" << r.goal_names.size() << " goals)\n"
             << "limits:      " << (opt.limits_path.empty() ? "none" : opt.limits_path) << '\n'
+            << "masses:      "
+            << (opt.masses_path.empty() ? "data/masses/de_leva_cmu.json (embedded)"
+                                        : opt.masses_path)
+            << '\n'
             << "solver:      " << (opt.solver.empty() ? spec->solver : opt.solver) << '\n'
             << "edited:      frames " << r.first_frame << ".." << r.last_frame << " (" << n << ")\n"
             << "status:      " << r.num_converged() << " converged, " << best_effort
@@ -233,6 +244,10 @@ void AddAnimateCommand(CLI::App& app) {
   cmd->add_option("--limits", opt->limits_path,
                   "joint limits per joint and channel, degrees (JSON, e.g. "
                   "data/limits/cmu_limits.json)")
+      ->type_name("FILE");
+  cmd->add_option("--masses", opt->masses_path,
+                  "segment-mass table for the balance goal (JSON, io/mass_table_file.h; default: "
+                  "the embedded data/masses/de_leva_cmu.json, de Leva 1996 on CMU bone names)")
       ->type_name("FILE");
   cmd->add_option("--stats", opt->stats_path,
                   "per-frame statistics (CSV: frame, solve time, iterations, status, each "

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "character/figure_masses.h"
+#include "io/mass_table_file.h"
 #include "render/stick_figure.h"
 #include "objectives/convex_hull.h"
 #include "objectives/direction_goal.h"
@@ -174,7 +175,9 @@ Figure LoadFigure(const std::string& bvh_path, const std::string& limits_path) {
   auto lim = ReadBvhLimitsFile(limits_path, f.clip);
   if (!lim.ok()) throw std::runtime_error(lim.error());
   f.limits = lim.value();
-  f.bvh = MakeFigureSkeletonWithMasses(f.clip);
+  FigureMassOptions masses;
+  masses.table = DefaultSegmentMassTable();  // de Leva on CMU bone names (data/masses/)
+  f.bvh = MakeFigureSkeletonWithMasses(f.clip, masses);
   f.q_stand = f.bvh.FrameConfiguration(f.clip, 0);
   const Skeleton& sk = *f.bvh.skeleton;
   f.q_stand[sk.GetDof("Hips_Xposition")] = 0.0;
