@@ -25,8 +25,9 @@
          Franka Hand): the hand is mounted on the flange rotated by -pi/4 about the flange's z
          axis, and its TCP lies 0.1034 m along that axis.
   [HAND] Franka Hand technical data: stroke 80 mm, i.e. each finger slides 0 .. 0.04 m, the two
-         symmetrically (the second finger mimics the first); continuous gripping force 70 N;
-         finger speed 0.05 m/s.
+         symmetrically (the second finger mimics the first). The fingers' effort (70 N) and
+         velocity (0.05 m/s) are the data sheet's gripping force and speed as we recall them,
+         not re-checked: urdfdom requires the attributes, ikopt reads neither.
   [REF]  one number is not in Franka's pages: the finger joints sit 0.0584 m along the hand's z
          axis. It is the finger frames' offset of the shared reference model
          (../shared/models/panda/panda.urdf), kept so that the finger frames agree with it.
