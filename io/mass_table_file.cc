@@ -70,8 +70,7 @@ Expected<std::vector<SegmentMass>> ReadSegmentMassTableFile(const std::string& p
 
 const std::vector<SegmentMass>& DefaultSegmentMassTable() {
   static const std::vector<SegmentMass> table = [] {
-    auto t = ParseSegmentMassTable(DefaultSegmentMassTableJson(),
-                                   "data/masses/de_leva_cmu.json (embedded)");
+    auto t = ParseSegmentMassTable(DefaultSegmentMassTableJson(), kDefaultSegmentMassTableName);
     if (!t.ok()) throw std::logic_error("embedded mass table: " + t.error());
     return std::move(t).value();
   }();

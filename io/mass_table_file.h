@@ -37,6 +37,9 @@ Expected<std::vector<SegmentMass>> ReadSegmentMassTableFile(const std::string& p
 /// names of the CMU database's BVH conversions). Throws std::logic_error if the embedded text
 /// does not parse (a build defect; tests/character_mass_test.cc checks it).
 const std::vector<SegmentMass>& DefaultSegmentMassTable();
+/// The name the embedded default table goes by in messages and reports.
+inline constexpr const char* kDefaultSegmentMassTableName =
+    "data/masses/de_leva_cmu.json (embedded)";
 /// The embedded text of data/masses/de_leva_cmu.json.
 const char* DefaultSegmentMassTableJson();
 

@@ -1,7 +1,8 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // `ikopt animate --bvh FILE --goals FILE.json --out FILE.bvh [--limits FILE.json]
-//                [--masses FILE.json] [--stats FILE.csv] [--svg FILE] [--frames a,b,c] [--solver NAME]`:
+//                [--masses FILE.json] [--stats FILE.csv] [--svg FILE] [--frames a,b,c] [--solver
+//                NAME]`:
 // edits a BVH clip frame by frame with whole-figure IK (character/motion_edit.h; goal-file format
 // in docs/character.md).
 //
@@ -161,9 +162,7 @@ void RunAnimate(const AnimateCliOptions& opt) {
             << "goals:       " << opt.goals_path << " (" << r.goal_names.size() << " goals)\n"
             << "limits:      " << (opt.limits_path.empty() ? "none" : opt.limits_path) << '\n'
             << "masses:      "
-            << (opt.masses_path.empty() ? "data/masses/de_leva_cmu.json (embedded)"
-                                        : opt.masses_path)
-            << '\n'
+            << (opt.masses_path.empty() ? kDefaultSegmentMassTableName : opt.masses_path) << '\n'
             << "solver:      " << (opt.solver.empty() ? spec->solver : opt.solver) << '\n'
             << "edited:      frames " << r.first_frame << ".." << r.last_frame << " (" << n << ")\n"
             << "status:      " << r.num_converged() << " converged, " << best_effort
