@@ -17,6 +17,7 @@
 #include "io/default_model.h"
 #include "io/urdf_loader.h"
 #include "objectives/pose_goal.h"
+#include "objectives/posture_goal.h"
 #include "render/bar_chart.h"
 #include "render/line_plot.h"
 #include "skeleton/kinematics.h"
@@ -150,6 +151,9 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
     return E::Error("--timeout-ms: must be > 0");
   }
   if (!std::isfinite(o.eps) || !(o.eps > 0.0)) return E::Error("--eps: must be > 0");
+  if (!std::isfinite(o.posture_weight) || o.posture_weight < 0.0) {
+    return E::Error("--posture: must be finite and >= 0");
+  }
   if (o.max_restarts < -1) return E::Error("max_restarts: must be >= 0, or -1 for the time cap");
   const bool budgeted = o.max_restarts >= 0;
   std::vector<std::string> names;
@@ -205,6 +209,8 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   report.dof = static_cast<int>(c.dofs.size());
   report.trials = o.trials;
   report.eps = o.eps;
+  report.posture_weight = o.posture_weight;
+  report.priorities = o.priorities;
   report.timeout_s = o.timeout_s;
   report.max_restarts = o.max_restarts;
   report.seed = o.seed;
@@ -284,7 +290,13 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
       problem.AddGoal(std::make_shared<PoseGoal>(sk, c.tip, c.X_WB * report.targets[0]), 1.0,
                       "tip");
       problem.set_seed(c.q_mid);
+      if (o.posture_weight > 0.0) {
+        Eigen::VectorXd k = Eigen::VectorXd::Zero(sk.num_dofs());
+        for (int d : c.dofs) k[d] = o.posture_weight;
+        problem.AddGoal(std::make_shared<PostureGoal>(sk, c.q_mid, k), 1.0, "posture");
+      }
       SolverOptions so;
+      so.priorities = o.priorities;
       so.position_tolerance = o.eps;
       so.rotation_tolerance = o.eps;
       if (budgeted) {
@@ -328,6 +340,8 @@ nlohmann::ordered_json ToJson(const BenchReport& r) {
   j["model"] = r.model;
   j["dof"] = r.dof;
   j["trials"] = r.trials;
+  j["posture_weight"] = r.posture_weight;
+  j["priorities"] = PrioritiesName(r.priorities);
   j["results"] = nlohmann::ordered_json::array();
   for (const SolverReport& s : r.results) {
     nlohmann::ordered_json e;
@@ -365,8 +379,13 @@ std::string MeanRatio(const BenchReport& r, const SolverReport& s) {
 
 // What stops one solve: "cap 5 ms" (TRAC-IK's protocol) or "budget 3 restarts".
 std::string StopRule(const BenchReport& r) {
-  if (r.max_restarts >= 0) return "budget " + std::to_string(r.max_restarts) + " restarts";
-  return "cap " + Fmt("%g", r.timeout_s * 1e3) + " ms";
+  std::string rule = r.max_restarts >= 0 ? "budget " + std::to_string(r.max_restarts) + " restarts"
+                                         : "cap " + Fmt("%g", r.timeout_s * 1e3) + " ms";
+  if (r.posture_weight > 0.0) {
+    rule += ", posture preference " + Fmt("%g", r.posture_weight) + " (" +
+            PrioritiesName(r.priorities) + ")";
+  }
+  return rule;
 }
 
 // The end of the time axis, us: the cap, or under a budget the slowest solve.

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "common/expected.h"
+#include "solver/solver_options.h"
 
 namespace ikopt::bench {
 
@@ -58,6 +59,11 @@ struct BenchOptions {
   /// iterations per attempt), KDL's at most kBudgetIterationsPerAttempt × (1 + max_restarts)
   /// iterations (KdlSolver's max_iterations; kdl-rr restarts within them as usual).
   int max_restarts = -1;
+  /// > 0: add a posture preference toward the mid-limit seed on the chain DOF with this
+  /// stiffness (`ikopt bench --posture W`); it is at priority level 1 under lexicographic
+  /// priorities, so the pose goal decides success and the posture picks among the solutions.
+  double posture_weight = 0.0;
+  Priorities priorities = Priorities::kLexicographic;  ///< ikopt's solvers' SolverOptions
 };
 
 /// Iterations of one attempt under a deterministic budget (BenchOptions::max_restarts >= 0).
@@ -102,6 +108,8 @@ struct BenchReport {
   int trials = 0;
   double eps = 0.0, timeout_s = 0.0;
   int max_restarts = -1;  ///< BenchOptions::max_restarts (>= 0: budget, no time cap)
+  double posture_weight = 0.0;  ///< BenchOptions::posture_weight
+  Priorities priorities = Priorities::kLexicographic;
   std::uint64_t seed = 0;
   std::vector<std::string> joint_names;    ///< chain DOF names, in chain order
   std::vector<Eigen::Isometry3d> targets;  ///< X_BT per trial

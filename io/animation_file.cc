@@ -279,8 +279,14 @@ class Reader {
       CheckKeys(
           s, "solver",
           {"name", "max_iterations", "step_tolerance", "gradient_tolerance", "position_tolerance",
-           "rotation_tolerance", "other_tolerance", "time_limit_s", "comment"});
+           "rotation_tolerance", "other_tolerance", "time_limit_s", "priorities", "comment"});
       SolverOptions& o = spec.solver_options;
+      if (s.contains("priorities")) {
+        const std::string m = String(s["priorities"], "solver.priorities");
+        if (!ParsePriorities(m, &o.priorities)) {
+          Fail("solver.priorities", "expected \"lexicographic\" or \"weighted\", got \"" + m + "\"");
+        }
+      }
       if (s.contains("name")) spec.solver = String(s["name"], "solver.name");
       if (s.contains("max_iterations")) {
         o.max_iterations = Integer(s["max_iterations"], "solver.max_iterations");

@@ -156,7 +156,7 @@ Eigen::Isometry3d Pose(const json& obj, const std::string& path, bool orientatio
 // Keys every top-level goal may have besides its own.
 const std::initializer_list<const char*> kCommonKeys = {
     "type",   "name", "weight", "hard", "tolerance", "position_tolerance", "rotation_tolerance",
-    "comment"};
+    "priority", "comment"};
 // Keys an inner goal (of "banded") may have besides its own.
 const std::initializer_list<const char*> kInnerKeys = {"type", "comment"};
 
@@ -518,7 +518,7 @@ void ParseSolver(const json& j, const std::string& path, GoalFile* out) {
   CheckKeys(j, path,
             {"name", "max_iterations", "max_evaluations", "max_restarts", "time_limit_s", "seed",
              "mode", "num_solutions", "position_tolerance", "rotation_tolerance", "other_tolerance",
-             "constraint_tolerance"});
+             "constraint_tolerance", "priorities"});
   SolverOptions& o = out->options;
   constexpr long long kIntMax = std::numeric_limits<int>::max();
   if (const json* v = Find(j, "name")) {
@@ -575,6 +575,13 @@ void ParseSolver(const json& j, const std::string& path, GoalFile* out) {
       Fail(Sub(path, "mode"), "expected \"speed\", \"distance\" or \"best\", got " + Quote(m));
     }
   }
+  if (const json* v = Find(j, "priorities")) {
+    const std::string m = String(*v, Sub(path, "priorities"));
+    if (!ParsePriorities(m, &o.priorities)) {
+      Fail(Sub(path, "priorities"),
+           "expected \"lexicographic\" or \"weighted\", got " + Quote(m));
+    }
+  }
 }
 
 void ParseGoals(const json& goals, const Context& cx, Problem* p) {
@@ -602,6 +609,10 @@ void ParseGoals(const json& goals, const Context& cx, Problem* p) {
     }
     if (const json* v = Find(g, "rotation_tolerance")) {
       t->rotation_tolerance = NonNegative(*v, Sub(gp, "rotation_tolerance"));
+    }
+    if (const json* v = Find(g, "priority")) {
+      if (hard) Fail(Sub(gp, "priority"), "a hard goal is a constraint of every level");
+      t->priority = static_cast<int>(Integer(*v, Sub(gp, "priority"), 0, kMaxPriority));
     }
   }
 }
@@ -717,6 +728,7 @@ std::string SolvedPoseJson(const Skeleton& skeleton, const SolveResult& result,
                           {"weight", num(t.weight)},
                           {"hard", t.hard},
                           {"preference", t.preference},
+                          {"level", t.level},
                           {"satisfied", t.satisfied},
                           {"cost", num(t.cost)},
                           {"position_error", num(t.error.position)},
@@ -725,6 +737,15 @@ std::string SolvedPoseJson(const Skeleton& skeleton, const SolveResult& result,
                           {"residual", r}});
   }
   out["terms"] = terms;
+  ojson levels = ojson::array();
+  for (const LevelReport& l : result.levels) {
+    levels.push_back(ojson{{"level", l.level},
+                           {"cost", num(l.cost)},
+                           {"has_goals", l.has_goals},
+                           {"converged", l.converged},
+                           {"iterations", l.iterations}});
+  }
+  out["levels"] = levels;
   if (result.solutions.size() > 1) {
     ojson sols = ojson::array();
     for (const Eigen::VectorXd& q : result.solutions) sols.push_back(joints(q));

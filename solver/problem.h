@@ -1,8 +1,11 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Problem: skeleton + weighted goal terms + constraints + seed. The objective is
-//   G(θ) = Σ_soft wᵢ |rᵢ(θ)|²   subject to   lower ≤ θ ≤ upper,  A θ {=,≤} b,
-//                                           |r_j(θ)|∞ ≤ tol_j for hard terms.
+// Problem: skeleton + weighted goal terms + constraints + seed. The objective of one priority
+// level k is
+//   G_k(θ) = Σ_{soft i at level k} wᵢ |rᵢ(θ)|²   subject to   lower ≤ θ ≤ upper,  A θ {=,≤} b,
+//                                                |r_j(θ)|∞ ≤ tol_j for hard terms,
+// and the levels are lexicographic: G_k is minimised over the minimisers of G_0 … G_{k−1}
+// (SolverOptions::priorities; kWeighted puts every term in one level, the Zhao–Badler sum).
 // A Problem only describes; it is immutable while a solver reads it and can be shared by
 // threads. Constructors and Add* throw std::invalid_argument naming the field at fault.
 #pragma once
@@ -29,6 +32,11 @@ struct Term {
   /// Per-goal tolerances (< 0: the solver options' ones).
   double position_tolerance = -1.0;
   double rotation_tolerance = -1.0;
+  /// Priority level (0 = most important). Under SolverOptions::priorities = kLexicographic,
+  /// level k is minimised only over the minimisers of the levels < k; weights matter only
+  /// inside a level. < 0 (the default): automatic — goals at 0, preferences
+  /// (Objective::is_preference: posture, smoothness, limit avoidance) at 1.
+  int priority = -1;
 };
 
 class Problem {

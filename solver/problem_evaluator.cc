@@ -1,6 +1,7 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 #include "solver/problem_evaluator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ikopt {
@@ -55,21 +56,69 @@ ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& 
     upper_[k] = b.upper()[free_[k]];
   }
   for (const Term& t : problem.terms()) {
+    if (t.priority > kMaxPriority) {
+      error_ = t.name + ".priority: must be <= " + std::to_string(kMaxPriority);
+      return;
+    }
+  }
+  // Levels: the user's numbers (automatic: goals 0, preferences 1), compacted to 0 … L−1.
+  const std::vector<Term>& terms = problem.terms();
+  std::vector<int> number(terms.size(), 0);
+  level_number_.clear();
+  for (size_t i = 0; i < terms.size(); ++i) {
+    const Term& t = terms[i];
+    if (t.hard || options.priorities == Priorities::kWeighted) continue;
+    number[i] = t.priority >= 0 ? t.priority : (t.objective->is_preference() ? 1 : 0);
+  }
+  for (size_t i = 0; i < terms.size(); ++i) {
+    if (!terms[i].hard) level_number_.push_back(number[i]);
+  }
+  std::sort(level_number_.begin(), level_number_.end());
+  level_number_.erase(std::unique(level_number_.begin(), level_number_.end()),
+                      level_number_.end());
+  if (level_number_.empty()) level_number_.push_back(0);
+  const int L = static_cast<int>(level_number_.size());
+  term_level_.assign(terms.size(), 0);
+  level_goals_.assign(L, false);
+  level_begin_.assign(L + 1, 0);
+  for (size_t i = 0; i < terms.size(); ++i) {
+    if (terms[i].hard) continue;
+    term_level_[i] = static_cast<int>(
+        std::lower_bound(level_number_.begin(), level_number_.end(), number[i]) -
+        level_number_.begin());
+  }
+  // Soft rows level by level, each level in problem order (one level: the problem's order).
+  for (int l = 0; l < L; ++l) {
+    level_begin_[l] = m_;
+    for (size_t i = 0; i < terms.size(); ++i) {
+      const Term& t = terms[i];
+      if (t.hard || term_level_[i] != l) continue;
+      Compiled c;
+      c.term = &t;
+      c.size = t.objective->num_residuals();
+      c.sqrt_w = std::sqrt(t.weight);
+      c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
+      c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
+      c.level = l;
+      c.row = m_;
+      m_ += c.size;
+      soft_.push_back(c);
+      if (!t.objective->is_preference() && t.weight > 0.0) level_goals_[l] = true;
+    }
+  }
+  level_begin_[L] = m_;
+  active_levels_ = L;
+  for (const Term& t : terms) {
+    if (!t.hard) continue;
     Compiled c;
     c.term = &t;
     c.size = t.objective->num_residuals();
     c.sqrt_w = std::sqrt(t.weight);
     c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
     c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
-    if (t.hard) {
-      c.row = m_hard_;
-      m_hard_ += c.size;
-      hard_.push_back(c);
-    } else {
-      c.row = m_;
-      m_ += c.size;
-      soft_.push_back(c);
-    }
+    c.row = m_hard_;
+    m_hard_ += c.size;
+    hard_.push_back(c);
   }
   if (!all_free_) J_full_.resize(m_, n);
   // Forward kinematics only over the segments some term reads (all if any term needs more).
@@ -101,13 +150,15 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
   } else {
     kin_.Update(Full(x));
   }
-  r->resize(m_);
+  const int m = num_residuals();
+  r->resize(m);
   Eigen::MatrixXd* Jt = nullptr;
   if (J) {
     Jt = all_free_ ? J : &J_full_;
-    Jt->setZero(m_, skeleton().num_dofs());
+    Jt->setZero(m, skeleton().num_dofs());
   }
   for (const Compiled& c : soft_) {
+    if (c.level >= active_levels_) break;  // rows are ordered by level
     auto rs = r->segment(c.row, c.size);
     if (Jt) {
       Eigen::Ref<Eigen::MatrixXd> Jb = Jt->middleRows(c.row, c.size);
@@ -119,7 +170,7 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
   if (J && !all_free_) {
-    J->resize(m_, free_.size());
+    J->resize(m, free_.size());
     for (size_t k = 0; k < free_.size(); ++k) J->col(k) = J_full_.col(free_[k]);
   }
   if (!r->allFinite()) return false;
@@ -163,6 +214,7 @@ bool ProblemEvaluator::Within(const Compiled& c,
 
 bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
   for (const Compiled& c : soft_) {
+    if (c.level >= active_levels_) break;
     if (c.term->objective->is_preference()) continue;
     if (c.sqrt_w == 0.0) continue;  // a zero-weight goal is switched off
     if (c.sqrt_w == 1.0) {
@@ -175,11 +227,27 @@ bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
   return true;
 }
 
+bool ProblemEvaluator::LevelGoalsMet(const Eigen::VectorXd& r, int l) const {
+  for (const Compiled& c : soft_) {
+    if (c.level != l || c.term->objective->is_preference() || c.sqrt_w == 0.0) continue;
+    scratch_ = r.segment(c.row, c.size) / c.sqrt_w;
+    if (!Within(c, scratch_)) return false;
+  }
+  return true;
+}
+
 void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
   kin_.Update(q);
   result->terms.clear();
   result->cost = 0.0;
-  for (const Term& t : problem_->terms()) {
+  result->levels.assign(num_levels(), LevelReport{});
+  for (int l = 0; l < num_levels(); ++l) {
+    result->levels[l].level = level_number_[l];
+    result->levels[l].has_goals = level_goals_[l];
+    result->levels[l].converged = true;
+  }
+  for (size_t i = 0; i < problem_->terms().size(); ++i) {
+    const Term& t = problem_->terms()[i];
     TermReport rep;
     rep.name = t.name;
     rep.type = t.objective->type();
@@ -193,21 +261,28 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
                t.position_tolerance >= 0 ? t.position_tolerance : options_->position_tolerance,
                t.rotation_tolerance >= 0 ? t.rotation_tolerance : options_->rotation_tolerance};
     rep.satisfied = (t.weight == 0.0 && !t.hard) || Within(c, rep.residual);
-    if (!t.hard) result->cost += rep.cost;
+    rep.level = t.hard ? level_number_[0] : level_number_[term_level_[i]];
+    if (!t.hard) {
+      result->cost += rep.cost;
+      LevelReport& lr = result->levels[term_level_[i]];
+      lr.cost += rep.cost;
+      if (!rep.preference && !rep.satisfied) lr.converged = false;
+    }
     result->terms.push_back(std::move(rep));
   }
   result->max_constraint_violation = std::max(problem_->bounds().Violation(q),
                                               problem_->linear_constraints().MaxViolation(q));
 }
 
-bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q, SolveResult* report) {
+bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q, SolveResult* report, int levels) {
   SolveResult local;
   SolveResult& tmp = report ? *report : local;
   Report(q, &tmp);
   if (problem_->bounds().Violation(q) > 0.0) return false;
   if (problem_->linear_constraints().MaxViolation(q) > options_->constraint_tolerance) return false;
-  for (const TermReport& t : tmp.terms) {
-    if (!t.satisfied) return false;
+  for (size_t i = 0; i < tmp.terms.size(); ++i) {
+    const bool judged = levels < 0 || problem_->terms()[i].hard || term_level_[i] < levels;
+    if (judged && !tmp.terms[i].satisfied) return false;
   }
   return true;
 }

@@ -8,6 +8,13 @@
 // one forward-kinematics pass per evaluation shared by all terms. Hard terms are evaluated
 // separately (constraints for NLopt).
 //
+// Priority levels: the soft rows are ordered by level (levels numbered 0 … L−1 here, most
+// important first; level_number() gives the user's number), each level's rows contiguous.
+// set_active_levels(a) makes Evaluate, num_residuals and GoalsMet see only the rows of levels
+// < a, so that any backend solves the levels above a as if the others did not exist (the
+// restart attempts run with a = 1; the refinement of solver/level_refinement.h with a = L).
+// With SolverOptions::priorities = kWeighted every term is at level 0 (L = 1).
+//
 // Thread-safety: one evaluator per thread (it owns a Kinematics workspace and scratch).
 #pragma once
 
@@ -35,7 +42,21 @@ class ProblemEvaluator {
   const Skeleton& skeleton() const { return problem_->skeleton(); }
 
   int num_variables() const { return static_cast<int>(free_.size()); }
-  int num_residuals() const { return m_; }
+  /// Rows of the active levels (all levels unless set_active_levels said otherwise).
+  int num_residuals() const { return level_begin_[active_levels_]; }
+  /// Number of priority levels L ≥ 1 (a problem without soft terms has one, empty).
+  int num_levels() const { return static_cast<int>(level_number_.size()); }
+  /// The user's level number (Term::priority or the automatic one) of internal level l.
+  int level_number(int l) const { return level_number_[l]; }
+  /// First row of level l in the stacked residual; level_begin(L) is the total m.
+  int level_begin(int l) const { return level_begin_[l]; }
+  /// True if level l holds a goal term (not only preferences) with a non-zero weight.
+  bool level_has_goals(int l) const { return level_goals_[l]; }
+  /// Evaluate only the levels < a (1 ≤ a ≤ L).
+  void set_active_levels(int a) { active_levels_ = a; }
+  int active_levels() const { return active_levels_; }
+  /// True if every goal of level l is within tolerance in r (r holds at least that level's rows).
+  bool LevelGoalsMet(const Eigen::VectorXd& r, int l) const;
   int num_hard_residuals() const { return m_hard_; }
   const Eigen::VectorXd& lower() const { return lower_; }  ///< bounds of x
   const Eigen::VectorXd& upper() const { return upper_; }
@@ -53,14 +74,16 @@ class ProblemEvaluator {
   /// Hard-term residuals c (size num_hard_residuals) and their Jacobian (× k).
   bool EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* c,
                     Eigen::MatrixXd* Jc);
-  /// True if every non-preference soft term of the last-evaluated stacked residual r is within
-  /// its tolerance (hard terms and linear constraints are checked by the driver).
+  /// True if every non-preference soft term of the active levels in the stacked residual r is
+  /// within its tolerance (hard terms and linear constraints are checked by the driver).
   bool GoalsMet(const Eigen::VectorXd& r) const;
   /// Full report at θ: per-term residuals, costs, errors, satisfaction; constraint violation.
   void Report(const Eigen::VectorXd& q, SolveResult* result);
-  /// True if θ satisfies every goal, hard term, bound and linear constraint. If report is
-  /// given, it receives Report(q).
-  bool Feasible(const Eigen::VectorXd& q, SolveResult* report = nullptr);
+  /// True if θ satisfies every goal of the levels < `levels` (< 0: all levels), every hard term,
+  /// bound and linear constraint. If report is given, it receives Report(q).
+  bool Feasible(const Eigen::VectorXd& q, SolveResult* report = nullptr, int levels = -1);
+  /// Internal level of problem term i (hard terms: 0).
+  int term_level(int i) const { return term_level_[i]; }
 
   int evaluations() const { return evaluations_; }
 
@@ -71,6 +94,7 @@ class ProblemEvaluator {
     int size;
     double sqrt_w;
     double pos_tol, rot_tol;
+    int level = 0;  // internal level (soft terms)
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
 
@@ -84,6 +108,11 @@ class ProblemEvaluator {
   Eigen::VectorXd q_fixed_;  // θ with the locked DOF set
   Eigen::VectorXd lower_, upper_;
   int m_ = 0, m_hard_ = 0;
+  std::vector<int> level_number_ = {0};  // user's number of each internal level
+  std::vector<int> level_begin_ = {0, 0};  // first row of each level, plus m_
+  std::vector<bool> level_goals_ = {false};
+  std::vector<int> term_level_;    // internal level of each problem term
+  int active_levels_ = 1;
   Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked
   int evaluations_ = 0;
   mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)

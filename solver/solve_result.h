@@ -31,10 +31,22 @@ struct TermReport {
   double weight = 1.0;
   bool hard = false;
   bool preference = false;
+  int level = 0;             ///< the priority level the term was solved at
   Eigen::VectorXd residual;  ///< unweighted
   double cost = 0.0;         ///< weight · |r|²
   GoalError error;
   bool satisfied = false;    ///< within tolerance (preferences: always true)
+};
+
+/// Per-priority-level report (one entry per level present, most important first).
+struct LevelReport {
+  int level = 0;          ///< the level number (Term::priority, or the automatic one)
+  double cost = 0.0;      ///< Σ weight · |r|² of the level's soft terms at q
+  bool has_goals = false;  ///< the level holds goal (non-preference) terms
+  /// Goal levels: every goal of the level within tolerance. Preference-only levels: the
+  /// refinement reached stationarity within the solution set of the levels above.
+  bool converged = false;
+  int iterations = 0;     ///< refinement iterations spent on this level (level 0: the attempts')
 };
 
 struct [[nodiscard]] SolveResult {
@@ -43,6 +55,7 @@ struct [[nodiscard]] SolveResult {
   std::string message;
   double cost = 0.0;  ///< Σ weight · |r|² over soft terms at q
   std::vector<TermReport> terms;
+  std::vector<LevelReport> levels;
   double max_constraint_violation = 0.0;  ///< bounds and linear constraints
   int iterations = 0;
   int evaluations = 0;

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "solver/backends.h"
+#include "solver/level_refinement.h"
 
 namespace ikopt {
 
@@ -20,6 +21,24 @@ const char* SolveModeName(SolveMode mode) {
     case SolveMode::kBest: return "best";
   }
   return "unknown";
+}
+
+const char* PrioritiesName(Priorities priorities) {
+  switch (priorities) {
+    case Priorities::kLexicographic: return "lexicographic";
+    case Priorities::kWeighted: return "weighted";
+  }
+  return "unknown";
+}
+
+bool ParsePriorities(const std::string& name, Priorities* out) {
+  for (Priorities p : {Priorities::kLexicographic, Priorities::kWeighted}) {
+    if (name == PrioritiesName(p)) {
+      *out = p;
+      return true;
+    }
+  }
+  return false;
 }
 
 const char* SolveStatusName(SolveStatus status) {
@@ -95,6 +114,11 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
     const Eigen::VectorXd x_seed = x_raw.cwiseMax(ev.lower()).cwiseMin(ev.upper());
     if (x_seed != x_raw) notes = "seed was outside the bounds and was projected onto them; ";
 
+    // Priority levels: the attempts solve level 0 alone (every backend sees only its rows);
+    // the chosen answer is refined on the levels below afterwards (solver/level_refinement.h).
+    const int num_levels = ev.num_levels();
+    const int judged = num_levels > 1 ? 1 : -1;
+    if (num_levels > 1) ev.set_active_levels(1);
     ls->Prepare(ev);
     std::mt19937_64 rng(options.seed);
     LocalBudget budget;
@@ -144,8 +168,8 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
       c.q = ev.Full(out.x);
       c.stop = out.stop;
       c.message = out.message;
-      const bool feasible = ev.Feasible(c.q, &probe);
-      c.cost = probe.cost;
+      const bool feasible = ev.Feasible(c.q, &probe, judged);
+      c.cost = probe.levels.front().cost;
       if (!(c.cost >= best_any.cost)) best_any = c;
       if (feasible) {
         bool distinct = true;
@@ -182,8 +206,8 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
         Candidate c;
         c.q = ev.Full(out.x);
         c.stop = LocalOutcome::Stop::kStationary;  // the attempts already ended stationary
-        const bool feasible = ev.Feasible(c.q, &probe);
-        c.cost = probe.cost;
+        const bool feasible = ev.Feasible(c.q, &probe, judged);
+        c.cost = probe.levels.front().cost;
         if (feasible) {
           solved.push_back(c);
         } else if (c.cost <= best_any.cost) {
@@ -248,7 +272,46 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
       }
       if (!best_any.message.empty()) result.message += " [" + best_any.message + "]";
     }
+    std::vector<int> level_iterations(num_levels, 0);
+    std::vector<bool> level_stationary(num_levels, true);
+    level_iterations[0] = result.iterations;
+    if (num_levels > 1) {
+      ev.set_active_levels(num_levels);
+      const bool have_point = result.status == SolveStatus::kConverged ||
+                              result.status == SolveStatus::kBestEffort ||
+                              result.status == SolveStatus::kIterationLimit;
+      if (have_point) {
+        const LevelRefinement ref = RefineLevels(ev, ev.Reduce(result.q), budget);
+        result.q = ev.Full(ref.x);
+        for (int l = 1; l < num_levels; ++l) {
+          level_iterations[l] = ref.iterations[l];
+          level_stationary[l] = ref.stationary[l];
+          result.iterations += ref.iterations[l];
+        }
+        if (ref.time_up && result.status == SolveStatus::kConverged) {
+          result.message += "; time limit during the refinement of the lower levels";
+        }
+      } else {
+        std::fill(level_stationary.begin() + 1, level_stationary.end(), false);
+      }
+    }
+    result.evaluations = ev.evaluations();
     ev.Report(result.q, &result);
+    for (int l = 0; l < num_levels; ++l) {
+      LevelReport& lr = result.levels[l];
+      lr.iterations = level_iterations[l];
+      if (!lr.has_goals) lr.converged = level_stationary[l];
+    }
+    if (result.status == SolveStatus::kConverged) {
+      for (int l = 1; l < num_levels; ++l) {
+        if (result.levels[l].has_goals && !result.levels[l].converged) {
+          result.status = SolveStatus::kBestEffort;
+          result.message += "; the goals of level " + std::to_string(result.levels[l].level) +
+                            " are not all met (best within the levels above)";
+          break;
+        }
+      }
+    }
     if (result.status == SolveStatus::kConverged) {
       result.solutions.front() = result.q;
     }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace ikopt {
 
@@ -18,6 +19,18 @@ enum class SolveMode {
 };
 
 const char* SolveModeName(SolveMode mode);
+
+/// How the priority levels of the terms (Term::priority) are treated.
+enum class Priorities {
+  kLexicographic,  ///< level k minimised over the minimisers of levels < k (the default)
+  kWeighted,       ///< every term in one weighted sum, whatever its level (Zhao–Badler)
+};
+
+const char* PrioritiesName(Priorities priorities);
+/// "lexicographic" / "weighted" → *out; false (out untouched) for any other text.
+bool ParsePriorities(const std::string& name, Priorities* out);
+/// Largest level number a term may have (Term::priority).
+constexpr int kMaxPriority = 1000;
 
 struct SolverOptions {
   // Success test (re-checked by ikopt for every goal term; preference terms are never tested).
@@ -34,6 +47,11 @@ struct SolverOptions {
   std::uint64_t seed = 0;      ///< seed of the restart generator (std::mt19937_64)
 
   SolveMode mode = SolveMode::kSpeed;
+  /// Priority levels: with kLexicographic, the attempts (restarts) solve level 0; the answer is
+  /// then refined level by level, each in the solution set of the ones above (solver/
+  /// level_refinement.h). Problems with one level solve exactly as with kWeighted.
+  Priorities priorities = Priorities::kLexicographic;
+  int max_refine_iterations = 50;  ///< per level below 0, in the refinement
   int num_solutions = 1;            ///< > 1: collect up to K distinct converged solutions
   double distinct_tolerance = 1e-3;  ///< solutions closer than this (|Δθ|∞, rad or m) are one
 

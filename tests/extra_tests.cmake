@@ -70,7 +70,7 @@ if(TARGET ikopt_cli)
   # solve: the shipped goal files converge on the embedded default and --out names every joint.
   ikopt_cli_test(cli.solve_panda_reach
     ARGS solve|--goals|data/goals/panda_reach.json|--out|${_cli_tmp}/panda_reach.out.json
-    STDOUT_REGEX "status: +converged.*reach +pose +1 .* yes\n.*rest +posture .* preference.*panda_joint1 +-?[0-9]"
+    STDOUT_REGEX "priorities: +lexicographic.*status: +converged.*reach +pose +0 +1 .* yes\n.*rest +posture +1 +1 .* preference.*priority levels.*panda_joint1 +-?[0-9]"
     OUT_FILE ${_cli_tmp}/panda_reach.out.json
     OUT_REGEX "\"converged\": true.*\"joints\": {[^}]*\"panda_joint1\": -?[0-9][^}]*\"panda_joint7\": -?[0-9][^}]*\"panda_finger_joint1\"")
   ikopt_cli_test(cli.solve_panda_reach_hard ARGS solve|--goals|data/goals/panda_reach_hard.json

@@ -161,7 +161,7 @@ TEST(GoalFile, ErrorsNameFileLineAndPath) {
       "{\"goals\": [{\"type\": \"position\", \"frame\": \"panda_hand\",\n"
       "  \"target\": [0, 0, 0], \"weigth\": 2}]}",
       "test.json:2: goals[0].weigth: unknown key (expected one of: frame, target, point, "
-      "type, name, weight, hard, tolerance, position_tolerance, rotation_tolerance, "
+      "type, name, weight, hard, tolerance, position_tolerance, rotation_tolerance, priority, "
       "comment)");
   ExpectError("{\"goals\": [],\n\"seed\": {\"panda_joint1\": 1, \"panda_joint1\": 2}}",
               "test.json:2: seed.panda_joint1: duplicate key");

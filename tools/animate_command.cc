@@ -37,6 +37,7 @@ namespace {
 struct AnimateCliOptions {
   std::string bvh_path, goals_path, out_path, limits_path, masses_path, stats_path, svg_path,
       frames, solver;
+  std::string priorities;  // --priorities: empty = the goal file's solver.priorities
 };
 
 std::vector<int> ParseFrames(const std::string& text) {
@@ -98,6 +99,7 @@ void RunAnimate(const AnimateCliOptions& opt) {
     if (!table.ok()) throw CommandError("--masses " + table.error());
     spec->mass_table = table.value();
   }
+  if (!opt.priorities.empty()) ParsePriorities(opt.priorities, &spec->solver_options.priorities);
   AnimateOptions aopt;
   aopt.solver = opt.solver;
   if (!opt.solver.empty() && !MakeSolver(opt.solver)) {
@@ -163,7 +165,8 @@ void RunAnimate(const AnimateCliOptions& opt) {
             << "limits:      " << (opt.limits_path.empty() ? "none" : opt.limits_path) << '\n'
             << "masses:      "
             << (opt.masses_path.empty() ? kDefaultSegmentMassTableName : opt.masses_path) << '\n'
-            << "solver:      " << (opt.solver.empty() ? spec->solver : opt.solver) << '\n'
+            << "solver:      " << (opt.solver.empty() ? spec->solver : opt.solver) << " ("
+            << PrioritiesName(spec->solver_options.priorities) << " priorities)\n"
             << "edited:      frames " << r.first_frame << ".." << r.last_frame << " (" << n << ")\n"
             << "status:      " << r.num_converged() << " converged, " << best_effort
             << " best-effort, " << failed << " numerical failure\n"
@@ -263,6 +266,11 @@ void AddAnimateCommand(CLI::App& app) {
   cmd->add_option("--solver", opt->solver,
                   "backend, overriding the goal file's solver.name (default: \"default\")")
       ->type_name("NAME");
+  cmd->add_option("--priorities", opt->priorities,
+                  "lexicographic (default): the goals, then the preferences (posture, "
+                  "smoothness) within their solutions; weighted: one weighted sum")
+      ->check(CLI::IsMember({"lexicographic", "weighted"}))
+      ->type_name("MODE");
   cmd->callback([opt] { RunAnimate(*opt); });
 }
 

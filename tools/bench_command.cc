@@ -25,6 +25,8 @@ struct BenchArgs {
   std::string solvers = "default,kdl-nr-jl,kdl-lma,kdl-rr";
   double timeout_ms = 5.0;
   double eps = 1e-5;
+  double posture = 0.0;     // --posture: stiffness of a posture preference, 0 = none
+  std::string priorities;  // --priorities: empty = lexicographic
   std::uint64_t seed = 0;
   std::string exclude;
   std::string json, csv, svg, dump, markdown;
@@ -58,6 +60,8 @@ void RunBenchCommand(const BenchArgs& a) {
   }
   o.timeout_s = a.timeout_ms * 1e-3;
   o.eps = a.eps;
+  o.posture_weight = a.posture;
+  if (!a.priorities.empty()) ParsePriorities(a.priorities, &o.priorities);
   o.seed = a.seed;
   o.keep_answers = !a.dump.empty();
   auto report = bench::RunBench(o, a.quiet ? nullptr : &std::cerr);
@@ -96,6 +100,14 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--eps", args->eps, "success threshold, m and rad")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the random configurations and restarts")
       ->capture_default_str();
+  cmd->add_option("--posture", args->posture,
+                  "add a posture preference (rest = the mid-limit seed) of this stiffness; at "
+                  "priority level 1 it never disturbs the pose (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--priorities", args->priorities,
+                  "lexicographic (default) or weighted: how ikopt's solvers treat the levels")
+      ->check(CLI::IsMember({"lexicographic", "weighted"}))
+      ->type_name("MODE");
   cmd->add_option("--json", args->json, "write the summary as JSON");
   cmd->add_option("--csv", args->csv, "write the summary as CSV (one row per solver)");
   cmd->add_option("--svg", args->svg, "write bar charts and solve-time curves as SVG");

@@ -25,6 +25,7 @@ struct SolveOptions {
   std::string goals_path;
   std::string seed_path;
   std::string solver;  // empty: the goal file's "solver.name" (default "default")
+  std::string priorities;  // empty: the goal file's "solver.priorities" (default lexicographic)
   std::string out_path;
   std::string svg_path;  // stick-figure picture of the seed and solved poses
 };
@@ -51,17 +52,28 @@ void PrintResult(const Skeleton& sk, const SolveResult& result) {
             << " (bounds and linear constraints)\n\n";
 
   std::cout << "terms (errors at the returned pose; preferences are minimised, never tested):\n";
-  TextTable terms({"term", "type", "weight", "|r|", "position err (m)", "rotation err (rad)",
-                   "other err", "satisfied"});
+  TextTable terms({"term", "type", "level", "weight", "|r|", "position err (m)",
+                   "rotation err (rad)", "other err", "satisfied"});
   for (const TermReport& t : result.terms) {
     std::string satisfied = t.satisfied ? "yes" : "NO";
     if (t.preference) satisfied = "preference";
     terms.AddRow({t.name, t.type + (t.hard ? " (hard)" : ""),
-                  t.hard ? "-" : FormatNumber(t.weight, 4), FormatNumber(t.residual.norm(), 3),
+                  t.hard ? "all" : std::to_string(t.level), t.hard ? "-" : FormatNumber(t.weight, 4), FormatNumber(t.residual.norm(), 3),
                   FormatNumber(t.error.position, 3), FormatNumber(t.error.rotation, 3),
                   FormatNumber(t.error.other, 3), satisfied});
   }
   terms.Print(std::cout, "  ");
+  if (result.levels.size() > 1) {
+    std::cout << "\npriority levels (each minimised within the solutions of the levels above):\n";
+    TextTable levels({"level", "cost", "kind", "converged", "iterations"});
+    for (const LevelReport& l : result.levels) {
+      levels.AddRow({std::to_string(l.level), FormatNumber(l.cost, 6),
+                     l.has_goals ? "goals" : "preferences",
+                     l.converged ? "yes" : (l.has_goals ? "NO" : "not stationary"),
+                     std::to_string(l.iterations)});
+    }
+    levels.Print(std::cout, "  ");
+  }
 
   std::cout << "\njoints (rad for rotations, m for translations):\n";
   TextTable joints({"dof", "value", "lower", "upper", ""});
@@ -119,6 +131,9 @@ void RunSolve(const SolveOptions& opt) {
             << '\n'
             << "solver:      " << solver_name << '\n';
 
+  if (!opt.priorities.empty()) ParsePriorities(opt.priorities, &file.options.priorities);
+  std::cout << "priorities:  " << PrioritiesName(file.options.priorities)
+            << (opt.priorities.empty() ? "" : " (--priorities)") << '\n';
   const SolveResult result = solver->Solve(file.problem, file.options);
   PrintResult(sk, result);
 
@@ -175,6 +190,12 @@ void AddSolveCommand(CLI::App& app) {
                   "Known: " +
                       JoinNames(SolverNames()))
       ->type_name("NAME");
+  cmd->add_option("--priorities", opt->priorities,
+                  "lexicographic: each priority level (goal field \"priority\"; default goals 0, "
+                  "preferences 1) is minimised within the solutions of the levels above; "
+                  "weighted: one weighted sum of every term (overrides solver.priorities)")
+      ->check(CLI::IsMember({"lexicographic", "weighted"}))
+      ->type_name("MODE");
   cmd->add_option("--out", opt->out_path,
                   "write the solved pose (JSON: status, joints by name, terms) to this file")
       ->type_name("FILE");

@@ -1,0 +1,507 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+#include "solver/level_refinement.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+
+namespace ikopt {
+namespace {
+
+constexpr double kHeldRelative = 1e-6;  // a held level may grow by this fraction …
+constexpr double kHeldAbsolute = 1e-9;  // … plus this much (weighted residual norm)
+constexpr double kStationary = 1e-6;    // projected gradient below this fraction of its first
+constexpr int kCorrections = 3;         // second-order corrections per trial
+
+// The held rows h(x) and M = ∂h/∂x: the soft rows of the levels above, the hard terms, the
+// linear equalities and the linear inequalities that are active (or nearly so).
+class HeldRows {
+ public:
+  HeldRows(ProblemEvaluator& ev, int level) : ev_(ev), soft_rows_(ev.level_begin(level)) {
+    const std::vector<int>& free = ev.free_dofs();
+    column_of_.assign(ev.skeleton().num_dofs(), -1);
+    for (size_t k = 0; k < free.size(); ++k) column_of_[free[k]] = static_cast<int>(k);
+  }
+
+  // From an evaluation (r, J at x over levels ≤ l): fills h, M.
+  bool Build(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::MatrixXd& J) {
+    const int k = static_cast<int>(x.size());
+    const int mh = ev_.num_hard_residuals();
+    if (mh > 0 && !ev_.EvaluateHard(x, &c_, &Jc_)) return false;
+    const auto& lin = ev_.problem().linear_constraints().all();
+    Eigen::VectorXd q;
+    if (!lin.empty()) q = ev_.Full(x);
+    active_.clear();
+    for (size_t i = 0; i < lin.size(); ++i) {
+      const double v = lin[i].Value(q);
+      if (lin[i].sense == LinearConstraint::Sense::kEqual || v >= -1e-9) {
+        active_.push_back({static_cast<int>(i), v});
+      }
+    }
+    const int p = soft_rows_ + mh + static_cast<int>(active_.size());
+    h_.resize(p);
+    M_.setZero(p, k);
+    h_.head(soft_rows_) = r.head(soft_rows_);
+    M_.topRows(soft_rows_) = J.topRows(soft_rows_);
+    if (mh > 0) {
+      h_.segment(soft_rows_, mh) = c_;
+      M_.middleRows(soft_rows_, mh) = Jc_;
+    }
+    for (size_t a = 0; a < active_.size(); ++a) {
+      const LinearConstraint& lc = lin[active_[a].first];
+      const int row = soft_rows_ + mh + static_cast<int>(a);
+      h_[row] = active_[a].second;
+      for (size_t j = 0; j < lc.dofs.size(); ++j) {
+        const int col = column_of_[lc.dofs[j]];
+        if (col >= 0) M_(row, col) += lc.coeffs[j];
+      }
+    }
+    return true;
+  }
+  const Eigen::VectorXd& h() const { return h_; }
+  const Eigen::MatrixXd& M() const { return M_; }
+  double hard_norm() const { return ev_.num_hard_residuals() > 0 ? c_.norm() : 0.0; }
+
+ private:
+  ProblemEvaluator& ev_;
+  int soft_rows_;
+  std::vector<int> column_of_;
+  Eigen::VectorXd c_, h_;
+  Eigen::MatrixXd Jc_, M_;
+  std::vector<std::pair<int, double>> active_;
+};
+
+// Columns of F, as a matrix.
+Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& F) {
+  Eigen::MatrixXd out(A.rows(), F.size());
+  for (size_t a = 0; a < F.size(); ++a) out.col(a) = A.col(F[a]);
+  return out;
+}
+
+// The block of a square matrix on the rows and columns of F.
+Eigen::MatrixXd Block(const Eigen::MatrixXd& A, const std::vector<int>& F) {
+  Eigen::MatrixXd out(F.size(), F.size());
+  for (size_t a = 0; a < F.size(); ++a) {
+    for (size_t b = 0; b < F.size(); ++b) out(a, b) = A(F[a], F[b]);
+  }
+  return out;
+}
+
+// Minimum-norm Gauss–Newton correction −Mᵀ(MMᵀ + εI)⁻¹ h (over the columns of M).
+Eigen::VectorXd Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h) {
+  if (M.rows() == 0) return Eigen::VectorXd::Zero(M.cols());
+  Eigen::MatrixXd S = M * M.transpose();
+  const double eps = 1e-14 * std::max(1.0, S.diagonal().maxCoeff());
+  S.diagonal().array() += eps;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  return -M.transpose() * ldlt.solve(h);
+}
+
+// One step of the header on the free columns, by the null-space method. A rank-revealing QR
+// of Mᵀ (pivots below 1e-10 of the largest count as zero), Mᵀ P = [Q₁ Q₂] [R₁₁ R₁₂; 0 0], gives
+// both parts: the correction δ_h = −Q₁ R₁₁⁻ᵀ (Pᵀh)₁ (M δ_h = −h on the independent rows, least
+// norm) and the level step Δ = Q₂ z with (Q₂ᵀ B Q₂ + μ I) z = −Q₂ᵀ g, B = J_lᵀ J_l + C,
+// g = J_lᵀ (r_l + J_l δ_h). Also returns |Q₂ᵀ g|∞ (the gradient projected on the null space)
+// and least-squares multipliers λ (Mᵀλ = −(B Δ + g) on the row space; zero on dependent rows)
+// for the secant update.
+struct Step {
+  Eigen::VectorXd delta, lambda;  // δ_h + Δ; λ
+  double projected_gradient = 0.0;
+  bool ok = false;
+};
+
+// Big problems whose level has a diagonal Gauss–Newton matrix (posture and smoothness rows:
+// one non-zero per row, no two rows on one column): the range-space form of the same step,
+// with H = J_lᵀJ_l + μI diagonal: Δ = −H⁻¹(g + Mᵀλ), (M H⁻¹ Mᵀ + εI) λ = −M H⁻¹ g, a p × p
+// system instead of a factorisation of the null space. No learnt curvature on this path.
+constexpr int kRangeSpaceMinVariables = 24;
+
+bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag) {
+  diag->setZero(Jl.cols());
+  std::vector<int> owner(Jl.cols(), -1);
+  for (int i = 0; i < Jl.rows(); ++i) {
+    int col = -1;
+    for (int j = 0; j < Jl.cols(); ++j) {
+      if (Jl(i, j) == 0.0) continue;
+      if (col >= 0 || (owner[j] >= 0 && owner[j] != i)) return false;
+      col = j;
+    }
+    if (col >= 0) {
+      owner[col] = i;
+      (*diag)[col] += Jl(i, col) * Jl(i, col);
+    }
+  }
+  return true;
+}
+
+Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+               const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
+               double mu) {
+  Step out;
+  const int nf = static_cast<int>(Jl.cols());
+  const int p = static_cast<int>(M.rows());
+  Eigen::VectorXd d;
+  if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d)) {
+    const Eigen::VectorXd dh = Correction(M, h);
+    const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
+    const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
+    out.projected_gradient =
+        p > 0 ? (g + Correction(M, M * g)).cwiseAbs().maxCoeff() : g.cwiseAbs().maxCoeff();
+    if (p > 0) {
+      const Eigen::MatrixXd Y = hinv.asDiagonal() * M.transpose();
+      Eigen::MatrixXd S = M * Y;
+      S.diagonal().array() += 1e-14 * std::max(1e-300, S.diagonal().cwiseAbs().maxCoeff());
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+      out.lambda = -ldlt.solve(M * hinv.cwiseProduct(g));
+      out.delta = dh - hinv.cwiseProduct(g + M.transpose() * out.lambda);
+    } else {
+      out.lambda.resize(0);
+      out.delta = -hinv.cwiseProduct(g);
+    }
+    out.ok = out.delta.allFinite() && out.lambda.allFinite();
+    return out;
+  }
+  Eigen::MatrixXd Q;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  int rank = 0;
+  Eigen::VectorXd dh = Eigen::VectorXd::Zero(nf);
+  if (p > 0) {
+    qr.setThreshold(1e-10);
+    qr.compute(M.transpose());
+    rank = static_cast<int>(qr.rank());
+    Q = qr.householderQ() * Eigen::MatrixXd::Identity(nf, nf);
+    if (rank > 0) {
+      const Eigen::VectorXd ph = qr.colsPermutation().transpose() * h;
+      const Eigen::VectorXd w = qr.matrixR()
+                                    .topLeftCorner(rank, rank)
+                                    .transpose()
+                                    .triangularView<Eigen::Lower>()
+                                    .solve(-ph.head(rank));
+      dh.noalias() = Q.leftCols(rank) * w;
+    }
+  }
+  const int nz = nf - rank;
+  const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
+  out.lambda = Eigen::VectorXd::Zero(p);
+  if (nz == 0) {  // the levels above leave no freedom
+    out.delta = dh;
+    out.ok = dh.allFinite();
+    return out;
+  }
+  Eigen::MatrixXd Z;
+  if (p > 0) {
+    Z = Q.rightCols(nz);
+  } else {
+    Z = Eigen::MatrixXd::Identity(nf, nf);
+  }
+  const Eigen::VectorXd gz = Z.transpose() * g;
+  out.projected_gradient = gz.cwiseAbs().maxCoeff();
+  const Eigen::MatrixXd JZ = Jl * Z;
+  Eigen::MatrixXd Hz = JZ.transpose() * JZ;
+  if (use_c) Hz.noalias() += Z.transpose() * C * Z;
+  Hz.diagonal().array() += mu;
+  Eigen::LLT<Eigen::MatrixXd> llt(Hz);
+  if (llt.info() != Eigen::Success) return out;
+  const Eigen::VectorXd step = -(Z * llt.solve(gz));
+  if (rank > 0) {
+    Eigen::VectorXd g_model = g + Jl.transpose() * (Jl * step);
+    if (use_c) g_model.noalias() += C * step;
+    const Eigen::VectorXd w = qr.matrixR()
+                                  .topLeftCorner(rank, rank)
+                                  .triangularView<Eigen::Upper>()
+                                  .solve(-(Q.leftCols(rank).transpose() * g_model));
+    Eigen::VectorXd lp = Eigen::VectorXd::Zero(p);
+    lp.head(rank) = w;
+    out.lambda = qr.colsPermutation() * lp;
+  }
+  out.delta = dh + step;
+  out.ok = out.delta.allFinite() && out.lambda.allFinite();
+  return out;
+}
+
+}  // namespace
+
+LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
+                             const LocalBudget& budget) {
+  const int L = ev.num_levels();
+  LevelRefinement out;
+  out.x = x0;
+  out.iterations.assign(L, 0);
+  out.stationary.assign(L, true);
+  const SolverOptions& opt = ev.options();
+  const Eigen::VectorXd& lo = ev.lower();
+  const Eigen::VectorXd& hi = ev.upper();
+  const int k = ev.num_variables();
+  const auto& lin = ev.problem().linear_constraints();
+
+  // Reference of the held levels: their state at the level-0 answer, before any refinement,
+  // so that refining level l cannot drift the levels above over many small steps.
+  ev.set_active_levels(L);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  if (!ev.Evaluate(out.x, &r, &J)) {
+    out.numerical = true;
+    return out;
+  }
+  std::vector<double> ref_norm(L);
+  std::vector<bool> ref_met(L);
+  for (int j = 0; j < L; ++j) {
+    ref_norm[j] = r.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
+    ref_met[j] = ev.level_has_goals(j) && ev.LevelGoalsMet(r, j);
+  }
+  double hard_ref = 0.0;
+  if (ev.num_hard_residuals() > 0) {
+    Eigen::VectorXd c;
+    if (ev.EvaluateHard(out.x, &c, nullptr)) hard_ref = c.norm();
+  }
+  const double lin_ref =
+      std::max(opt.constraint_tolerance, lin.MaxViolation(ev.Full(out.x)));
+
+  // A level whose goals are met stays held while they stay within tolerance (the corrections
+  // of the next steps and the final restoration bring it back to its residual); other levels
+  // must not grow beyond kHeldRelative / kHeldAbsolute.
+  auto held = [&](const Eigen::VectorXd& rt, const Eigen::VectorXd& xt, int level) {
+    for (int j = 0; j < level; ++j) {
+      if (ref_met[j]) {
+        if (!ev.LevelGoalsMet(rt, j)) return false;
+        continue;
+      }
+      const double n =
+          rt.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
+      if (n > ref_norm[j] * (1.0 + kHeldRelative) + kHeldAbsolute) return false;
+    }
+    if (ev.num_hard_residuals() > 0) {
+      Eigen::VectorXd c;
+      if (!ev.EvaluateHard(xt, &c, nullptr)) return false;
+      if (c.norm() > hard_ref * (1.0 + kHeldRelative) + kHeldAbsolute) return false;
+    }
+    if (!lin.empty() && lin.MaxViolation(ev.Full(xt)) > lin_ref) return false;
+    return true;
+  };
+  auto clamp = [&](Eigen::VectorXd* x) { *x = x->cwiseMax(lo).cwiseMin(hi); };
+
+  for (int l = 1; l < L; ++l) {
+    ev.set_active_levels(l + 1);
+    const int b0 = ev.level_begin(l), ml = ev.level_begin(l + 1) - b0;
+    HeldRows rows(ev, l);
+    Eigen::VectorXd x = out.x, r_try, x_try;
+    Eigen::MatrixXd J_try;
+    // (r, J) at x over levels ≤ l: the first level reuses the evaluation of the references.
+    const bool fresh = l == L - 1 && l == 1;
+    if ((!fresh && !ev.Evaluate(x, &r, &J)) || !rows.Build(x, r, J)) {
+      out.numerical = true;
+      break;
+    }
+    if (ml == 0 || k == 0) continue;
+    double cost = 0.5 * r.segment(b0, ml).squaredNorm();
+    double mu = -1.0, nu = 2.0, pg_first = -1.0;
+    // Curvature the Gauss–Newton matrix J_lᵀJ_l misses (the held rows' curvature times their
+    // multipliers, and the level's own second derivatives), learnt from the steps by a
+    // symmetric rank-one secant update (a structured quasi-Newton method; without it the
+    // iterations converge only linearly).
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(k, k);
+    Eigen::VectorXd lambda_full;  // multipliers of the last step, on the held rows
+    bool c_used = false;           // C holds an update
+    bool stationary = false;
+    int it = 0;
+    for (; it < opt.max_refine_iterations; ++it) {
+      if (budget.TimeUp()) {
+        out.time_up = true;
+        break;
+      }
+      if (ev.level_has_goals(l) && ev.LevelGoalsMet(r, l)) {
+        stationary = true;
+        break;
+      }
+      const Eigen::MatrixXd Jl_all = J.middleRows(b0, ml);
+      const Eigen::VectorXd rl = r.segment(b0, ml);
+      const Eigen::VectorXd g_all = Jl_all.transpose() * rl;
+      // Free set: everything, less the variables at a bound that the step pushes out of it.
+      std::vector<int> F;
+      for (int i = 0; i < k; ++i) F.push_back(i);
+      Eigen::VectorXd delta;
+      bool ok = false;
+      Eigen::MatrixXd M, Jl;
+      double pg = 0.0;
+      for (int pass = 0; pass < 4; ++pass) {
+        M = Columns(rows.M(), F);
+        Jl = Columns(Jl_all, F);
+        if (mu < 0.0) {
+          double md = 0.0;
+          for (int a = 0; a < Jl.cols(); ++a) md = std::max(md, Jl.col(a).squaredNorm());
+          mu = 1e-3 * std::max(md, 1e-300);
+        }
+        Step st = LevelStep(Jl, Block(C, F), c_used, rl, rows.h(), M, mu);
+        if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
+          C.setZero();
+          c_used = false;
+          st = LevelStep(Jl, C, false, rl, rows.h(), M, mu);
+        }
+        ok = st.ok;
+        if (!ok) break;
+        delta = st.delta;
+        lambda_full = st.lambda;
+        pg = st.projected_gradient;
+        std::vector<int> keep;
+        for (size_t a = 0; a < F.size(); ++a) {
+          const int i = F[a];
+          const bool out_lo = x[i] <= lo[i] && delta[a] < 0.0;
+          const bool out_hi = x[i] >= hi[i] && delta[a] > 0.0;
+          if (!out_lo && !out_hi) keep.push_back(i);
+        }
+        if (keep.size() == F.size()) break;
+        F.swap(keep);
+        if (F.empty()) {
+          ok = false;
+          break;
+        }
+      }
+      if (!ok) {
+        if (F.empty()) {
+          stationary = true;
+          break;
+        }
+        mu *= nu;
+        nu *= 2.0;
+        continue;
+      }
+      // Stationarity: the level's gradient projected on the held rows' null space (free set).
+      if (pg_first < 0.0) pg_first = pg;
+      if (pg <= std::max(opt.gradient_tolerance, kStationary * pg_first)) {
+        stationary = true;
+        break;
+      }
+      x_try = x;
+      for (size_t a = 0; a < F.size(); ++a) x_try[F[a]] += delta[a];
+      clamp(&x_try);
+      const Eigen::VectorXd d = x_try - x;
+      if (d.norm() <= opt.step_tolerance * (x.norm() + opt.step_tolerance)) {
+        stationary = true;
+        break;
+      }
+      // A step whose predicted gain is below the rounding of the cost cannot be judged: the
+      // level is as low as double precision shows it.
+      const double pred_d = -(g_all.dot(d) + 0.5 * (Jl_all * d).squaredNorm());
+      if (pred_d <= 1e-14 * cost) {
+        stationary = true;
+        break;
+      }
+      if (!ev.Evaluate(x_try, &r_try, &J_try)) {
+        mu *= nu;
+        nu *= 2.0;
+        continue;
+      }
+      bool is_held = held(r_try, x_try, l);
+      for (int c = 0; c < kCorrections && !is_held; ++c) {
+        // Second-order correction from the trial point, on its non-bound variables.
+        HeldRows at_try(ev, l);
+        if (!at_try.Build(x_try, r_try, J_try)) break;
+        std::vector<int> Fc;
+        for (int i = 0; i < k; ++i) {
+          if (x_try[i] > lo[i] && x_try[i] < hi[i]) Fc.push_back(i);
+        }
+        const Eigen::VectorXd dc = Correction(Columns(at_try.M(), Fc), at_try.h());
+        Eigen::VectorXd xc = x_try;
+        for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
+        clamp(&xc);
+        if (!ev.Evaluate(xc, &r_try, &J_try)) break;
+        x_try = xc;
+        is_held = held(r_try, x_try, l);
+      }
+      const double cost_try = 0.5 * r_try.segment(b0, ml).squaredNorm();
+      const Eigen::VectorXd dd = x_try - x;
+      const double pred = -(g_all.dot(dd) + 0.5 * (Jl_all * dd).squaredNorm());
+      if (is_held && r_try.allFinite() && cost_try < cost) {
+        const double rho = pred > 0.0 ? (cost - cost_try) / pred : 0.0;
+        const bool tiny = cost - cost_try <= 1e-12 * cost;
+        // Lagrangian gradient g_L = J_lᵀ r_l + Mᵀ λ at x (λ from this step's KKT system).
+        const int p_old = static_cast<int>(rows.h().size());
+        Eigen::VectorXd gL_old = g_all;
+        const bool have_lambda = lambda_full.size() == p_old;
+        if (have_lambda && p_old > 0) {
+          // λ lives on the free columns' rows, which are all held rows: Mᵀλ over all columns.
+          gL_old.noalias() += rows.M().transpose() * lambda_full;
+        }
+        x.swap(x_try);
+        r.swap(r_try);
+        J.swap(J_try);
+        cost = cost_try;
+        if (!rows.Build(x, r, J)) {
+          out.numerical = true;
+          break;
+        }
+        if (have_lambda && k < kRangeSpaceMinVariables &&
+            static_cast<int>(rows.h().size()) == p_old) {
+          const Eigen::MatrixXd Jl_new = J.middleRows(b0, ml);
+          Eigen::VectorXd gL_new = Jl_new.transpose() * r.segment(b0, ml);
+          if (p_old > 0) gL_new.noalias() += rows.M().transpose() * lambda_full;
+          const Eigen::VectorXd y = gL_new - gL_old;
+          const Eigen::VectorXd v = y - Jl_new.transpose() * (Jl_new * dd) - C * dd;
+          const double vs = v.dot(dd);
+          if (std::abs(vs) > 1e-8 * v.norm() * dd.norm() && std::isfinite(vs)) {
+            C.noalias() += (v * v.transpose()) / vs;
+            c_used = true;
+          }
+        }
+        const double t = 2.0 * std::min(1.0, std::max(0.0, rho)) - 1.0;
+        mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
+        nu = 2.0;
+        if (tiny) {
+          stationary = true;
+          ++it;
+          break;
+        }
+      } else {
+        mu *= nu;
+        nu *= 2.0;
+        if (mu > 1e12 * std::max(1.0, Jl_all.cwiseAbs2().colwise().sum().maxCoeff())) {
+          stationary = true;  // no step of the level keeps the levels above: it is done
+          ++it;
+          break;
+        }
+      }
+    }
+    // Restoration: Gauss–Newton corrections of the held rows alone while they halve (they were
+    // allowed to drift within the tolerances of met levels), so that the levels above end as
+    // exact as the level-0 attempt left them, or better.
+    auto drifted = [&](const Eigen::VectorXd& rt) {
+      for (int j = 0; j < l; ++j) {
+        const double n =
+            rt.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
+        if (n > ref_norm[j] * (1.0 + kHeldRelative) + kHeldAbsolute) return true;
+      }
+      return false;
+    };
+    for (int c = 0; c < 3 && !out.numerical && drifted(r); ++c) {
+      const double hn = rows.h().norm();
+      std::vector<int> Fc;
+      for (int i = 0; i < k; ++i) {
+        if (x[i] > lo[i] && x[i] < hi[i]) Fc.push_back(i);
+      }
+      const Eigen::VectorXd dc = Correction(Columns(rows.M(), Fc), rows.h());
+      Eigen::VectorXd xc = x;
+      for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
+      clamp(&xc);
+      if (!ev.Evaluate(xc, &r_try, &J_try)) break;
+      HeldRows at_c(ev, l);
+      if (!at_c.Build(xc, r_try, J_try) || !(at_c.h().norm() < 0.5 * hn)) break;
+      if (!lin.empty() && lin.MaxViolation(ev.Full(xc)) > lin_ref) break;
+      x.swap(xc);
+      r.swap(r_try);
+      J.swap(J_try);
+      if (!rows.Build(x, r, J)) out.numerical = true;
+    }
+    out.iterations[l] = it;
+    out.stationary[l] = stationary;
+    out.x = x;
+    // Level l is held from now on, at what its refinement reached.
+    ref_norm[l] = r.segment(b0, ml).norm();
+    ref_met[l] = ev.level_has_goals(l) && ev.LevelGoalsMet(r, l);
+    if (out.numerical || out.time_up) break;
+  }
+  ev.set_active_levels(L);
+  return out;
+}
+
+}  // namespace ikopt

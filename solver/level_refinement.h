@@ -1,0 +1,52 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Level refinement: the lexicographic part of a prioritised solve (SolverOptions::priorities =
+// kLexicographic). The restart attempts solve level 0 alone; this refines their answer level by
+// level, l = 1 … L−1, each time minimising
+//     ½ |r_l(x)|²   over the solution set of the levels above,
+// where "the levels above" are the held rows h(x) = [r_0; …; r_{l−1}] (weighted soft residuals),
+// the hard terms and the linear constraints that are active, within the bounds on x.
+//
+// One iteration at x (free set F: variables not held at a bound by the step):
+//   correction   δ_h = −Mᵀ (M Mᵀ + ε I)⁻¹ h          (M = ∂h/∂x on F; Gauss–Newton on the held rows)
+//   level step   Δ   = argmin ½|J_l Δ + r_l + J_l δ_h|² + ½ μ |Δ|²   subject to  M Δ = 0
+//                    = −(u + Y λ),  u = H⁻¹ J_lᵀ b,  Y = H⁻¹ Mᵀ,  (M Y) λ = −M u,
+//                      H = J_lᵀ J_l + μ I          (a null-space step through its KKT system)
+//   trial        x⁺ = clamp(x + δ_h + Δ); if the held rows grew, up to three second-order
+//                corrections x⁺ ← clamp(x⁺ − M⁺ᵀ(M⁺M⁺ᵀ + εI)⁻¹ h(x⁺)) with M⁺ = ∂h/∂x at x⁺.
+//   accept       when every held level is still held (a level whose goals were met at the
+//                start stays within its tolerances; any held level keeps
+//                |h_j| ≤ |h_j*|(1 + 1e-6) + 1e-9, * = at the start of the refinement), hard terms
+//                and linear constraints still hold, and ½|r_l|² decreased. μ follows the gain
+//                ratio of level l as in the lean LM (solver/lm_solver.h).
+// A level stops when its goals are met (goal levels), when its gradient projected on the
+// null space of M is below 1e-9 of its first value or the step is negligible (stationary:
+// "converged" for a preference level), or after SolverOptions::max_refine_iterations.
+//
+// The departure from Zhao–Badler's single weighted sum is described in docs/architecture.md.
+// Thread-safety: a function of its arguments; the evaluator is the caller's (one per thread).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "solver/local_solver.h"
+#include "solver/problem_evaluator.h"
+
+namespace ikopt {
+
+struct LevelRefinement {
+  Eigen::VectorXd x;             ///< refined reduced variables, within the bounds
+  std::vector<int> iterations;   ///< per internal level (level 0: 0)
+  std::vector<bool> stationary;  ///< per internal level: stopped at a stationary point or met
+  bool time_up = false;
+  bool numerical = false;        ///< a non-finite residual: x is the last good point
+};
+
+/// Refines x0 (the level-0 answer) on levels 1 … L−1 of `ev`. Leaves ev with all levels
+/// active. Never throws; returns x0 itself when L = 1.
+LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
+                             const LocalBudget& budget);
+
+}  // namespace ikopt

@@ -1,0 +1,220 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Priority levels (SolverOptions::priorities, Term::priority; solver/level_refinement.h): a
+// preference at a lower level never disturbs the goals above it, whatever its weight; the
+// answer equals the "goals as hard constraints" reference; several levels on a humanoid;
+// linear constraints and locked joints hold at every level; the weighted mode is the old sum.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/goal_file.h"
+#include "io/urdf_loader.h"
+#include "objectives/pose_goal.h"
+#include "objectives/position_goal.h"
+#include "objectives/posture_goal.h"
+#include "solver/solver.h"
+#include "tests/support/test_support.h"
+
+namespace ikopt {
+namespace {
+
+std::shared_ptr<const Skeleton> DefaultPanda() {
+  static const auto sk = std::make_shared<const Skeleton>(LoadDefaultModel());
+  return sk;
+}
+
+// data/goals/panda_reach.json with the posture weight replaced.
+GoalFile PandaReach(double posture_weight, const std::string& file = "panda_reach.json") {
+  Expected<GoalFile> f =
+      ReadGoalFile(std::string(IKOPT_SOURCE_DIR) + "/data/goals/" + file, DefaultPanda());
+  EXPECT_TRUE(f.ok()) << f.error();
+  GoalFile g = std::move(f.value());
+  for (Term& t : g.problem.mutable_terms()) {
+    if (t.objective->type() == "posture") t.weight = posture_weight;
+  }
+  return g;
+}
+
+const TermReport& TermNamed(const SolveResult& r, const std::string& name) {
+  for (const TermReport& t : r.terms) {
+    if (t.name == name) return t;
+  }
+  ADD_FAILURE() << "no term " << name;
+  return r.terms.front();
+}
+
+TEST(Priorities, PostureOfAnyWeightNeverDisturbsThePose) {
+  // The reference: the pose as a hard constraint, the posture the cost (NLopt SLSQP).
+  GoalFile hard = PandaReach(1.0, "panda_reach_hard.json");
+  const SolveResult ref = MakeSolver("default")->Solve(hard.problem, hard.options);
+  ASSERT_TRUE(ref.converged()) << ref.message;
+  const double ref_posture = TermNamed(ref, "rest").residual.squaredNorm();
+
+  Eigen::VectorXd q_first;
+  for (double w : {1e-6, 1e-3, 1.0, 1e3}) {
+    SCOPED_TRACE("posture weight " + std::to_string(w));
+    GoalFile g = PandaReach(w);
+    ASSERT_EQ(g.options.priorities, Priorities::kLexicographic);  // the default
+    const SolveResult r = MakeSolver("default")->Solve(g.problem, g.options);
+    ASSERT_TRUE(r.converged()) << r.message;
+    EXPECT_EQ(r.restarts, 0);  // one attempt
+    const TermReport& pose = TermNamed(r, "reach");
+    EXPECT_EQ(pose.level, 0);
+    EXPECT_EQ(TermNamed(r, "rest").level, 1);
+    EXPECT_LE(pose.error.position, 1e-6);
+    EXPECT_LE(pose.error.rotation, 1e-6);
+    ASSERT_EQ(r.levels.size(), 2u);
+    EXPECT_TRUE(r.levels[0].converged);
+    EXPECT_TRUE(r.levels[1].converged);  // stationary within the pose's solutions
+    EXPECT_GT(r.levels[1].iterations, 0);
+    const double posture = TermNamed(r, "rest").residual.squaredNorm();
+    EXPECT_NEAR(posture, ref_posture, 0.01 * ref_posture);
+    // Weights matter only inside a level: the same answer for every posture weight.
+    if (q_first.size() == 0) {
+      q_first = r.q;
+    } else {
+      EXPECT_LE((r.q - q_first).cwiseAbs().maxCoeff(), 1e-6);
+    }
+  }
+}
+
+TEST(Priorities, WeightedModeIsTheOldSingleSum) {
+  // In one weighted sum a posture of weight 1 pulls the pose far off its target: the solve
+  // cannot converge; lexicographic levels converge on the same file.
+  GoalFile g = PandaReach(1.0);
+  g.options.priorities = Priorities::kWeighted;
+  g.options.max_restarts = 3;
+  const SolveResult weighted = MakeSolver("default")->Solve(g.problem, g.options);
+  EXPECT_FALSE(weighted.converged());
+  EXPECT_GT(TermNamed(weighted, "reach").error.position, 1e-3);
+  ASSERT_EQ(weighted.levels.size(), 1u);
+  EXPECT_EQ(TermNamed(weighted, "rest").level, 0);
+  g.options.priorities = Priorities::kLexicographic;
+  EXPECT_TRUE(MakeSolver("default")->Solve(g.problem, g.options).converged());
+}
+
+TEST(Priorities, OneLevelSolvesExactlyAsWeighted) {
+  // Without preferences every term is at level 0: the two modes are the same computation.
+  GoalFile g = PandaReach(1.0);
+  g.problem.mutable_terms().pop_back();  // the posture
+  const SolveResult a = MakeSolver("default")->Solve(g.problem, g.options);
+  g.options.priorities = Priorities::kWeighted;
+  const SolveResult b = MakeSolver("default")->Solve(g.problem, g.options);
+  ASSERT_TRUE(a.converged());
+  EXPECT_EQ(a.q, b.q);
+  EXPECT_EQ(a.iterations, b.iterations);
+}
+
+TEST(Priorities, AtlasFeetStayExactWhateverTheHandWeights) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
+  const auto sk = std::make_shared<const Skeleton>(
+      testing::LoadModel("atlas/atlas_minimal_contact.urdf", /*floating_base=*/true));
+  Kinematics kin(*sk);
+  const Eigen::VectorXd seed = sk->MidConfiguration();
+  kin.Update(seed);
+  const FrameId lf = sk->GetFrame("l_foot"), rf = sk->GetFrame("r_foot");
+  const FrameId lh = sk->GetFrame("l_hand"), rh = sk->GetFrame("r_hand");
+  ASSERT_TRUE(lf.valid() && rf.valid() && lh.valid() && rh.valid());
+  // Hands: targets 3 m out to the sides, out of reach with the feet held.
+  const Eigen::Vector3d lh_target = kin.FramePose(lh).translation() + Eigen::Vector3d(0, 3, 0);
+  const Eigen::Vector3d rh_target = kin.FramePose(rh).translation() + Eigen::Vector3d(0, -3, 1);
+  const Eigen::Isometry3d lf_pose = kin.FramePose(lf), rf_pose = kin.FramePose(rf);
+
+  auto solve = [&](double w_left, double w_right) {
+    Problem p(sk);
+    Term& a = p.AddGoal(std::make_shared<PoseGoal>(*sk, lf, lf_pose), 1.0, "left foot");
+    Term& b = p.AddGoal(std::make_shared<PoseGoal>(*sk, rf, rf_pose), 1.0, "right foot");
+    a.priority = b.priority = 0;
+    p.AddGoal(std::make_shared<PositionGoal>(*sk, lh, lh_target), w_left, "left hand").priority = 1;
+    p.AddGoal(std::make_shared<PositionGoal>(*sk, rh, rh_target), w_right, "right hand").priority =
+        1;
+    p.AddGoal(std::make_shared<PostureGoal>(*sk, seed, Eigen::VectorXd::Ones(sk->num_dofs())),
+              1.0, "posture")
+        .priority = 2;
+    p.set_seed(seed);
+    SolverOptions o;
+    o.max_restarts = 2;
+    return MakeSolver("default")->Solve(p, o);
+  };
+  for (auto [wl, wr] : {std::pair{1.0, 1.0}, std::pair{1.0, 1e3}, std::pair{1e3, 1e-3}}) {
+    SCOPED_TRACE("hand weights " + std::to_string(wl) + ", " + std::to_string(wr));
+    const SolveResult r = solve(wl, wr);
+    ASSERT_NE(r.status, SolveStatus::kInvalidInput) << r.message;
+    ASSERT_EQ(r.levels.size(), 3u);
+    EXPECT_EQ(r.status, SolveStatus::kBestEffort) << r.message;  // the hands cannot reach
+    EXPECT_TRUE(r.levels[0].converged);
+    EXPECT_FALSE(r.levels[1].converged);
+    for (const char* foot : {"left foot", "right foot"}) {
+      EXPECT_LE(TermNamed(r, foot).error.position, 1e-6) << foot;
+      EXPECT_LE(TermNamed(r, foot).error.rotation, 1e-6) << foot;
+    }
+    // The hands get as close as the held feet allow: the level's weighted cost falls far
+    // below its value at the seed, and the hand of the larger weight comes closer.
+    const double left = TermNamed(r, "left hand").error.position;
+    const double right = TermNamed(r, "right hand").error.position;
+    const double seed_cost = wl * 9.0 + wr * 10.0;
+    EXPECT_LT(r.levels[1].cost, 0.8 * seed_cost);
+    if (wl >= wr) EXPECT_LT(left, 3.0 - 0.2);
+    if (wr >= wl) EXPECT_LT(right, std::sqrt(10.0) - 0.2);
+    EXPECT_GT(r.levels[1].iterations, 0);
+    EXPECT_LE(r.max_constraint_violation, 0.0);
+  }
+}
+
+TEST(Priorities, LinearConstraintsAndLockedJointsHoldAtEveryLevel) {
+  GoalFile g = PandaReach(1.0);
+  const Skeleton& sk = *DefaultPanda();
+  g.problem.bounds().Lock(sk, "panda_joint7", 0.5);
+  g.problem.linear_constraints().Add(sk, "couple", {"panda_joint1", "panda_joint3"}, {1.0, -1.0},
+                                     LinearConstraint::Sense::kEqual, 0.0);
+  g.problem.linear_constraints().Add(sk, "cap", {"panda_joint5"}, {1.0},
+                                     LinearConstraint::Sense::kLessEqual, -0.05);
+  const SolveResult r = MakeSolver("default")->Solve(g.problem, g.options);
+  ASSERT_NE(r.status, SolveStatus::kInvalidInput) << r.message;
+  ASSERT_EQ(r.levels.size(), 2u);
+  EXPECT_EQ(r.q[sk.GetDof("panda_joint7")], 0.5);
+  EXPECT_LE(std::abs(r.q[sk.GetDof("panda_joint1")] - r.q[sk.GetDof("panda_joint3")]), 1e-9);
+  EXPECT_LE(r.q[sk.GetDof("panda_joint5")], -0.05 + 1e-9);
+  EXPECT_LE(r.max_constraint_violation, 1e-9);
+  if (r.converged()) {
+    EXPECT_LE(TermNamed(r, "reach").error.position, 1e-5);
+  }
+}
+
+TEST(Priorities, GoalFileFieldsAndTheirErrors) {
+  auto parse = [](const std::string& goals, const std::string& solver = "") {
+    return ParseGoalFile("{\"goals\": [" + goals + "]" + solver + "}", "p.json", DefaultPanda());
+  };
+  const std::string pose =
+      R"({"type": "position", "frame": "panda_link8", "target": [0.4, 0, 0.5])";
+  Expected<GoalFile> ok = parse(pose + R"(, "priority": 3})",
+                                R"(, "solver": {"priorities": "weighted"})");
+  ASSERT_TRUE(ok.ok()) << ok.error();
+  EXPECT_EQ(ok->problem.terms()[0].priority, 3);
+  EXPECT_EQ(ok->options.priorities, Priorities::kWeighted);
+  EXPECT_EQ(parse(pose + "}")->problem.terms()[0].priority, -1);  // automatic
+
+  Expected<GoalFile> neg = parse(pose + R"(, "priority": -1})");
+  ASSERT_FALSE(neg.ok());
+  EXPECT_NE(neg.error().find("goals[0].priority"), std::string::npos) << neg.error();
+  EXPECT_FALSE(parse(pose + R"(, "priority": 1.5})").ok());
+  EXPECT_FALSE(parse(pose + R"(, "priority": 100000})").ok());
+  Expected<GoalFile> hard = parse(pose + R"(, "hard": true, "priority": 0})");
+  ASSERT_FALSE(hard.ok());
+  EXPECT_NE(hard.error().find("goals[0].priority"), std::string::npos) << hard.error();
+  Expected<GoalFile> mode = parse(pose + "}", R"(, "solver": {"priorities": "strict"})");
+  ASSERT_FALSE(mode.ok());
+  EXPECT_NE(mode.error().find("solver.priorities"), std::string::npos) << mode.error();
+}
+
+TEST(Priorities, ATermPriorityOutOfRangeIsInvalidInput) {
+  GoalFile g = PandaReach(1.0);
+  g.problem.mutable_terms()[1].priority = kMaxPriority + 1;
+  const SolveResult r = MakeSolver("default")->Solve(g.problem, g.options);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("rest.priority"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace ikopt
