@@ -294,6 +294,34 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       break;
     }
     if (ml == 0 || k == 0) continue;
+    // The level's rows scaled by a power of two that brings their largest column norm near 1:
+    // every test below is then the same for any common weight of the level (weights matter
+    // only inside a level), and the scaling itself rounds nothing.
+    double scale = 1.0;
+    {
+      double md = 0.0;
+      for (int a = 0; a < k; ++a) md = std::max(md, J.col(a).segment(b0, ml).squaredNorm());
+      if (md > 0.0 && std::isfinite(md)) {
+        scale = std::ldexp(1.0, -static_cast<int>(std::lround(0.5 * std::log2(md))));
+      }
+    }
+    auto apply_scale = [&](Eigen::VectorXd* rv, Eigen::MatrixXd* Jv) {
+      if (scale == 1.0) return;
+      rv->segment(b0, ml) *= scale;
+      Jv->middleRows(b0, ml) *= scale;
+    };
+    auto evaluate = [&](const Eigen::VectorXd& xv, Eigen::VectorXd* rv, Eigen::MatrixXd* Jv) {
+      if (!ev.Evaluate(xv, rv, Jv)) return false;
+      apply_scale(rv, Jv);
+      return true;
+    };
+    Eigen::VectorXd unscaled;
+    auto level_met = [&](const Eigen::VectorXd& rv) {  // the goal tolerances, on true residuals
+      unscaled = rv;
+      unscaled.segment(b0, ml) /= scale;
+      return ev.LevelGoalsMet(unscaled, l);
+    };
+    apply_scale(&r, &J);
     double cost = 0.5 * r.segment(b0, ml).squaredNorm();
     double mu = -1.0, nu = 2.0, pg_first = -1.0;
     // Curvature the Gauss–Newton matrix J_lᵀJ_l misses (the held rows' curvature times their
@@ -310,7 +338,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         out.time_up = true;
         break;
       }
-      if (ev.level_has_goals(l) && ev.LevelGoalsMet(r, l)) {
+      if (ev.level_has_goals(l) && level_met(r)) {
         stationary = true;
         break;
       }
@@ -387,7 +415,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         stationary = true;
         break;
       }
-      if (!ev.Evaluate(x_try, &r_try, &J_try)) {
+      if (!evaluate(x_try, &r_try, &J_try)) {
         mu *= nu;
         nu *= 2.0;
         continue;
@@ -405,7 +433,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         Eigen::VectorXd xc = x_try;
         for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
         clamp(&xc);
-        if (!ev.Evaluate(xc, &r_try, &J_try)) break;
+        if (!evaluate(xc, &r_try, &J_try)) break;
         x_try = xc;
         is_held = held(r_try, x_try, l);
       }
@@ -483,7 +511,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       Eigen::VectorXd xc = x;
       for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
       clamp(&xc);
-      if (!ev.Evaluate(xc, &r_try, &J_try)) break;
+      if (!evaluate(xc, &r_try, &J_try)) break;
       HeldRows at_c(ev, l);
       if (!at_c.Build(xc, r_try, J_try) || !(at_c.h().norm() < 0.5 * hn)) break;
       if (!lin.empty() && lin.MaxViolation(ev.Full(xc)) > lin_ref) break;
@@ -496,8 +524,8 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     out.stationary[l] = stationary;
     out.x = x;
     // Level l is held from now on, at what its refinement reached.
-    ref_norm[l] = r.segment(b0, ml).norm();
-    ref_met[l] = ev.level_has_goals(l) && ev.LevelGoalsMet(r, l);
+    ref_norm[l] = r.segment(b0, ml).norm() / scale;
+    ref_met[l] = ev.level_has_goals(l) && level_met(r);
     if (out.numerical || out.time_up) break;
   }
   ev.set_active_levels(L);
