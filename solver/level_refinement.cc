@@ -170,7 +170,7 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     qr.setThreshold(1e-10);
     qr.compute(M.transpose());
     rank = static_cast<int>(qr.rank());
-    Q = qr.householderQ() * Eigen::MatrixXd::Identity(nf, nf);
+    Q = qr.householderQ();
     if (rank > 0) {
       const Eigen::VectorXd ph = qr.colsPermutation().transpose() * h;
       const Eigen::VectorXd w = qr.matrixR()
@@ -284,7 +284,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   for (int l = 1; l < L; ++l) {
     ev.set_active_levels(l + 1);
     const int b0 = ev.level_begin(l), ml = ev.level_begin(l + 1) - b0;
-    HeldRows rows(ev, l);
+    HeldRows rows(ev, l), at_try(ev, l);
     Eigen::VectorXd x = out.x, r_try, x_try;
     Eigen::MatrixXd J_try;
     // (r, J) at x over levels ≤ l: the first level reuses the evaluation of the references.
@@ -353,18 +353,23 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       Eigen::MatrixXd M, Jl;
       double pg = 0.0;
       for (int pass = 0; pass < 4; ++pass) {
-        M = Columns(rows.M(), F);
-        Jl = Columns(Jl_all, F);
+        const bool all_free = static_cast<int>(F.size()) == k;
+        if (!all_free) {
+          M = Columns(rows.M(), F);
+          Jl = Columns(Jl_all, F);
+        }
+        const Eigen::MatrixXd& Mf = all_free ? rows.M() : M;
+        const Eigen::MatrixXd& Jf = all_free ? Jl_all : Jl;
         if (mu < 0.0) {
           double md = 0.0;
-          for (int a = 0; a < Jl.cols(); ++a) md = std::max(md, Jl.col(a).squaredNorm());
+          for (int a = 0; a < Jf.cols(); ++a) md = std::max(md, Jf.col(a).squaredNorm());
           mu = 1e-3 * std::max(md, 1e-300);
         }
-        Step st = LevelStep(Jl, Block(C, F), c_used, rl, rows.h(), M, mu);
+        Step st = LevelStep(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu);
         if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
           C.setZero();
           c_used = false;
-          st = LevelStep(Jl, C, false, rl, rows.h(), M, mu);
+          st = LevelStep(Jf, C, false, rl, rows.h(), Mf, mu);
         }
         ok = st.ok;
         if (!ok) break;
@@ -423,7 +428,6 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       bool is_held = held(r_try, x_try, l);
       for (int c = 0; c < kCorrections && !is_held; ++c) {
         // Second-order correction from the trial point, on its non-bound variables.
-        HeldRows at_try(ev, l);
         if (!at_try.Build(x_try, r_try, J_try)) break;
         std::vector<int> Fc;
         for (int i = 0; i < k; ++i) {
@@ -512,8 +516,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
       clamp(&xc);
       if (!evaluate(xc, &r_try, &J_try)) break;
-      HeldRows at_c(ev, l);
-      if (!at_c.Build(xc, r_try, J_try) || !(at_c.h().norm() < 0.5 * hn)) break;
+      if (!at_try.Build(xc, r_try, J_try) || !(at_try.h().norm() < 0.5 * hn)) break;
       if (!lin.empty() && lin.MaxViolation(ev.Full(xc)) > lin_ref) break;
       x.swap(xc);
       r.swap(r_try);
