@@ -160,3 +160,29 @@ endif()
 if(IKOPT_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
+
+# ---- Python package (python/, docs/python.md) ---------------------------------------------
+# ON by default when Debian's /usr/bin/python3 (or -DPython3_EXECUTABLE) and pybind11 are found;
+# OFF by default in sanitizer builds (an instrumented module cannot be imported by a plain
+# interpreter). -DIKOPT_PYTHON=OFF skips the search and the package.
+if(NOT DEFINED IKOPT_PYTHON OR IKOPT_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+endif()
+set(_ikopt_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND AND NOT IKOPT_SANITIZE)
+  set(_ikopt_python_default ON)
+endif()
+option(IKOPT_PYTHON "Build the Python package (pybind11 + numpy)" ${_ikopt_python_default})
+if(IKOPT_PYTHON)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "IKOPT_PYTHON=ON needs Python3 (Interpreter, Development.Module) and "
+                        "pybind11 (Debian: python3-dev pybind11-dev)")
+  endif()
+  add_subdirectory(python)
+endif()

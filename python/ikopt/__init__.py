@@ -1,0 +1,53 @@
+# Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+"""ikopt: inverse kinematics as nonlinear programming (Zhao & Badler 1994), from Python.
+
+Goals are residual terms with analytic Jacobians on an immutable Skeleton; a Problem holds
+weighted goals, joint bounds and linear constraints; ikopt.solve runs a solver (projected
+Levenberg-Marquardt by default; Ceres, NLopt and Jacobian baselines by name). ChainIK is a
+tracikpy-like front end for one chain. Units: metres and radians; poses are 4x4 numpy arrays.
+Batches (ChainIK.solve_many, solve_batch) run on C++ threads without the GIL.
+
+See docs/python.md of the project for a tour.
+"""
+
+from ._ikopt import (  # noqa: F401  (the public API, re-exported)
+    __version__,
+    AimGoal,
+    BandedGoal,
+    ChainBatchResult,
+    ChainIK,
+    ChainSolveResult,
+    DirectionGoal,
+    DistanceGoal,
+    GradientCheckResult,
+    HalfSpaceGoal,
+    JointBounds,
+    JointLimitAvoidanceGoal,
+    LinearConstraints,
+    LineGoal,
+    Objective,
+    OrientationGoal,
+    PlaneGoal,
+    PoseGoal,
+    PositionGoal,
+    PostureGoal,
+    Problem,
+    PythonGoal,
+    Skeleton,
+    SmoothnessGoal,
+    SolveResult,
+    SolverOptions,
+    SupportPolygonGoal,
+    TermReport,
+    VectorPairOrientationGoal,
+    check_jacobian,
+    load_goal_file,
+    load_pose_file,
+    parse_goal_file,
+    pose_json,
+    solve,
+    solve_batch,
+    solver_names,
+)
+
+__all__ = [name for name in dir() if not name.startswith("_")]
