@@ -165,7 +165,8 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
           "from (default mid-limits). Returns a ChainSolveResult.")
       .def(
           "solve_many",
-          [](const ChainIk& ik, const py::handle& Ts, const py::handle& seeds, int threads) {
+          [](const ChainIk& ik, const py::handle& Ts, const py::handle& seeds, int threads,
+             std::optional<std::uint64_t> random_seed) {
             const std::vector<Eigen::Isometry3d> targets = ToPoses(Ts, "Ts");
             const int N = static_cast<int>(targets.size());
             const int n = static_cast<int>(ik.dofs().size());
@@ -193,7 +194,8 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
             {
               py::gil_scoped_release release;
               const auto t0 = std::chrono::steady_clock::now();
-              solves = ik.SolveMany(problems, targets, threads);
+              solves = ik.SolveMany(problems, targets, threads,
+                                    random_seed ? *random_seed : ik.options().random_seed);
               wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             }
             ChainBatch b;
@@ -219,8 +221,10 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
             return b;
           },
           py::arg("Ts"), py::arg("seeds") = py::none(), py::arg("threads") = 0,
+          py::arg("random_seed") = py::none(),
           R"doc(Solves N tip poses Ts (N, 4, 4) in the base frame over C++ threads (SolveBatch,
-without the GIL); problem i uses restart seed random_seed + i, so the answers are identical for
+without the GIL); problem i uses restart seed random_seed + i (random_seed: this call's, else
+the ChainIK's), so the answers are identical for
 any thread count (with max_restarts set) and equal to solve(Ts[i], random_seed=random_seed + i).
 seeds: None (mid-limits), (n,) for all, or (N, n). threads <= 0: every core. Returns a
 ChainBatchResult.)doc");

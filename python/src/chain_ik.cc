@@ -139,9 +139,9 @@ ChainSolve ChainIk::Solve(const Eigen::Isometry3d& X_BT,
 
 std::vector<ChainSolve> ChainIk::SolveMany(const std::vector<Problem>& problems,
                                            const std::vector<Eigen::Isometry3d>& targets,
-                                           int threads) const {
+                                           int threads, std::uint64_t random_seed) const {
   std::vector<SolveResult> results =
-      SolveBatch(problems, MakeSolverOptions(options_.random_seed), options_.solver, threads);
+      SolveBatch(problems, MakeSolverOptions(random_seed), options_.solver, threads);
   std::vector<ChainSolve> out;
   out.reserve(results.size());
   for (size_t i = 0; i < results.size(); ++i) {

@@ -85,11 +85,11 @@ class ChainIk {
   ChainSolve Solve(const Eigen::Isometry3d& X_BT, const std::optional<Eigen::VectorXd>& seed_chain,
                    std::uint64_t random_seed) const;
   /// Solves problems (made by MakeProblem for targets[i]) through SolveBatch with restart seeds
-  /// options.random_seed + i and `threads` threads (<= 0: all cores). No Python involved: may
+  /// random_seed + i and `threads` threads (<= 0: all cores). No Python involved: may
   /// run without the GIL.
   std::vector<ChainSolve> SolveMany(const std::vector<Problem>& problems,
-                                    const std::vector<Eigen::Isometry3d>& targets,
-                                    int threads) const;
+                                    const std::vector<Eigen::Isometry3d>& targets, int threads,
+                                    std::uint64_t random_seed) const;
   /// The chain values and harness errors of a full-configuration result for target X_BT.
   ChainSolve Measure(SolveResult result, const Eigen::Isometry3d& X_BT) const;
 
