@@ -12,6 +12,7 @@ See docs/python.md of the project for a tour.
 
 from ._ikopt import (  # noqa: F401  (the public API, re-exported)
     __version__,
+    CMU_LENGTH_SCALE,
     AimGoal,
     BandedGoal,
     ChainBatchResult,
@@ -25,6 +26,7 @@ from ._ikopt import (  # noqa: F401  (the public API, re-exported)
     JointLimitAvoidanceGoal,
     LinearConstraints,
     LineGoal,
+    Motion,
     Objective,
     OrientationGoal,
     PlaneGoal,
@@ -41,6 +43,7 @@ from ._ikopt import (  # noqa: F401  (the public API, re-exported)
     TermReport,
     VectorPairOrientationGoal,
     check_jacobian,
+    load_bvh,
     load_goal_file,
     load_pose_file,
     parse_goal_file,
@@ -49,5 +52,17 @@ from ._ikopt import (  # noqa: F401  (the public API, re-exported)
     solve_batch,
     solver_names,
 )
+
+from ._ikopt import _skeleton_from_bvh
+
+
+def _from_bvh(path, length_scale=1.0):
+    """The Skeleton of a BVH clip (see load_bvh): the root floating below a fixed 'world' link,
+    every joint its channels, end sites as frames '<joint>_end'. length_scale: metres per file
+    unit (ikopt.CMU_LENGTH_SCALE for the CMU database). Raises ValueError naming file and line."""
+    return _skeleton_from_bvh(str(path), length_scale)
+
+
+Skeleton.from_bvh = staticmethod(_from_bvh)
 
 __all__ = [name for name in dir() if not name.startswith("_")]

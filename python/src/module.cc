@@ -19,4 +19,5 @@ PYBIND11_MODULE(_ikopt, m) {
   ikopt::python::BindGoals(m);
   ikopt::python::BindSolver(m);
   ikopt::python::BindChainIk(m);
+  ikopt::python::BindBvh(m);
 }
