@@ -60,7 +60,7 @@ def _from_bvh(path, length_scale=1.0):
     """The Skeleton of a BVH clip (see load_bvh): the root floating below a fixed 'world' link,
     every joint its channels, end sites as frames '<joint>_end'. length_scale: metres per file
     unit (ikopt.CMU_LENGTH_SCALE for the CMU database). Raises ValueError naming file and line."""
-    return _skeleton_from_bvh(str(path), length_scale)
+    return _skeleton_from_bvh(path, length_scale)
 
 
 Skeleton.from_bvh = staticmethod(_from_bvh)

@@ -35,8 +35,8 @@ BvhReadOptions ReadOptions(double length_scale) {
   return o;
 }
 
-PyMotion LoadMotion(const std::string& path, double length_scale) {
-  Expected<Motion> clip = ReadBvhFile(path, ReadOptions(length_scale));
+PyMotion LoadMotion(const py::handle& path, double length_scale) {
+  Expected<Motion> clip = ReadBvhFile(ToPath(path, "path"), ReadOptions(length_scale));
   if (!clip.ok()) throw std::invalid_argument(clip.error());
   const Motion& m = clip.value();
   FigureSkeleton fig = MakeFigureSkeleton(m);
@@ -73,7 +73,7 @@ reader's one-line message ("<path>:<line>: <what>").)doc");
   m.attr("CMU_LENGTH_SCALE") = kCmuLengthScale;
   m.def(
       "_skeleton_from_bvh",
-      [](const std::string& path, double length_scale) {
+      [](const py::handle& path, double length_scale) {
         return LoadMotion(path, length_scale).skeleton;
       },
       py::arg("path"), py::arg("length_scale") = 1.0);

@@ -32,7 +32,7 @@ struct ChainBatch {
 std::shared_ptr<const Skeleton> ModelOf(const py::handle& model, bool floating_base) {
   if (py::isinstance<Skeleton>(model)) return model.cast<std::shared_ptr<Skeleton>>();
   if (py::isinstance<py::str>(model) || py::hasattr(model, "__fspath__")) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(model));
+    const std::string path = ToPath(model, "model");
     UrdfOptions o;
     o.floating_base = floating_base;
     Expected<Skeleton> sk = LoadUrdfFile(path, o);

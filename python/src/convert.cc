@@ -136,6 +136,16 @@ std::vector<Eigen::Isometry3d> ToPoses(const py::handle& obj, const std::string&
   return poses;
 }
 
+std::string ToPath(const py::handle& obj, const std::string& field) {
+  if (py::isinstance<py::str>(obj)) return py::cast<std::string>(obj);
+  if (py::hasattr(obj, "__fspath__")) {
+    const py::object p = py::module_::import("os").attr("fspath")(obj);
+    if (py::isinstance<py::str>(p)) return py::cast<std::string>(p);
+  }
+  Fail(field + ": expected a path (str or os.PathLike), got " +
+       std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+}
+
 py::array_t<double> FromVector(const Eigen::VectorXd& v) {
   py::array_t<double> a(v.size());
   for (Eigen::Index i = 0; i < v.size(); ++i) a.mutable_data()[i] = v[i];

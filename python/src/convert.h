@@ -44,6 +44,9 @@ pybind11::array_t<double> FromPose(const Eigen::Isometry3d& X);
 /// A matrix as a new float64 numpy array of shape (rows, cols).
 pybind11::array_t<double> FromMatrix(const Eigen::MatrixXd& M);
 
+/// A file path from a str or an os.PathLike (pathlib.Path). Throws naming `field` otherwise.
+std::string ToPath(const pybind11::handle& obj, const std::string& field);
+
 /// "(3, 3)" for a shape.
 std::string ShapeString(const pybind11::array& a);
 

@@ -53,10 +53,10 @@ world frame (the root link's frame). Make one with Skeleton.from_urdf, Skeleton.
 or Skeleton.default(). A Skeleton is read-only and may be shared by threads and problems.)doc")
       .def_static(
           "from_urdf",
-          [](const std::string& path, bool floating_base) {
+          [](const py::handle& path, bool floating_base) {
             UrdfOptions o;
             o.floating_base = floating_base;
-            return FromExpected(LoadUrdfFile(path, o));
+            return FromExpected(LoadUrdfFile(ToPath(path, "path"), o));
           },
           py::arg("path"), py::arg("floating_base") = false,
           "Loads a URDF file. floating_base=True puts a 6-DOF floating joint (x, y, z, rz, ry, "

@@ -422,9 +422,9 @@ problems[0]'s. threads <= 0: every core.)doc");
   };
   m.def(
       "load_goal_file",
-      [from_goal_file](const std::string& path, std::shared_ptr<Skeleton> sk) {
+      [from_goal_file](const py::handle& path, std::shared_ptr<Skeleton> sk) {
         if (!sk) throw std::invalid_argument("skeleton: None");
-        return from_goal_file(ReadGoalFile(path, sk));
+        return from_goal_file(ReadGoalFile(ToPath(path, "path"), sk));
       },
       py::arg("path"), py::arg("skeleton"),
       R"doc(Reads a goal file (docs/goals.md; the files `ikopt solve --goals` reads) into a Problem
@@ -441,10 +441,10 @@ whose options and solver are the file's. Raises ValueError with the reader's one
       "As load_goal_file, from JSON text.");
   m.def(
       "load_pose_file",
-      [](const std::string& path, const Skeleton& sk, const py::handle& base) {
+      [](const py::handle& path, const Skeleton& sk, const py::handle& base) {
         const Eigen::VectorXd b =
             base.is_none() ? sk.MidConfiguration() : ToVector(base, "base", sk.num_dofs());
-        Expected<Eigen::VectorXd> q = ReadJointValuesFile(path, sk, b);
+        Expected<Eigen::VectorXd> q = ReadJointValuesFile(ToPath(path, "path"), sk, b);
         if (!q.ok()) throw std::invalid_argument(q.error());
         return FromVector(q.value());
       },

@@ -132,3 +132,12 @@ def test_docstrings_are_visible():
     assert "URDF" in ikopt.Skeleton.from_urdf.__doc__
     assert "world frame" in ikopt.Skeleton.frame_pose.__doc__
     assert "Zhao" in ikopt.__doc__
+
+
+def test_paths_may_be_pathlike(tmp_path):
+    import pathlib
+    path = pathlib.Path(model_path(CHAINS["ur5e"][0]))
+    assert ikopt.Skeleton.from_urdf(path).num_dofs == 6
+    assert ikopt.ChainIK(path, "base_link", "tool0").num_joints == 6
+    with pytest.raises(ValueError, match="path: expected a path"):
+        ikopt.Skeleton.from_urdf(42)
