@@ -56,18 +56,21 @@ One ChainIK solve: q (chain values, chain order, rad or m), status, converged, p
 (m) and rotation_error (rad) of the tip in the base frame as ikopt bench measures them, the
 solver's iterations, restarts and time_s, and result (the full SolveResult).)doc")
       .def_property_readonly("q", [](const ChainSolve& s) { return FromVector(s.q_chain); })
-      .def_property_readonly("q_full", [](const ChainSolve& s) { return FromVector(s.result.q); },
-                             "the full configuration (DOF outside the chain at mid-limits)")
-      .def_property_readonly("status",
-                             [](const ChainSolve& s) { return std::string(SolveStatusName(s.result.status)); })
+      .def_property_readonly(
+          "q_full", [](const ChainSolve& s) { return FromVector(s.result.q); },
+          "the full configuration (DOF outside the chain at mid-limits)")
+      .def_property_readonly(
+          "status",
+          [](const ChainSolve& s) { return std::string(SolveStatusName(s.result.status)); })
       .def_property_readonly("converged", [](const ChainSolve& s) { return s.result.converged(); })
       .def_property_readonly("message", [](const ChainSolve& s) { return s.result.message; })
       .def_readonly("position_error", &ChainSolve::position_error)
       .def_readonly("rotation_error", &ChainSolve::rotation_error)
       .def_property_readonly("iterations", [](const ChainSolve& s) { return s.result.iterations; })
       .def_property_readonly("restarts", [](const ChainSolve& s) { return s.result.restarts; })
-      .def_property_readonly("time_s", [](const ChainSolve& s) { return s.result.time_s; },
-                             "wall-clock time of the C++ solve call, s")
+      .def_property_readonly(
+          "time_s", [](const ChainSolve& s) { return s.result.time_s; },
+          "wall-clock time of the C++ solve call, s")
       .def_readonly("result", &ChainSolve::result)
       .def("__repr__", [](const ChainSolve& s) {
         return std::string("<ChainSolveResult ") + SolveStatusName(s.result.status) +
@@ -113,7 +116,8 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
              o.eps = eps;
              if (max_restarts) {
                if (*max_restarts < 0) {
-                 throw std::invalid_argument("max_restarts: must be >= 0 (or None for the time cap)");
+                 throw std::invalid_argument(
+                     "max_restarts: must be >= 0 (or None for the time cap)");
                }
                o.max_restarts = *max_restarts;
              }
@@ -122,20 +126,21 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
              return std::make_shared<ChainIk>(ModelOf(model, floating_base), base, tip, o);
            }),
            py::arg("model"), py::arg("base"), py::arg("tip"), py::arg("floating_base") = false,
-           py::arg("timeout") = 0.005, py::arg("eps") = 1e-5,
-           py::arg("max_restarts") = py::none(), py::arg("solver") = "default",
-           py::arg("random_seed") = 0)
+           py::arg("timeout") = 0.005, py::arg("eps") = 1e-5, py::arg("max_restarts") = py::none(),
+           py::arg("solver") = "default", py::arg("random_seed") = 0)
       .def_property_readonly("joint_names", &ChainIk::joint_names, "chain DOF, chain order")
       .def_property_readonly("num_joints", [](const ChainIk& ik) { return ik.dofs().size(); })
-      .def_property_readonly("dof_indices", [](const ChainIk& ik) { return ik.dofs(); },
-                             "indices of the chain DOF in the skeleton's q")
+      .def_property_readonly(
+          "dof_indices", [](const ChainIk& ik) { return ik.dofs(); },
+          "indices of the chain DOF in the skeleton's q")
       .def_property_readonly("lower", [](const ChainIk& ik) { return FromVector(ik.lower()); })
       .def_property_readonly("upper", [](const ChainIk& ik) { return FromVector(ik.upper()); })
-      .def_property_readonly("mid_seed", [](const ChainIk& ik) { return FromVector(ik.mid_seed()); },
-                             "the default seed: mid-limits")
-      .def_property_readonly("base_pose",
-                             [](const ChainIk& ik) { return FromPose(ik.base_pose()); },
-                             "X_WB, the base frame in the world at mid-limits")
+      .def_property_readonly(
+          "mid_seed", [](const ChainIk& ik) { return FromVector(ik.mid_seed()); },
+          "the default seed: mid-limits")
+      .def_property_readonly(
+          "base_pose", [](const ChainIk& ik) { return FromPose(ik.base_pose()); },
+          "X_WB, the base frame in the world at mid-limits")
       .def_property_readonly(
           "skeleton",
           [](const ChainIk& ik) { return std::const_pointer_cast<Skeleton>(ik.skeleton_ptr()); })
@@ -144,8 +149,7 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
       .def(
           "fk",
           [](const ChainIk& ik, const py::handle& q) {
-            return FromPose(
-                ik.TipPose(ToVector(q, "q", static_cast<int>(ik.dofs().size()))));
+            return FromPose(ik.TipPose(ToVector(q, "q", static_cast<int>(ik.dofs().size()))));
           },
           py::arg("q"), "Pose X_BT (4x4) of the tip in the base frame at chain values q.")
       .def(

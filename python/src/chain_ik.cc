@@ -28,8 +28,8 @@ ChainIk::ChainIk(std::shared_ptr<const Skeleton> skeleton, const std::string& ba
   if (std::find(names.begin(), names.end(), options.solver) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("solver: unknown solver '" + options.solver + "' (known: " +
-                                list + ")");
+    throw std::invalid_argument("solver: unknown solver '" + options.solver + "' (known: " + list +
+                                ")");
   }
   base_ = sk.GetFrame(base, "base");
   tip_ = sk.GetFrame(tip, "tip");

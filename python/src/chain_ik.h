@@ -39,9 +39,9 @@
 namespace ikopt::python {
 
 struct ChainIkOptions {
-  double timeout_s = 0.005;    ///< cap of one solve (s), with max_restarts < 0
-  double eps = 1e-5;           ///< success threshold, m and rad
-  int max_restarts = -1;       ///< < 0: the time cap stops a solve; >= 0: a work budget
+  double timeout_s = 0.005;  ///< cap of one solve (s), with max_restarts < 0
+  double eps = 1e-5;         ///< success threshold, m and rad
+  int max_restarts = -1;     ///< < 0: the time cap stops a solve; >= 0: a work budget
   std::string solver = "default";
   std::uint64_t random_seed = 0;  ///< restart seed (solve i of a batch: random_seed + i)
 };
@@ -50,18 +50,18 @@ struct ChainIkOptions {
 constexpr int kChainBudgetIterationsPerAttempt = 100;
 
 struct ChainSolve {
-  SolveResult result;          ///< the solver's result (result.q: full configuration)
-  Eigen::VectorXd q_chain;     ///< the chain's joint values, chain order
-  double position_error = 0;   ///< m, by the harness's check
-  double rotation_error = 0;   ///< rad
+  SolveResult result;         ///< the solver's result (result.q: full configuration)
+  Eigen::VectorXd q_chain;    ///< the chain's joint values, chain order
+  double position_error = 0;  ///< m, by the harness's check
+  double rotation_error = 0;  ///< rad
 };
 
 class ChainIk {
  public:
   /// Throws std::invalid_argument naming "base", "tip", "eps", "timeout", "max_restarts" or
   /// "solver" on a bad argument.
-  ChainIk(std::shared_ptr<const Skeleton> skeleton, const std::string& base,
-          const std::string& tip, const ChainIkOptions& options);
+  ChainIk(std::shared_ptr<const Skeleton> skeleton, const std::string& base, const std::string& tip,
+          const ChainIkOptions& options);
 
   const Skeleton& skeleton() const { return *skeleton_; }
   const std::shared_ptr<const Skeleton>& skeleton_ptr() const { return skeleton_; }

@@ -28,8 +28,7 @@ Eigen::VectorXd ToVector(const pybind11::handle& obj, const std::string& field, 
 /// A 3-vector of finite numbers.
 Eigen::Vector3d ToVector3(const pybind11::handle& obj, const std::string& field);
 /// A (rows, cols) matrix of finite numbers (rows/cols < 0: any).
-Eigen::MatrixXd ToMatrix(const pybind11::handle& obj, const std::string& field, int rows,
-                         int cols);
+Eigen::MatrixXd ToMatrix(const pybind11::handle& obj, const std::string& field, int rows, int cols);
 /// A 3x3 proper rotation matrix (orthonormal to 1e-6, det +1).
 Eigen::Matrix3d ToRotation(const pybind11::handle& obj, const std::string& field);
 /// A 4x4 homogeneous rigid transform: finite, a proper rotation block, last row [0, 0, 0, 1].

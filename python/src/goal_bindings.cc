@@ -121,8 +121,8 @@ frame (or a 4x4 pose, whose rotation block is used).)doc")
              const Eigen::Matrix3d R = a.ndim() == 2 && a.shape(0) == 4
                                            ? ToPose(a, "orientation.target").linear()
                                            : ToRotation(a, "orientation.target");
-             return std::make_shared<OrientationGoal>(
-                 sk, sk.GetFrame(frame, "orientation.frame"), R);
+             return std::make_shared<OrientationGoal>(sk, sk.GetFrame(frame, "orientation.frame"),
+                                                      R);
            }),
            py::arg("skeleton"), py::arg("frame"), py::arg("rotation"));
 
@@ -139,10 +139,10 @@ world frame; offset X_FE, a 4x4 pose of E in F (default identity).)doc")
              return std::make_shared<PoseGoal>(sk, sk.GetFrame(frame, "pose.frame"),
                                                ToPose(target, "pose.target"), length_scale, X_FE);
            }),
-           py::arg("skeleton"), py::arg("frame"), py::arg("target"),
-           py::arg("length_scale") = 0.2, py::arg("offset") = py::none())
-      .def_property_readonly("target", [](const PoseGoal& g) { return FromPose(g.target()); },
-                             "X_WT (4x4).")
+           py::arg("skeleton"), py::arg("frame"), py::arg("target"), py::arg("length_scale") = 0.2,
+           py::arg("offset") = py::none())
+      .def_property_readonly(
+          "target", [](const PoseGoal& g) { return FromPose(g.target()); }, "X_WT (4x4).")
       .def_property_readonly("length_scale", &PoseGoal::length_scale, "L, m.");
 
   py::class_<VectorPairOrientationGoal, Objective, std::shared_ptr<VectorPairOrientationGoal>>(
@@ -163,10 +163,9 @@ AimGoal(skeleton, frame, axis, target, point=None): axis in F (any non-zero leng
 the world frame (m), point Q in F (m, default the origin).)doc")
       .def(py::init([](const Skeleton& sk, const std::string& frame, const py::handle& axis,
                        const py::handle& target, const py::handle& point) {
-             return std::make_shared<AimGoal>(sk, sk.GetFrame(frame, "aim.frame"),
-                                              ToVector3(axis, "aim.axis"),
-                                              ToVector3(target, "aim.target"),
-                                              PointOr0(point, "aim.point"));
+             return std::make_shared<AimGoal>(
+                 sk, sk.GetFrame(frame, "aim.frame"), ToVector3(axis, "aim.axis"),
+                 ToVector3(target, "aim.target"), PointOr0(point, "aim.point"));
            }),
            py::arg("skeleton"), py::arg("frame"), py::arg("axis"), py::arg("target"),
            py::arg("point") = py::none());
@@ -187,10 +186,9 @@ A point Q of frame F stays on the world line through `origin` along `direction` 
 LineGoal(skeleton, frame, origin, direction, point=None).)doc")
       .def(py::init([](const Skeleton& sk, const std::string& frame, const py::handle& origin,
                        const py::handle& direction, const py::handle& point) {
-             return std::make_shared<LineGoal>(sk, sk.GetFrame(frame, "line.frame"),
-                                               ToVector3(origin, "line.origin"),
-                                               ToVector3(direction, "line.direction"),
-                                               PointOr0(point, "line.point"));
+             return std::make_shared<LineGoal>(
+                 sk, sk.GetFrame(frame, "line.frame"), ToVector3(origin, "line.origin"),
+                 ToVector3(direction, "line.direction"), PointOr0(point, "line.point"));
            }),
            py::arg("skeleton"), py::arg("frame"), py::arg("origin"), py::arg("direction"),
            py::arg("point") = py::none());
@@ -213,8 +211,8 @@ HalfSpaceGoal(skeleton, frame, normal, offset, point=None).)doc")
       .def(py::init([](const Skeleton& sk, const std::string& frame, const py::handle& normal,
                        double offset, const py::handle& point) {
              return std::make_shared<HalfSpaceGoal>(sk, sk.GetFrame(frame, "half_space.frame"),
-                                                    ToVector3(normal, "half_space.normal"),
-                                                    offset, PointOr0(point, "half_space.point"));
+                                                    ToVector3(normal, "half_space.normal"), offset,
+                                                    PointOr0(point, "half_space.point"));
            }),
            py::arg("skeleton"), py::arg("frame"), py::arg("normal"), py::arg("offset"),
            py::arg("point") = py::none());
@@ -278,8 +276,8 @@ PostureGoal(skeleton, rest=None, stiffness=None): rest and stiffness are full ve
 number for every DOF. A stiffness of 0 leaves a DOF free.)doc")
       .def(py::init([](const Skeleton& sk, const py::handle& rest, const py::handle& stiffness) {
              const Eigen::VectorXd r = PerDof(sk, rest, "posture.rest", sk.MidConfiguration());
-             const Eigen::VectorXd k = PerDof(sk, stiffness, "posture.stiffness",
-                                              Eigen::VectorXd::Ones(sk.num_dofs()));
+             const Eigen::VectorXd k =
+                 PerDof(sk, stiffness, "posture.stiffness", Eigen::VectorXd::Ones(sk.num_dofs()));
              return std::make_shared<PostureGoal>(sk, r, k);
            }),
            py::arg("skeleton"), py::arg("rest") = py::none(), py::arg("stiffness") = py::none());
@@ -288,14 +286,14 @@ number for every DOF. A stiffness of 0 leaves a DOF free.)doc")
                                                                          R"doc(
 Preference toward a previous configuration: r_i = sqrt(k_i) (q_i - previous_i).
 SmoothnessGoal(skeleton, previous, stiffness=1.0) (stiffness: a number, a vector or a dict).)doc")
-      .def(py::init([](const Skeleton& sk, const py::handle& previous,
-                       const py::handle& stiffness) {
-             return std::make_shared<SmoothnessGoal>(
-                 sk, ToVector(previous, "smoothness.previous", sk.num_dofs()),
-                 PerDof(sk, stiffness, "smoothness.stiffness",
-                        Eigen::VectorXd::Ones(sk.num_dofs())));
-           }),
-           py::arg("skeleton"), py::arg("previous"), py::arg("stiffness") = 1.0);
+      .def(
+          py::init([](const Skeleton& sk, const py::handle& previous, const py::handle& stiffness) {
+            return std::make_shared<SmoothnessGoal>(
+                sk, ToVector(previous, "smoothness.previous", sk.num_dofs()),
+                PerDof(sk, stiffness, "smoothness.stiffness",
+                       Eigen::VectorXd::Ones(sk.num_dofs())));
+          }),
+          py::arg("skeleton"), py::arg("previous"), py::arg("stiffness") = 1.0);
 
   py::class_<JointLimitAvoidanceGoal, Objective, std::shared_ptr<JointLimitAvoidanceGoal>>(
       m, "JointLimitAvoidanceGoal", R"doc(
@@ -325,12 +323,12 @@ counts as met when |r| <= SolverOptions.other_tolerance.)doc")
              return std::make_shared<PythonGoal>(sk.num_dofs(), m, std::move(residual),
                                                  std::move(jacobian), preference, name);
            }),
-           py::arg("skeleton"), py::arg("num_residuals"), py::arg("residual"),
-           py::arg("jacobian"), py::arg("preference") = false, py::arg("name") = "python")
+           py::arg("skeleton"), py::arg("num_residuals"), py::arg("residual"), py::arg("jacobian"),
+           py::arg("preference") = false, py::arg("name") = "python")
       .def_property_readonly("name", &PythonGoal::name);
 
-  py::class_<GradientCheckResult>(m, "GradientCheckResult",
-                                  "The result of ikopt.check_jacobian (objectives/gradient_check.h).")
+  py::class_<GradientCheckResult>(
+      m, "GradientCheckResult", "The result of ikopt.check_jacobian (objectives/gradient_check.h).")
       .def_readonly("max_relative_error", &GradientCheckResult::max_relative_error,
                     "max |J - J_fd| / max(1, max |J_fd|) over the columns that are not kinked.")
       .def_readonly("worst_row", &GradientCheckResult::worst_row)

@@ -25,8 +25,8 @@ namespace ikopt::python {
 class PythonGoal final : public Objective {
  public:
   /// Throws std::invalid_argument on m <= 0 or a callable that is not callable.
-  PythonGoal(int num_dofs, int num_residuals, pybind11::object residual,
-             pybind11::object jacobian, bool preference, std::string name);
+  PythonGoal(int num_dofs, int num_residuals, pybind11::object residual, pybind11::object jacobian,
+             bool preference, std::string name);
   ~PythonGoal() override;
 
   std::string type() const override { return "python"; }

@@ -128,12 +128,12 @@ or Skeleton.default(). A Skeleton is read-only and may be shared by threads and 
           "mid_configuration", [](const Skeleton& s) { return FromVector(s.MidConfiguration()); },
           "The mid-point of the limits (0 for a DOF with an infinite bound).")
       .def(
-          "zero_configuration",
-          [](const Skeleton& s) { return FromVector(s.ZeroConfiguration()); },
+          "zero_configuration", [](const Skeleton& s) { return FromVector(s.ZeroConfiguration()); },
           "The zero configuration.")
       .def(
           "dof_index", [](const Skeleton& s, const std::string& name) { return s.GetDof(name); },
-          py::arg("name"), "Index in q of a DOF (or single-DOF joint) by name; ValueError if unknown.")
+          py::arg("name"),
+          "Index in q of a DOF (or single-DOF joint) by name; ValueError if unknown.")
       .def(
           "dofs_between",
           [](const Skeleton& s, const std::string& base, const std::string& tip) {

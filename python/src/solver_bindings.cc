@@ -122,8 +122,7 @@ depend on the machine's speed.)doc")
                      "wall-clock limit of a solve (s), 0 = none")
       .def_readwrite("seed", &SolverOptions::seed, "seed of the restart generator")
       .def_property(
-          "mode",
-          [](const SolverOptions& o) { return std::string(SolveModeName(o.mode)); },
+          "mode", [](const SolverOptions& o) { return std::string(SolveModeName(o.mode)); },
           [](SolverOptions& o, const std::string& s) { o.mode = ParseMode(s); },
           "'speed' (first solution), 'distance' (closest to the seed) or 'best' (lowest cost)")
       .def_readwrite("num_solutions", &SolverOptions::num_solutions,
@@ -148,29 +147,30 @@ depend on the machine's speed.)doc")
       .def_readonly("weight", &TermReport::weight)
       .def_readonly("hard", &TermReport::hard)
       .def_readonly("preference", &TermReport::preference)
-      .def_property_readonly("residual",
-                             [](const TermReport& t) { return FromVector(t.residual); },
-                             "unweighted residual")
+      .def_property_readonly(
+          "residual", [](const TermReport& t) { return FromVector(t.residual); },
+          "unweighted residual")
       .def_readonly("cost", &TermReport::cost, "weight * |r|^2")
-      .def_property_readonly("position_error",
-                             [](const TermReport& t) { return t.error.position; }, "m")
-      .def_property_readonly("rotation_error",
-                             [](const TermReport& t) { return t.error.rotation; }, "rad")
+      .def_property_readonly(
+          "position_error", [](const TermReport& t) { return t.error.position; }, "m")
+      .def_property_readonly(
+          "rotation_error", [](const TermReport& t) { return t.error.rotation; }, "rad")
       .def_property_readonly("other_error", [](const TermReport& t) { return t.error.other; })
       .def_readonly("satisfied", &TermReport::satisfied, "within tolerance (preferences: True)")
       .def("__repr__", [](const TermReport& t) {
-        return "<TermReport '" + t.name + "' (" + t.type + ") satisfied=" +
-               (t.satisfied ? "True" : "False") + ">";
+        return "<TermReport '" + t.name + "' (" + t.type +
+               ") satisfied=" + (t.satisfied ? "True" : "False") + ">";
       });
 
   py::class_<SolveResult>(m, "SolveResult", R"doc(
 The honest answer of a solve (solver/solve_result.h): success is re-checked by ikopt against the
 tolerances and bounds. status is one of 'converged', 'best-effort', 'iteration-limit',
 'time-limit', 'invalid-input', 'numerical-failure' (see SolveStatusName).)doc")
-      .def_property_readonly("q", [](const SolveResult& r) { return FromVector(r.q); },
-                             "full configuration (num_dofs,), within the bounds")
-      .def_property_readonly("status",
-                             [](const SolveResult& r) { return std::string(SolveStatusName(r.status)); })
+      .def_property_readonly(
+          "q", [](const SolveResult& r) { return FromVector(r.q); },
+          "full configuration (num_dofs,), within the bounds")
+      .def_property_readonly(
+          "status", [](const SolveResult& r) { return std::string(SolveStatusName(r.status)); })
       .def_property_readonly("converged", &SolveResult::converged)
       .def_readonly("message", &SolveResult::message)
       .def_readonly("cost", &SolveResult::cost, "sum of weight * |r|^2 over soft terms")
@@ -227,14 +227,10 @@ overridable per problem; lower == upper locks a DOF. Never enforced by clamping.
           },
           py::arg("dof"), py::arg("lower"), py::arg("upper"),
           "Overrides the bounds of one DOF (rad or m; +-inf allowed).")
-      .def_property_readonly("lower",
-                             [](const BoundsView& b) {
-                               return FromVector(b.p->problem.bounds().lower());
-                             })
-      .def_property_readonly("upper",
-                             [](const BoundsView& b) {
-                               return FromVector(b.p->problem.bounds().upper());
-                             })
+      .def_property_readonly(
+          "lower", [](const BoundsView& b) { return FromVector(b.p->problem.bounds().lower()); })
+      .def_property_readonly(
+          "upper", [](const BoundsView& b) { return FromVector(b.p->problem.bounds().upper()); })
       .def(
           "is_locked",
           [](const BoundsView& b, const std::string& dof) {
@@ -265,8 +261,7 @@ Only backends that can hold them accept them (the default solver switches to NLo
               for (double& x : a) x = -x;
               rhs = -rhs;
             } else {
-              throw std::invalid_argument("sense: expected '=', '<=' or '>=', got '" + sense +
-                                          "'");
+              throw std::invalid_argument("sense: expected '=', '<=' or '>=', got '" + sense + "'");
             }
             const std::string n =
                 name.empty()
@@ -325,11 +320,10 @@ a goal file's "solver" object).)doc")
             p.problem.set_seed(ToVector(q, "seed", p.problem.skeleton().num_dofs()));
           },
           "The start configuration q0 (default: mid-limits).")
-      .def_property_readonly(
-          "skeleton",
-          [](const PyProblem& p) {
-            return std::const_pointer_cast<Skeleton>(p.problem.skeleton_ptr());
-          })
+      .def_property_readonly("skeleton",
+                             [](const PyProblem& p) {
+                               return std::const_pointer_cast<Skeleton>(p.problem.skeleton_ptr());
+                             })
       .def_property_readonly(
           "terms",
           [](const PyProblem& p) {
@@ -348,8 +342,8 @@ a goal file's "solver" object).)doc")
             p.solver = s;
           })
       .def("__repr__", [](const PyProblem& p) {
-        return "<ikopt.Problem on '" + p.problem.skeleton().name() + "': " +
-               std::to_string(p.problem.terms().size()) + " terms>";
+        return "<ikopt.Problem on '" + p.problem.skeleton().name() +
+               "': " + std::to_string(p.problem.terms().size()) + " terms>";
       });
 
   // ---- solving ----------------------------------------------------------------------------

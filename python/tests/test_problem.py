@@ -168,3 +168,31 @@ def test_problem_errors(panda):
         p.seed = np.zeros(3)
     with pytest.raises(TypeError):
         p.add("not a goal")
+
+
+def test_per_goal_tolerances_and_term_report(panda, rng):
+    q_t = random_q(panda, rng)
+    T = panda.frame_pose(q_t, "panda_link8")
+    p = ikopt.Problem(panda)
+    p.add(ikopt.PoseGoal(panda, "panda_link8", T), name="loose", position_tolerance=0.05,
+          rotation_tolerance=0.5)
+    o = ikopt.SolverOptions(max_iterations=1, max_restarts=0)  # one step: far from exact
+    res = ikopt.solve(p, options=o)
+    t = res.terms[0]
+    assert t.name == "loose" and t.type == "pose" and not t.hard and not t.preference
+    assert t.cost == pytest.approx(float(t.residual @ t.residual))
+    assert t.satisfied == (t.position_error <= 0.05 and t.rotation_error <= 0.5)
+    strict = ikopt.Problem(panda)
+    strict.add(ikopt.PoseGoal(panda, "panda_link8", T))
+    assert not ikopt.solve(strict, options=o).converged
+
+
+def test_several_solutions(panda):
+    p = ikopt.Problem(panda)
+    p.add(ikopt.PositionGoal(panda, "panda_link8", [0.4, 0.1, 0.5]))
+    res = ikopt.solve(p, options=ikopt.SolverOptions(num_solutions=3, max_restarts=30, seed=2))
+    assert res.converged
+    assert 1 <= len(res.solutions) <= 3
+    assert np.array_equal(res.solutions[0], res.q)
+    for s in res.solutions:
+        assert np.allclose(panda.frame_pose(s, "panda_link8")[:3, 3], [0.4, 0.1, 0.5], atol=1e-5)
