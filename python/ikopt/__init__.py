@@ -65,4 +65,19 @@ def _from_bvh(path, length_scale=1.0):
 
 Skeleton.from_bvh = staticmethod(_from_bvh)
 
+
+# tracikpy-style conveniences on ChainIK (IKSolver.ik, .joint_limits, .number_of_joints).
+def _chain_ik(self, ee_pose, qinit=None):
+    """tracikpy's IKSolver.ik: the chain values reaching ee_pose (4x4, base frame) from qinit
+    (default mid-limits), or None if no solution was found."""
+    res = self.solve(ee_pose, seed=qinit)
+    return res.q if res.converged else None
+
+
+ChainIK.ik = _chain_ik
+ChainIK.joint_limits = property(lambda self: (self.lower, self.upper),
+                                doc="(lower, upper) chain limits, rad or m (tracikpy's name).")
+ChainIK.number_of_joints = property(lambda self: self.num_joints,
+                                    doc="Chain DOF (tracikpy's name).")
+
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -227,3 +227,16 @@ def test_batch_bad_input(ik):
         ik.solve_many(Ts)
     with pytest.raises(ValueError, match=r"seeds: expected shape \(3, 7\), got \(2, 7\)"):
         ik.solve_many(np.stack([np.eye(4)] * 3), seeds=np.zeros((2, 7)))
+
+
+def test_tracikpy_style_conveniences(panda, rng):
+    ik = ikopt.ChainIK(panda, "panda_link0", "panda_link8", max_restarts=10)
+    T = ik.fk(rng.uniform(ik.lower, ik.upper))
+    q = ik.ik(T)
+    assert q is not None and np.allclose(ik.fk(q), T, atol=1e-5)
+    far = np.eye(4)
+    far[0, 3] = 3.0
+    assert ik.ik(far) is None
+    lo, hi = ik.joint_limits
+    assert np.array_equal(lo, ik.lower) and np.array_equal(hi, ik.upper)
+    assert ik.number_of_joints == 7
