@@ -79,7 +79,8 @@ or Skeleton.default(). A Skeleton is read-only and may be shared by threads and 
             return std::make_shared<Skeleton>(LoadDefaultModel(o));
           },
           py::arg("floating_base") = false,
-          "The embedded default model (Franka Panda, 9 DOF: 7 arm joints and 2 fingers).")
+          "The embedded default model (Franka Panda, 8 DOF: 7 arm joints and the finger joint; "
+          "the second finger mimics the first).")
       .def_property_readonly("name", &Skeleton::name, "The model's name (URDF robot name).")
       .def_property_readonly("num_dofs", &Skeleton::num_dofs, "Number of DOF (size of q).")
       .def_property_readonly(
