@@ -28,6 +28,7 @@ CHAINS = {
     "panda": ("panda/panda.urdf", "panda_link0", "panda_link8", False),
     "ur5e": ("ur5e/ur5e.urdf", "base_link", "tool0", False),
     "iiwa14": ("iiwa14/iiwa14_no_collision.urdf", "base", "iiwa_link_ee", False),
+    "atlas_arm": ("atlas/atlas_minimal_contact.urdf", "pelvis", "l_hand", True),
 }
 
 

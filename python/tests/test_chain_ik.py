@@ -27,7 +27,7 @@ def bench_reference(model, base, tip, trials, seed, max_restarts, floating=False
     return joints, np.array(Ts).reshape(-1, 4, 4), np.array(qs), errs
 
 
-@pytest.mark.parametrize("chain", ["default", "panda", "ur5e", "iiwa14"])
+@pytest.mark.parametrize("chain", ["default", "panda", "ur5e", "iiwa14", "atlas_arm"])
 def test_solve_many_is_bit_identical_to_the_bench_harness(chain):
     if chain == "default":
         model, base, tip, floating = None, "panda_link0", "panda_link8", False
