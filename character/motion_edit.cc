@@ -635,7 +635,11 @@ class Animator {
       const bool soft_track = g.kind == Kind::kFootLock && !c.locked_now;
       const double w = soft_track ? g.weight * g.track_weight : g.weight;
       if (!obj || w <= 0.0) continue;
-      problem.AddGoal(obj, w, c.name);
+      // Priority levels (lexicographic mode): the judged goals at 0; a foot that is tracked or
+      // released rather than locked is not judged and shares level 1 with the preferences, so
+      // it never bends a lock or a reach.
+      Term& term = problem.AddGoal(obj, w, c.name);
+      if (soft_track) term.priority = 1;
       term_goal.push_back(static_cast<int>(i));
       judged.push_back(!soft_track);
       for (int d : c.dofs) needed[d] = true;

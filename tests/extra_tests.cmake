@@ -139,6 +139,24 @@ if(TARGET ikopt_cli)
   file(MAKE_DIRECTORY ${_anim_tmp})
   set(_clip ${IKOPT_MODELS_DIR}/bvh_cmu/131_01.bvh)
 
+  # Priorities: with the default lexicographic levels the posture preference never moves a
+  # locked foot, whatever its weight (issue #14: slide < 0.1 mm at posture weights 1e-3 and 1;
+  # the weighted sum slides 1.7-2 mm at 1e-3 and 30-40 mm at 1). The whole-figure example with
+  # its posture weight replaced; every foot's largest output slide must print as 0.0xxx mm.
+  file(READ ${PROJECT_SOURCE_DIR}/examples/character/131_01_whole_figure.json _whole)
+  foreach(_w 1e-3 1)
+    string(REPLACE "{\"type\": \"posture\", \"weight\": 1e-5}"
+      "{\"type\": \"posture\", \"weight\": ${_w}}" _whole_w "${_whole}")
+    if(_whole_w STREQUAL _whole)
+      message(FATAL_ERROR "extra_tests.cmake: the posture goal of 131_01_whole_figure.json changed")
+    endif()
+    file(WRITE ${_anim_tmp}/whole_posture_${_w}.json "${_whole_w}")
+    set(_slide " +[0-9]+ +[0-9]+ +[0-9.]+ +0\\.0[0-9]*\n")
+    ikopt_cli_test(cli.animate_priorities_posture_${_w} TIMEOUT 300
+      ARGS animate|--bvh|${_clip}|--goals|${_anim_tmp}/whole_posture_${_w}.json|--limits|data/limits/cmu_limits.json|--out|${_anim_tmp}/whole_posture_${_w}.bvh
+      STDOUT_REGEX "lexicographic priorities.*status: +994 converged.*left_toe +LeftToe${_slide}  left_ankle +LeftAnkle${_slide}  right_toe +RightToe${_slide}  right_ankle +RightAnkle${_slide}")
+  endforeach()
+
   # The whole clip (994 frames), foot locks, CMU limits: statistics, BVH and SVG written.
   ikopt_cli_test(cli.animate_foot_lock TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--limits|data/limits/cmu_limits.json|--out|${_anim_tmp}/lock.bvh|--stats|${_anim_tmp}/lock.csv|--svg|${_anim_tmp}/lock.svg|--frames|0,200,400

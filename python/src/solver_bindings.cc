@@ -125,6 +125,19 @@ depend on the machine's speed.)doc")
           "mode", [](const SolverOptions& o) { return std::string(SolveModeName(o.mode)); },
           [](SolverOptions& o, const std::string& s) { o.mode = ParseMode(s); },
           "'speed' (first solution), 'distance' (closest to the seed) or 'best' (lowest cost)")
+      .def_property(
+          "priorities",
+          [](const SolverOptions& o) { return std::string(PrioritiesName(o.priorities)); },
+          [](SolverOptions& o, const std::string& s) {
+            if (!ParsePriorities(s, &o.priorities)) {
+              throw std::invalid_argument(
+                  "priorities: expected 'lexicographic' or 'weighted', got '" + s + "'");
+            }
+          },
+          "'lexicographic' (each priority level within the solutions of the ones above; the "
+          "default) or 'weighted' (one weighted sum of every term)")
+      .def_readwrite("max_refine_iterations", &SolverOptions::max_refine_iterations,
+                     "iterations per level below 0 in the lexicographic refinement")
       .def_readwrite("num_solutions", &SolverOptions::num_solutions,
                      "> 1: collect up to this many distinct converged solutions")
       .def_readwrite("distinct_tolerance", &SolverOptions::distinct_tolerance)
@@ -157,9 +170,23 @@ depend on the machine's speed.)doc")
           "rotation_error", [](const TermReport& t) { return t.error.rotation; }, "rad")
       .def_property_readonly("other_error", [](const TermReport& t) { return t.error.other; })
       .def_readonly("satisfied", &TermReport::satisfied, "within tolerance (preferences: True)")
+      .def_readonly("level", &TermReport::level, "the priority level the term was solved at")
       .def("__repr__", [](const TermReport& t) {
         return "<TermReport '" + t.name + "' (" + t.type +
                ") satisfied=" + (t.satisfied ? "True" : "False") + ">";
+      });
+
+  py::class_<LevelReport>(m, "LevelReport", "One priority level at the returned q.")
+      .def_readonly("level", &LevelReport::level)
+      .def_readonly("cost", &LevelReport::cost, "sum of weight * |r|^2 of the level's terms")
+      .def_readonly("has_goals", &LevelReport::has_goals,
+                    "the level holds goals (not only preferences)")
+      .def_readonly("converged", &LevelReport::converged,
+                    "goals: all within tolerance; preferences: stationary within the levels above")
+      .def_readonly("iterations", &LevelReport::iterations)
+      .def("__repr__", [](const LevelReport& l) {
+        return "<LevelReport " + std::to_string(l.level) +
+               " converged=" + (l.converged ? "True" : "False") + ">";
       });
 
   py::class_<SolveResult>(m, "SolveResult", R"doc(
@@ -175,6 +202,7 @@ tolerances and bounds. status is one of 'converged', 'best-effort', 'iteration-l
       .def_readonly("message", &SolveResult::message)
       .def_readonly("cost", &SolveResult::cost, "sum of weight * |r|^2 over soft terms")
       .def_readonly("terms", &SolveResult::terms)
+      .def_readonly("levels", &SolveResult::levels, "one LevelReport per priority level")
       .def_readonly("max_constraint_violation", &SolveResult::max_constraint_violation)
       .def_readonly("iterations", &SolveResult::iterations)
       .def_readonly("evaluations", &SolveResult::evaluations)
@@ -288,17 +316,27 @@ a goal file's "solver" object).)doc")
       .def(
           "add",
           [](PyProblem& p, std::shared_ptr<Objective> goal, double weight, const std::string& name,
-             std::optional<double> position_tolerance, std::optional<double> rotation_tolerance) {
+             std::optional<double> position_tolerance, std::optional<double> rotation_tolerance,
+             std::optional<int> priority) {
             if (!goal) throw std::invalid_argument("goal: None");
+            if (priority && (*priority < 0 || *priority > kMaxPriority)) {
+              throw std::invalid_argument("priority: must be an integer in [0, " +
+                                          std::to_string(kMaxPriority) + "]");
+            }
             Term& t = p.problem.AddGoal(goal, weight, name);
             if (position_tolerance) t.position_tolerance = *position_tolerance;
             if (rotation_tolerance) t.rotation_tolerance = *rotation_tolerance;
+            if (priority) t.priority = *priority;
             return t.name;
           },
           py::arg("goal"), py::arg("weight") = 1.0, py::arg("name") = "",
           py::arg("position_tolerance") = py::none(), py::arg("rotation_tolerance") = py::none(),
+          py::arg("priority") = py::none(),
           "Adds a soft goal with weight >= 0; returns the term's name. Per-goal tolerances "
-          "(m, rad) override the solver options'.")
+          "(m, rad) override the solver options'. priority: the level (0 = most important; "
+          "None = automatic: goals 0, preferences 1); with SolverOptions.priorities = "
+          "'lexicographic' (the default) level k is minimised only among the minimisers of the "
+          "levels above, and weights matter only inside a level.")
       .def(
           "add_hard",
           [](PyProblem& p, std::shared_ptr<Objective> goal, double tolerance,

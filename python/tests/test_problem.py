@@ -94,8 +94,14 @@ def test_seed(panda, rng):
     p = reach_problem(panda, q_t)
     p.seed = q_t
     assert np.array_equal(p.seed, q_t)
-    res = ikopt.solve(p)
+    # One weighted sum: a seed that meets the goal is the answer.
+    res = ikopt.solve(p, options=ikopt.SolverOptions(priorities="weighted"))
     assert res.converged and np.allclose(res.q, q_t, atol=1e-4)
+    # Lexicographic: the pose stays met, the posture then moves the arm along its self-motion.
+    res = ikopt.solve(p)
+    assert res.converged and res.restarts == 0 and res.levels[1].iterations > 0
+    assert np.allclose(panda.frame_pose(res.q, "panda_link8"), panda.frame_pose(q_t, "panda_link8"),
+                       atol=1e-5)
 
 
 def test_solve_batch_equals_serial_for_any_thread_count(panda, rng):
@@ -196,3 +202,39 @@ def test_several_solutions(panda):
     assert np.array_equal(res.solutions[0], res.q)
     for s in res.solutions:
         assert np.allclose(panda.frame_pose(s, "panda_link8")[:3, 3], [0.4, 0.1, 0.5], atol=1e-5)
+
+
+def test_priorities_levels_and_weights(panda, rng):
+    """Lexicographic priorities (the default): a posture preference at level 1 never moves the
+    pose, whatever its weight; the answer is the same for every weight; 'weighted' is the old
+    single sum, where a heavy posture pulls the pose off."""
+    q_t = random_q(panda, rng)
+    answers = []
+    for w in (1e-6, 1.0, 1e3):
+        p = reach_problem(panda, q_t, posture_weight=w)
+        res = ikopt.solve(p, options=ikopt.SolverOptions(max_restarts=50, seed=1))
+        assert res.converged, res.message
+        assert res.position_error < 1e-5 and res.rotation_error < 1e-5
+        assert [t.level for t in res.terms] == [0, 1]
+        assert [lv.level for lv in res.levels] == [0, 1]
+        assert res.levels[0].has_goals and not res.levels[1].has_goals
+        assert res.levels[1].converged
+        answers.append(res.q)
+    assert np.max(np.abs(answers[0] - answers[2])) < 1e-6
+    p = reach_problem(panda, q_t, posture_weight=1.0)
+    o = ikopt.SolverOptions(max_restarts=2, seed=1, priorities="weighted")
+    assert o.priorities == "weighted"
+    res = ikopt.solve(p, options=o)
+    assert not res.converged and len(res.levels) == 1
+    # An explicit level: the posture above the pose turns the pose into a mere preference's
+    # follower (it is minimised only among the rest poses: the rest pose itself).
+    p = ikopt.Problem(panda)
+    p.add(ikopt.PoseGoal(panda, "panda_link8", panda.frame_pose(q_t, "panda_link8")), priority=1)
+    p.add(ikopt.PostureGoal(panda, rest=panda.mid_configuration()), priority=0)
+    res = ikopt.solve(p, options=ikopt.SolverOptions(max_restarts=0))
+    assert [t.level for t in res.terms] == [1, 0]
+    assert np.allclose(res.q, panda.mid_configuration(), atol=1e-9)
+    with pytest.raises(ValueError, match="priority"):
+        p.add(ikopt.PostureGoal(panda, rest=panda.mid_configuration()), priority=-1)
+    with pytest.raises(ValueError, match="priorities"):
+        ikopt.SolverOptions(priorities="strict")
