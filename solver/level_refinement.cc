@@ -135,6 +135,82 @@ bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag) {
   return true;
 }
 
+// The null-space form, on matrices of at most N rows and columns (N = Eigen::Dynamic: any
+// size). Arms (≤ kSmall variables and rows) run it on stack storage: no heap allocation in the
+// factorisations and products, which dominated its cost.
+constexpr int kSmall = 16;
+
+template <int N>
+Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bool use_c,
+                   const Eigen::VectorXd& rl_in, const Eigen::VectorXd& h_in,
+                   const Eigen::MatrixXd& M_in, double mu) {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+  const Mat Jl = Jl_in, M = M_in;
+  const Vec rl = rl_in, h = h_in;
+  Mat C;
+  if (use_c) C = C_in;
+  Step out;
+  const int nf = static_cast<int>(Jl.cols());
+  const int p = static_cast<int>(M.rows());
+  Mat Q;
+  Eigen::ColPivHouseholderQR<Mat> qr;
+  int rank = 0;
+  Vec dh = Vec::Zero(nf);
+  if (p > 0) {
+    qr.setThreshold(1e-10);
+    qr.compute(M.transpose());
+    rank = static_cast<int>(qr.rank());
+    Q = qr.householderQ();
+    if (rank > 0) {
+      const Vec ph = qr.colsPermutation().transpose() * h;
+      const Vec w = qr.matrixR()
+                                    .topLeftCorner(rank, rank)
+                                    .transpose()
+                                    .template triangularView<Eigen::Lower>()
+                                    .solve(-ph.head(rank));
+      dh.noalias() = Q.leftCols(rank) * w;
+    }
+  }
+  const int nz = nf - rank;
+  const Vec g = Jl.transpose() * (rl + Jl * dh);
+  out.lambda = Eigen::VectorXd::Zero(p);
+  if (nz == 0) {  // the levels above leave no freedom
+    out.delta = dh;
+    out.ok = dh.allFinite();
+    return out;
+  }
+  Mat Z;
+  if (p > 0) {
+    Z = Q.rightCols(nz);
+  } else {
+    Z = Mat::Identity(nf, nf);
+  }
+  const Vec gz = Z.transpose() * g;
+  out.projected_gradient = gz.cwiseAbs().maxCoeff();
+  const Mat JZ = Jl * Z;
+  Mat Hz = JZ.transpose() * JZ;
+  if (use_c) Hz.noalias() += Z.transpose() * C * Z;
+  Hz.diagonal().array() += mu;
+  Eigen::LLT<Mat> llt(Hz);
+  if (llt.info() != Eigen::Success) return out;
+  const Vec step = -(Z * llt.solve(gz));
+  if (rank > 0) {
+    Vec g_model = g + Jl.transpose() * (Jl * step);
+    if (use_c) g_model.noalias() += C * step;
+    const Vec w = qr.matrixR()
+                                  .topLeftCorner(rank, rank)
+                                  .template triangularView<Eigen::Upper>()
+                                  .solve(-(Q.leftCols(rank).transpose() * g_model));
+    Vec lp = Vec::Zero(p);
+    lp.head(rank) = w;
+    out.lambda = Vec(qr.colsPermutation() * lp);
+  }
+  out.delta = dh + step;
+  out.ok = out.delta.allFinite() && out.lambda.allFinite();
+  return out;
+}
+
 Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
                const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
                double mu) {
@@ -162,62 +238,10 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     out.ok = out.delta.allFinite() && out.lambda.allFinite();
     return out;
   }
-  Eigen::MatrixXd Q;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
-  int rank = 0;
-  Eigen::VectorXd dh = Eigen::VectorXd::Zero(nf);
-  if (p > 0) {
-    qr.setThreshold(1e-10);
-    qr.compute(M.transpose());
-    rank = static_cast<int>(qr.rank());
-    Q = qr.householderQ();
-    if (rank > 0) {
-      const Eigen::VectorXd ph = qr.colsPermutation().transpose() * h;
-      const Eigen::VectorXd w = qr.matrixR()
-                                    .topLeftCorner(rank, rank)
-                                    .transpose()
-                                    .triangularView<Eigen::Lower>()
-                                    .solve(-ph.head(rank));
-      dh.noalias() = Q.leftCols(rank) * w;
-    }
+  if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {
+    return NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
   }
-  const int nz = nf - rank;
-  const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
-  out.lambda = Eigen::VectorXd::Zero(p);
-  if (nz == 0) {  // the levels above leave no freedom
-    out.delta = dh;
-    out.ok = dh.allFinite();
-    return out;
-  }
-  Eigen::MatrixXd Z;
-  if (p > 0) {
-    Z = Q.rightCols(nz);
-  } else {
-    Z = Eigen::MatrixXd::Identity(nf, nf);
-  }
-  const Eigen::VectorXd gz = Z.transpose() * g;
-  out.projected_gradient = gz.cwiseAbs().maxCoeff();
-  const Eigen::MatrixXd JZ = Jl * Z;
-  Eigen::MatrixXd Hz = JZ.transpose() * JZ;
-  if (use_c) Hz.noalias() += Z.transpose() * C * Z;
-  Hz.diagonal().array() += mu;
-  Eigen::LLT<Eigen::MatrixXd> llt(Hz);
-  if (llt.info() != Eigen::Success) return out;
-  const Eigen::VectorXd step = -(Z * llt.solve(gz));
-  if (rank > 0) {
-    Eigen::VectorXd g_model = g + Jl.transpose() * (Jl * step);
-    if (use_c) g_model.noalias() += C * step;
-    const Eigen::VectorXd w = qr.matrixR()
-                                  .topLeftCorner(rank, rank)
-                                  .triangularView<Eigen::Upper>()
-                                  .solve(-(Q.leftCols(rank).transpose() * g_model));
-    Eigen::VectorXd lp = Eigen::VectorXd::Zero(p);
-    lp.head(rank) = w;
-    out.lambda = qr.colsPermutation() * lp;
-  }
-  out.delta = dh + step;
-  out.ok = out.delta.allFinite() && out.lambda.allFinite();
-  return out;
+  return NullSpaceStep<Eigen::Dynamic>(Jl, C, use_c, rl, h, M, mu);
 }
 
 }  // namespace
