@@ -7,12 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "io/goal_file.h"
 #include "io/urdf_loader.h"
 #include "objectives/pose_goal.h"
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
+#include "solver/batch.h"
 #include "solver/solver.h"
 #include "tests/support/test_support.h"
 
@@ -77,6 +79,52 @@ TEST(Priorities, PostureOfAnyWeightNeverDisturbsThePose) {
       EXPECT_LE((r.q - q_first).cwiseAbs().maxCoeff(), 1e-6);
     }
   }
+}
+
+TEST(Priorities, EveryBackendSolvesLevelZeroThenTheSameRefinement) {
+  // The attempts see level 0 only, whichever backend runs them; the refinement is shared.
+  GoalFile g = PandaReach(1.0);
+  const SolveResult lm = MakeSolver("lm")->Solve(g.problem, g.options);
+  ASSERT_TRUE(lm.converged()) << lm.message;
+  const double posture = TermNamed(lm, "rest").residual.squaredNorm();
+  for (const char* name : {"ceres", "nlopt", "dls", "sdls"}) {
+    SCOPED_TRACE(name);
+    const SolveResult r = MakeSolver(name)->Solve(g.problem, g.options);
+    ASSERT_TRUE(r.converged()) << r.message;
+    EXPECT_EQ(r.restarts, 0);
+    EXPECT_LE(TermNamed(r, "reach").error.position, 1e-6);
+    EXPECT_NEAR(TermNamed(r, "rest").residual.squaredNorm(), posture, 1e-6 * posture);
+    EXPECT_LE((r.q - lm.q).cwiseAbs().maxCoeff(), 1e-5);
+  }
+}
+
+TEST(Priorities, BatchesAreIdenticalForAnyThreadCount) {
+  // Determinism: random pose targets with a level-1 posture, 1 and 2 threads, bit for bit.
+  const auto sk = DefaultPanda();
+  Kinematics kin(*sk);
+  std::mt19937_64 rng(7);
+  std::vector<Problem> problems;
+  for (int i = 0; i < 40; ++i) {
+    kin.Update(testing::RandomConfiguration(*sk, rng));
+    const FrameId tip = sk->GetFrame("panda_link8");
+    Problem p(sk);
+    p.AddGoal(std::make_shared<PoseGoal>(*sk, tip, kin.FramePose(tip)), 1.0, "tip");
+    p.AddGoal(std::make_shared<PostureGoal>(*sk, sk->MidConfiguration(),
+                                            Eigen::VectorXd::Ones(sk->num_dofs())),
+              1.0, "posture");
+    problems.push_back(std::move(p));
+  }
+  SolverOptions o;
+  o.max_restarts = 20;
+  const std::vector<SolveResult> one = SolveBatch(problems, o, "default", 1);
+  const std::vector<SolveResult> two = SolveBatch(problems, o, "default", 2);
+  int refined = 0;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    EXPECT_EQ(one[i].q, two[i].q) << i;
+    EXPECT_EQ(one[i].iterations, two[i].iterations) << i;
+    if (one[i].levels.size() == 2 && one[i].levels[1].iterations > 0) ++refined;
+  }
+  EXPECT_GT(refined, 30);
 }
 
 TEST(Priorities, WeightedModeIsTheOldSingleSum) {
