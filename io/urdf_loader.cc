@@ -3,7 +3,10 @@
 
 #include <console_bridge/console.h>
 
+#include <pthread.h>
+
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -29,6 +32,38 @@ class CapturingHandler : public console_bridge::OutputHandler {
 std::mutex& ParseMutex() {
   static std::mutex m;
   return m;
+}
+
+// urdfdom walks the link tree recursively (parsing, and again when the model is destroyed), so
+// a deep chain overflows a default 8 MiB stack: 200 000 serial joints crashed it with SIGSEGV.
+// The parse, the conversion and the model's destruction therefore run on a thread whose stack
+// grows with the number of joints. std::thread cannot size its stack, so this is POSIX threads
+// directly (what std::thread wraps here).
+constexpr long long kMaxJoints = 1000000;                   // beyond: refused, see below
+constexpr size_t kStackBase = size_t{8} << 20;              // 8 MiB
+constexpr size_t kStackPerJoint = 1024;                     // bytes per joint, measured need < 100
+
+bool RunWithStack(size_t stack_bytes, const std::function<void()>& work) {
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) return false;
+  bool ok = pthread_attr_setstacksize(&attr, stack_bytes) == 0;
+  pthread_t thread;
+  auto trampoline = [](void* arg) -> void* {
+    (*static_cast<const std::function<void()>*>(arg))();
+    return nullptr;
+  };
+  ok = ok && pthread_create(&thread, &attr, trampoline,
+                            const_cast<std::function<void()>*>(&work)) == 0;
+  pthread_attr_destroy(&attr);
+  if (ok) pthread_join(thread, nullptr);
+  return ok;
+}
+
+// An upper bound of the number of joints: the "<joint" tags of the text.
+long long CountJointTags(const std::string& xml) {
+  long long n = 0;
+  for (size_t i = xml.find("<joint"); i != std::string::npos; i = xml.find("<joint", i + 6)) ++n;
+  return n;
 }
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
@@ -106,10 +141,17 @@ Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string&
 
 Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& source_name,
                                   const UrdfOptions& options) {
-  urdf::ModelInterfaceSharedPtr model;
-  std::string messages;
-  {
-    std::lock_guard<std::mutex> lock(ParseMutex());
+  const long long joints = CountJointTags(xml);
+  if (joints > kMaxJoints) {
+    return Expected<Skeleton>::Error(source_name + ": " + std::to_string(joints) +
+                                     " <joint> elements: more than the " +
+                                     std::to_string(kMaxJoints) + " ikopt loads");
+  }
+  Expected<Skeleton> result = Expected<Skeleton>::Error(source_name + ": not loaded");
+  std::lock_guard<std::mutex> lock(ParseMutex());
+  const auto work = [&] {
+    urdf::ModelInterfaceSharedPtr model;
+    std::string messages;
     CapturingHandler handler;
     console_bridge::useOutputHandler(&handler);
     try {
@@ -120,12 +162,24 @@ Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& sou
     }
     console_bridge::restorePreviousOutputHandler();
     messages = handler.messages;
+    if (!model) {
+      result = Expected<Skeleton>::Error(
+          source_name + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
+      return;
+    }
+    try {
+      result = Convert(*model, source_name, options);
+    } catch (const std::exception& e) {
+      result = Expected<Skeleton>::Error(source_name + ": " + e.what());
+    }
+    model.reset();  // urdfdom's recursive destruction, on this stack too
+  };
+  const size_t stack = kStackBase + static_cast<size_t>(joints) * kStackPerJoint;
+  if (!RunWithStack(stack, work)) {
+    return Expected<Skeleton>::Error(source_name + ": cannot start the parser thread (" +
+                                     std::to_string(stack >> 20) + " MiB stack)");
   }
-  if (!model) {
-    return Expected<Skeleton>::Error(
-        source_name + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
-  }
-  return Convert(*model, source_name, options);
+  return result;
 }
 
 Expected<Skeleton> LoadUrdfFile(const std::string& path, const UrdfOptions& options) {
