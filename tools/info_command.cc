@@ -13,22 +13,34 @@
 namespace ikopt::cli {
 namespace {
 
-// Depth of each joint in the tree (0: its parent is the root link).
+// Depth of each joint in the tree (0: its parent is the root link), memoised so that a chain of
+// n joints costs O(n), not O(n²).
 std::vector<int> JointDepths(const Skeleton& sk) {
   std::vector<int> joint_of_child(sk.num_frames(), -1);
   for (int j = 0; j < sk.num_joints(); ++j) {
     joint_of_child[sk.joint(JointId{j}).child_frame.value] = j;
   }
-  std::vector<int> depth(sk.num_joints(), 0);
+  std::vector<int> depth(sk.num_joints(), -1);
+  std::vector<int> path;
   for (int j = 0; j < sk.num_joints(); ++j) {
-    int d = 0;
-    for (int p = joint_of_child[sk.joint(JointId{j}).parent_frame.value]; p >= 0;
-         p = joint_of_child[sk.joint(JointId{p}).parent_frame.value]) {
-      ++d;
+    path.clear();
+    int p = j;
+    while (p >= 0 && depth[p] < 0) {
+      path.push_back(p);
+      p = joint_of_child[sk.joint(JointId{p}).parent_frame.value];
     }
-    depth[j] = d;
+    int d = p >= 0 ? depth[p] : -1;
+    for (auto it = path.rbegin(); it != path.rend(); ++it) depth[*it] = ++d;
   }
   return depth;
+}
+
+// The tree print's indentation: two spaces a level up to kMaxIndent levels; deeper joints
+// carry their depth instead, so the text stays linear in the number of joints.
+constexpr int kMaxIndent = 24;
+std::string Indented(int depth, const std::string& name) {
+  if (depth <= kMaxIndent) return std::string(2 * depth, ' ') + name;
+  return std::string(2 * kMaxIndent, ' ') + "[depth " + std::to_string(depth) + "] " + name;
 }
 
 void PrintInfo(const ModelOptions& options) {
@@ -45,13 +57,14 @@ void PrintInfo(const ModelOptions& options) {
             << "total DOF:  " << sk.num_dofs() << '\n'
             << "total mass: " << FormatFixed(sk.TotalMass(), 3) << " kg\n\n";
 
-  // Joints in tree (depth-first) order, indented by depth; one row per DOF they own.
+  // Joints in tree (depth-first) order, indented by depth (up to kMaxIndent levels); one row
+  // per DOF they own.
   std::cout << "joints (tree order; limits in rad for rotations, m for translations):\n";
   TextTable joints({"joint", "type", "parent -> child", "dof", "lower", "upper", "unit", "note"});
   const std::vector<int> depth = JointDepths(sk);
   for (int j = 0; j < sk.num_joints(); ++j) {
     const JointInfo& ji = sk.joint(JointId{j});
-    const std::string name = std::string(2 * depth[j], ' ') + ji.name;
+    const std::string name = Indented(depth[j], ji.name);
     const std::string link =
         sk.frame(ji.parent_frame).name + " -> " + sk.frame(ji.child_frame).name;
     const std::string type = JointTypeName(ji.type);
