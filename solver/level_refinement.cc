@@ -309,6 +309,10 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     ev.set_active_levels(l + 1);
     const int b0 = ev.level_begin(l), ml = ev.level_begin(l + 1) - b0;
     HeldRows rows(ev, l), at_try(ev, l);
+    std::vector<int> F, keep, Fc;  // free sets (reused: no allocation per iteration)
+    F.reserve(k);
+    keep.reserve(k);
+    Fc.reserve(k);
     Eigen::VectorXd x = out.x, r_try, x_try;
     Eigen::MatrixXd J_try;
     // (r, J) at x over levels ≤ l: the first level reuses the evaluation of the references.
@@ -370,8 +374,8 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       const Eigen::VectorXd rl = r.segment(b0, ml);
       const Eigen::VectorXd g_all = Jl_all.transpose() * rl;
       // Free set: everything, less the variables at a bound that the step pushes out of it.
-      std::vector<int> F;
-      for (int i = 0; i < k; ++i) F.push_back(i);
+      F.resize(k);
+      for (int i = 0; i < k; ++i) F[i] = i;
       Eigen::VectorXd delta;
       bool ok = false;
       Eigen::MatrixXd M, Jl;
@@ -400,7 +404,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         delta = st.delta;
         lambda_full = st.lambda;
         pg = st.projected_gradient;
-        std::vector<int> keep;
+        keep.clear();
         for (size_t a = 0; a < F.size(); ++a) {
           const int i = F[a];
           const bool out_lo = x[i] <= lo[i] && delta[a] < 0.0;
@@ -453,7 +457,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       for (int c = 0; c < kCorrections && !is_held; ++c) {
         // Second-order correction from the trial point, on its non-bound variables.
         if (!at_try.Build(x_try, r_try, J_try)) break;
-        std::vector<int> Fc;
+        Fc.clear();
         for (int i = 0; i < k; ++i) {
           if (x_try[i] > lo[i] && x_try[i] < hi[i]) Fc.push_back(i);
         }
@@ -531,7 +535,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     };
     for (int c = 0; c < 3 && !out.numerical && drifted(r); ++c) {
       const double hn = rows.h().norm();
-      std::vector<int> Fc;
+      Fc.clear();
       for (int i = 0; i < k; ++i) {
         if (x[i] > lo[i] && x[i] < hi[i]) Fc.push_back(i);
       }

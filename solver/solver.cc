@@ -282,12 +282,13 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
                               result.status == SolveStatus::kIterationLimit;
       if (have_point) {
         const Eigen::VectorXd q_level0 = result.q;
-        const bool level0_feasible = ev.Feasible(q_level0, &probe, 1);
+        // Converged: level 0 (with the hard terms and constraints) holds at q_level0.
+        const bool level0_feasible = result.status == SolveStatus::kConverged;
         const LevelRefinement ref = RefineLevels(ev, ev.Reduce(result.q), budget);
         result.q = ev.Full(ref.x);
         // The refinement holds the levels above by construction; should it ever fail to (a
         // restoration that could not converge), the level-0 answer stands unrefined.
-        if (level0_feasible && !ev.Feasible(result.q, &probe, 1)) {
+        if (level0_feasible && !ev.Feasible(result.q, nullptr, 1)) {
           result.q = q_level0;
           result.message += "; the refinement of the lower levels was undone (it lost level 0)";
         }
