@@ -43,12 +43,18 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# collision/: mesh files (assimp) reduced to convex hulls (reentrant qhull); both private.
+find_package(assimp REQUIRED)
+find_package(Qhull REQUIRED)
+# io/collision_loader.cc: SRDF files (TinyXML, which urdfdom already uses).
+find_path(IKOPT_TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+find_library(IKOPT_TINYXML_LIBRARY tinyxml REQUIRED)
 
 set(IKOPT_WARNINGS -Wall -Wextra -Wpedantic)
 
 # ---- the library --------------------------------------------------------------------------
 # One concept per file; each module folder contributes its sources.
-set(IKOPT_MODULES common skeleton objectives constraints solver character render io)
+set(IKOPT_MODULES common skeleton collision objectives constraints solver character render io)
 set(IKOPT_SOURCES "")
 set(IKOPT_HEADERS "")
 foreach(m ${IKOPT_MODULES})
@@ -79,7 +85,8 @@ target_include_directories(ikopt PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ikopt>)
 target_link_libraries(ikopt PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres NLopt::nlopt urdfdom::urdfdom_model console_bridge::console_bridge
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r ${IKOPT_TINYXML_LIBRARY})
+target_include_directories(ikopt SYSTEM PRIVATE ${IKOPT_TINYXML_INCLUDE_DIR})
 target_compile_options(ikopt PRIVATE ${IKOPT_WARNINGS})
 set_target_properties(ikopt PROPERTIES EXPORT_NAME ikopt)
 if(IKOPT_SANITIZE)
@@ -95,6 +102,8 @@ include(CMakePackageConfigHelpers)
 set(IKOPT_PUBLIC_HEADERS
   common/expected.h
   skeleton/ids.h skeleton/skeleton.h skeleton/kinematics.h
+  collision/shape.h collision/distance.h collision/collision_model.h collision/link_distance.h
+  collision/allowed_pairs.h collision/mesh_hull.h
   objectives/objective.h objectives/frame_goal.h objectives/check.h objectives/so3.h
   objectives/jacobian_ops.h
   objectives/gradient_check.h objectives/autodiff_goal.h objectives/convex_hull.h
@@ -103,6 +112,7 @@ set(IKOPT_PUBLIC_HEADERS
   objectives/line_goal.h objectives/plane_goal.h objectives/half_space_goal.h
   objectives/distance_goal.h objectives/banded_goal.h objectives/support_polygon_goal.h
   objectives/posture_goal.h objectives/smoothness_goal.h objectives/joint_limit_avoidance_goal.h
+  objectives/collision_goal.h
   constraints/joint_bounds.h constraints/linear_constraints.h
   solver/problem.h solver/solver_options.h solver/solve_result.h solver/solver.h
   solver/solver_names.h solver/batch.h solver/local_solver.h solver/problem_evaluator.h
@@ -113,7 +123,8 @@ set(IKOPT_PUBLIC_HEADERS
   render/svg.h render/stick_figure.h render/solve_picture.h render/motion_edit_picture.h
   render/plot_colors.h render/line_plot.h render/bar_chart.h
   io/urdf_loader.h io/default_model.h io/bvh.h io/bvh_limits.h io/goal_file.h
-  io/animation_file.h io/animation_stats.h io/atomic_file.h io/mass_table_file.h)
+  io/animation_file.h io/animation_stats.h io/atomic_file.h io/mass_table_file.h
+  io/collision_loader.h)
 set(IKOPT_INTERNAL_HEADERS "")
 foreach(h ${IKOPT_HEADERS})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})

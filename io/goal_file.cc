@@ -13,8 +13,11 @@
 
 #include "io/json_document.h"
 #include "io/json_fields.h"
+#include "collision/mesh_hull.h"
+#include <filesystem>
 #include "objectives/aim_goal.h"
 #include "objectives/banded_goal.h"
+#include "objectives/collision_goal.h"
 #include "objectives/direction_goal.h"
 #include "objectives/distance_goal.h"
 #include "objectives/half_space_goal.h"
@@ -65,6 +68,7 @@ Eigen::Vector3d OptionalVec3(const json& obj, const std::string& path, const cha
 struct Context {
   const Skeleton& skeleton;
   const Problem& problem;  // bounds and seed are read before the goals
+  const GoalFileOptions* options = nullptr;  // collision model, goal-file folder
 };
 
 FrameId Frame(const Context& cx, const json& obj, const std::string& path, const char* key) {
@@ -398,6 +402,129 @@ ObjectivePtr ParseJointLimitAvoidance(const Context& cx, const json& g, const st
       k ? Positive(*k, Sub(path, "stiffness")) : 1.0, names);
 }
 
+// ---- collision (objectives/collision_goal.h) -------------------------------------------------
+// An obstacle: {"shape": sphere|box|capsule|cylinder|half_space|mesh, "name", "link", sizes,
+// "position" or "pose"}; half_space: "normal" and "offset" ({x : n̂ᵀx ≤ offset}, n̂ = n/|n|).
+CollisionObstacle ParseObstacle(const Context& cx, const json& o, const std::string& path,
+                                int index) {
+  RequireObject(o, path);
+  const std::string shape = String(Required(o, path, "shape"), Sub(path, "shape"));
+  const std::initializer_list<const char*> common = {"shape", "name", "link", "comment"};
+  CollisionObstacle ob;
+  ob.name = Find(o, "name") ? String(*Find(o, "name"), Sub(path, "name"))
+                            : "obstacle[" + std::to_string(index) + "]";
+  auto placement = [&]() {
+    const json* pos = Find(o, "position");
+    const json* pose = Find(o, "pose");
+    if (pos && pose) Fail(path, "give position or pose, not both");
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    if (pos) X.translation() = Vec3(*pos, Sub(path, "position"));
+    if (pose) X = Pose(*pose, Sub(path, "pose"), true);
+    return X;
+  };
+  if (shape == "sphere") {
+    CheckKeys(o, path, {"radius", "position", "pose"}, common);
+    ob.shape = Shape::Sphere(Positive(Required(o, path, "radius"), Sub(path, "radius")));
+    ob.X_PS = placement();
+  } else if (shape == "box") {
+    CheckKeys(o, path, {"size", "position", "pose"}, common);
+    const std::string sp = Sub(path, "size");
+    const json& size = Required(o, path, "size");
+    if (!size.is_array() || size.size() != 3) Fail(sp, "expected 3 numbers");
+    Eigen::Vector3d v;
+    for (int k = 0; k < 3; ++k) v[k] = Positive(size[k], Index(sp, k));
+    ob.shape = Shape::Box(v);
+    ob.X_PS = placement();
+  } else if (shape == "capsule" || shape == "cylinder") {
+    CheckKeys(o, path, {"radius", "length", "position", "pose"}, common);
+    const double r = Positive(Required(o, path, "radius"), Sub(path, "radius"));
+    const double len = shape == "capsule"
+                           ? NonNegative(Required(o, path, "length"), Sub(path, "length"))
+                           : Positive(Required(o, path, "length"), Sub(path, "length"));
+    ob.shape = shape == "capsule" ? Shape::Capsule(r, len) : Shape::Cylinder(r, len);
+    ob.X_PS = placement();
+  } else if (shape == "half_space") {
+    CheckKeys(o, path, {"normal", "offset"}, common);
+    if (Find(o, "link")) Fail(Sub(path, "link"), "a half space cannot be attached to a link");
+    const std::string np = Sub(path, "normal");
+    const Eigen::Vector3d n = Vec3(Required(o, path, "normal"), np);
+    if (!(n.norm() > 1e-12)) Fail(np, "zero-length normal");
+    const Eigen::Vector3d z = n.normalized();
+    const double offset = Find(o, "offset") ? Number(*Find(o, "offset"), Sub(path, "offset")) : 0.0;
+    ob.shape = Shape::HalfSpace();
+    ob.X_PS.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), z)
+                           .toRotationMatrix();
+    ob.X_PS.translation() = offset * z;
+  } else if (shape == "mesh") {
+    CheckKeys(o, path, {"file", "scale", "position", "pose"}, common);
+    const std::string fp = Sub(path, "file");
+    std::filesystem::path file(String(Required(o, path, "file"), fp));
+    if (file.is_relative() && cx.options && !cx.options->base_dir.empty()) {
+      file = std::filesystem::path(cx.options->base_dir) / file;
+    }
+    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+    if (const json* sc = Find(o, "scale")) {
+      const std::string sp = Sub(path, "scale");
+      if (!sc->is_array() || sc->size() != 3) Fail(sp, "expected 3 numbers");
+      for (int k = 0; k < 3; ++k) scale[k] = Positive((*sc)[k], Index(sp, k));
+    }
+    auto hull = LoadMeshHull(file.string(), scale);
+    if (!hull.ok()) Fail(fp, hull.error());
+    ob.shape = *hull;
+    ob.X_PS = placement();
+  } else {
+    Fail(Sub(path, "shape"), "unknown shape " + Quote(shape) +
+                                 " (known: sphere, box, capsule, cylinder, half_space, mesh)");
+  }
+  if (const json* l = Find(o, "link")) {
+    const std::string lp = Sub(path, "link");
+    const std::string name = String(*l, lp);
+    const auto f = cx.skeleton.FindFrame(name);
+    if (!f) Fail(lp, "unknown link " + Quote(name));
+    ob.link = *f;
+  }
+  return ob;
+}
+
+ObjectivePtr ParseCollision(const Context& cx, const json& g, const std::string& path,
+                            std::initializer_list<const char*> common) {
+  CheckKeys(g, path, {"self", "margin", "smoothing", "obstacles", "ignore_pairs"}, common);
+  if (!cx.options || !cx.options->collision_model) {
+    Fail(path, "the model has no collision geometry loaded (collision goals need a URDF with "
+               "<collision> elements)");
+  }
+  CollisionGoalOptions opt;
+  if (const json* v = Find(g, "self")) opt.self = Bool(*v, Sub(path, "self"));
+  if (const json* v = Find(g, "margin")) opt.margin = NonNegative(*v, Sub(path, "margin"));
+  if (const json* v = Find(g, "smoothing")) opt.smoothing = Positive(*v, Sub(path, "smoothing"));
+  if (const json* obs = Find(g, "obstacles")) {
+    const std::string op = Sub(path, "obstacles");
+    if (!obs->is_array()) Fail(op, "expected an array of obstacles");
+    for (size_t k = 0; k < obs->size(); ++k) {
+      opt.obstacles.push_back(ParseObstacle(cx, (*obs)[k], Index(op, k), static_cast<int>(k)));
+    }
+  }
+  if (const json* ip = Find(g, "ignore_pairs")) {
+    const std::string pp = Sub(path, "ignore_pairs");
+    if (!ip->is_array()) Fail(pp, "expected an array of [name, name] pairs");
+    for (size_t k = 0; k < ip->size(); ++k) {
+      const std::string kp = Index(pp, k);
+      const json& pair = (*ip)[k];
+      if (!pair.is_array() || pair.size() != 2) Fail(kp, "expected [name, name]");
+      std::string names[2];
+      for (int e = 0; e < 2; ++e) {
+        names[e] = String(pair[e], Index(kp, e));
+        bool known = cx.skeleton.FindFrame(names[e]).has_value();
+        for (const auto& o : opt.obstacles) known |= o.name == names[e];
+        if (!known) Fail(Index(kp, e), "unknown link or obstacle " + Quote(names[e]));
+      }
+      opt.ignore_pairs.emplace_back(names[0], names[1]);
+    }
+  }
+  return std::make_shared<CollisionGoal>(cx.skeleton, cx.options->collision_model,
+                                         cx.options->allowed, std::move(opt));
+}
+
 struct GoalTypeEntry {
   const char* name;
   GoalParser parse;
@@ -408,6 +535,7 @@ struct GoalTypeEntry {
 const GoalTypeEntry kGoalTypes[] = {
     {"aim", ParseAim},
     {"banded", ParseBanded},
+    {"collision", ParseCollision},
     {"direction", ParseDirection},
     {"distance", ParseDistance},
     {"half_space", ParseHalfSpace},
@@ -610,8 +738,14 @@ void ParseGoals(const json& goals, const Context& cx, Problem* p) {
 
 Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string& source_name,
                                  std::shared_ptr<const Skeleton> skeleton) {
+  return ParseGoalFile(json_text, source_name, std::move(skeleton), GoalFileOptions{});
+}
+
+Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string& source_name,
+                                 std::shared_ptr<const Skeleton> skeleton,
+                                 const GoalFileOptions& options) {
   if (!skeleton) return Expected<GoalFile>::Error(source_name + ": no skeleton given");
-  return ReadJson<GoalFile>(json_text, source_name, [&skeleton](const JsonDocument& doc) {
+  return ReadJson<GoalFile>(json_text, source_name, [&skeleton, &options](const JsonDocument& doc) {
     const json& root = doc.root();
     CheckKeys(root, "",
               {"goals", "bounds", "locked", "linear_constraints", "seed", "solver", "comment",
@@ -630,7 +764,7 @@ Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string
     if (const json* j = Find(root, "linear_constraints")) {
       ParseLinear(*j, "linear_constraints", sk, &p);
     }
-    const Context cx{sk, p};
+    const Context cx{sk, p, &options};
     if (const json* j = Find(root, "seed")) p.set_seed(DofVector(cx, *j, "seed", p.seed()));
     if (const json* j = Find(root, "solver")) ParseSolver(*j, "solver", &out);
     ParseGoals(Required(root, "", "goals"), cx, &p);
@@ -639,9 +773,18 @@ Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string
 }
 
 Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const Skeleton> skeleton) {
+  return ReadGoalFile(path, std::move(skeleton), GoalFileOptions{});
+}
+
+Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const Skeleton> skeleton,
+                                const GoalFileOptions& options) {
   Expected<std::string> text = ReadJsonText(path);
   if (!text.ok()) return Expected<GoalFile>::Error(text.error());
-  return ParseGoalFile(*text, path, std::move(skeleton));
+  GoalFileOptions with_dir = options;
+  if (with_dir.base_dir.empty()) {
+    with_dir.base_dir = std::filesystem::path(path).parent_path().string();
+  }
+  return ParseGoalFile(*text, path, std::move(skeleton), with_dir);
 }
 
 std::vector<std::string> GoalFileGoalTypes() {

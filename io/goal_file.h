@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "collision/allowed_pairs.h"
+#include "collision/collision_model.h"
 #include "common/expected.h"
 #include "solver/problem.h"
 #include "solver/solve_result.h"
@@ -35,11 +37,27 @@ struct GoalFile {
   std::string solver = "default";  ///< "solver.name" (a name MakeSolver accepts)
 };
 
+/// Inputs of a goal file besides the skeleton: the collision geometry and allowed pairs that a
+/// "collision" goal checks (io/collision_loader.h loads them), and the folder that relative mesh
+/// obstacle files resolve against (ReadGoalFile: the goal file's folder when left empty).
+struct GoalFileOptions {
+  std::shared_ptr<const CollisionModel> collision_model;
+  AllowedCollisionMatrix allowed;
+  std::string base_dir;
+};
+
 /// Reads a goal file for `skeleton` (non-null; frames and joints are resolved against it).
 Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const Skeleton> skeleton);
 /// Parses goal-file text; `source_name` stands for the file name in messages.
 Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string& source_name,
                                  std::shared_ptr<const Skeleton> skeleton);
+
+/// As above, with collision geometry (and a folder for mesh obstacles).
+Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const Skeleton> skeleton,
+                                const GoalFileOptions& options);
+Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string& source_name,
+                                 std::shared_ptr<const Skeleton> skeleton,
+                                 const GoalFileOptions& options);
 
 /// The "type" names the goal-file reader knows, sorted (one per goal class of objectives/).
 std::vector<std::string> GoalFileGoalTypes();

@@ -10,6 +10,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "io/default_model.h"
+#include "io/urdf_parse_mutex.h"
 
 namespace ikopt {
 namespace {
@@ -25,11 +26,6 @@ class CapturingHandler : public console_bridge::OutputHandler {
   }
   std::string messages;
 };
-
-std::mutex& ParseMutex() {
-  static std::mutex m;
-  return m;
-}
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -109,7 +105,7 @@ Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& sou
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {
-    std::lock_guard<std::mutex> lock(ParseMutex());
+    std::lock_guard<std::mutex> lock(UrdfParseMutex());
     CapturingHandler handler;
     console_bridge::useOutputHandler(&handler);
     try {

@@ -61,3 +61,12 @@ add_test(NAME layering.source_tree
 add_test(NAME layering.check_finds_violations
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering_test.py)
 set_tests_properties(layering.source_tree layering.check_finds_violations PROPERTIES LABELS unit)
+
+# Collision suites cross-check distances against FCL (a test-only dependency: the library
+# computes its distances itself).
+find_package(fcl REQUIRED)
+foreach(t collision_distance_test collision_model_test collision_goal_test)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE fcl)
+  endif()
+endforeach()

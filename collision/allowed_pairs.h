@@ -1,0 +1,75 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// AllowedCollisionMatrix: which pairs of links of a CollisionModel are NOT checked for self
+// collision, each with the reason it was disabled (the first reason given is kept):
+//   adjacent  the two links are joined by a moving joint (parent–child; links rigidly fixed to
+//             either side count as that side)
+//   rigid     the two links are welded together by fixed joints (one rigid body)
+//   never     no collision (d < 0) in any of N random configurations within the limits
+//   always    in collision in every one of the N configurations (as MoveIt's setup assistant)
+//   srdf      an SRDF <disable_collisions> entry
+//   user      an explicit ignore pair (goal file, API)
+// Every other pair of link entries (a < b) is checked.
+//
+// Random configurations: DOF with finite limits uniform in [lower, upper], unbounded ones in
+// [−π, π] (rotations) or [−1, 1] m (translations), from std::mt19937_64 seeded by `seed`, so the
+// result is reproducible.
+//
+// Thread-safety: immutable after construction except through the Disable* calls.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "collision/collision_model.h"
+#include "skeleton/skeleton.h"
+
+namespace ikopt {
+
+enum class DisableReason { kAdjacent, kRigid, kNever, kAlways, kSrdf, kUser };
+
+/// "adjacent", "rigid", "never", "always", "srdf", "user".
+const char* DisableReasonName(DisableReason reason);
+
+struct DisabledPair {
+  int a = -1, b = -1;  ///< link entries of the CollisionModel, a < b
+  DisableReason reason = DisableReason::kUser;
+};
+
+class AllowedCollisionMatrix {
+ public:
+  AllowedCollisionMatrix() = default;
+  explicit AllowedCollisionMatrix(int num_links) : num_links_(num_links) {}
+
+  int num_links() const { return num_links_; }
+  /// Disables pair (a, b) (order free). Keeps the first reason if already disabled. Throws
+  /// std::invalid_argument for an index out of range or a == b.
+  void Disable(int a, int b, DisableReason reason);
+  std::optional<DisableReason> Reason(int a, int b) const;
+  bool IsDisabled(int a, int b) const { return Reason(a, b).has_value(); }
+  /// Disabled pairs in the order they were disabled.
+  const std::vector<DisabledPair>& disabled() const { return disabled_; }
+  /// Pairs (a < b) that remain checked, ascending.
+  std::vector<std::pair<int, int>> CheckedPairs() const;
+
+ private:
+  int num_links_ = 0;
+  std::vector<DisabledPair> disabled_;
+};
+
+struct AllowedPairOptions {
+  bool adjacent = true;   ///< disable links joined by a moving joint
+  bool rigid = true;      ///< disable links welded by fixed joints
+  int samples = 1000;     ///< random configurations for never/always (0: skip sampling)
+  std::uint64_t seed = 0;
+};
+
+/// The topology and sampling rules above, for a model bound to `skeleton`.
+AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
+                                                const CollisionModel& model,
+                                                const AllowedPairOptions& options = {});
+
+}  // namespace ikopt
