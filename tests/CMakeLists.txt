@@ -70,3 +70,7 @@ foreach(t collision_distance_test collision_model_test collision_goal_test)
     target_link_libraries(${t} PRIVATE fcl)
   endif()
 endforeach()
+# The table demo reads the original meshes (assimp) to check them with FCL.
+if(TARGET collision_goal_test)
+  target_link_libraries(collision_goal_test PRIVATE assimp::assimp)
+endif()
