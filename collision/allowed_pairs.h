@@ -63,7 +63,11 @@ class AllowedCollisionMatrix {
 struct AllowedPairOptions {
   bool adjacent = true;   ///< disable links joined by a moving joint
   bool rigid = true;      ///< disable links welded by fixed joints
-  int samples = 1000;     ///< random configurations for never/always (0: skip sampling)
+  /// Random configurations for never/always (0, the default: no sampling). Off by default:
+  /// IK drives links into configurations random sampling rarely visits (on the Panda, 300
+  /// samples disable 26 of its 42 non-adjacent link pairs as never), and a pair disabled as
+  /// "never" is a collision the goal cannot see. Turn it on for speed, as MoveIt does.
+  int samples = 0;
   std::uint64_t seed = 0;
 };
 

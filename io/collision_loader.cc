@@ -48,8 +48,9 @@ Expected<bool> ApplySrdf(const std::string& path, const Skeleton& skeleton,
                          const CollisionModel& model, AllowedCollisionMatrix* acm) {
   TiXmlDocument doc;
   if (!doc.LoadFile(path.c_str())) {
-    return Expected<bool>::Error(path + ": cannot read SRDF (" + doc.ErrorDesc() + ", line " +
-                                 std::to_string(doc.ErrorRow()) + ")");
+    const std::string line =
+        doc.ErrorRow() > 0 ? ", line " + std::to_string(doc.ErrorRow()) : std::string();
+    return Expected<bool>::Error(path + ": cannot read SRDF (" + doc.ErrorDesc() + line + ")");
   }
   const TiXmlElement* root = doc.RootElement();
   if (!root || std::string(root->Value()) != "robot") {

@@ -489,8 +489,9 @@ CollisionObstacle ParseObstacle(const Context& cx, const json& o, const std::str
 ObjectivePtr ParseCollision(const Context& cx, const json& g, const std::string& path,
                             std::initializer_list<const char*> common) {
   CheckKeys(g, path, {"self", "margin", "smoothing", "obstacles", "ignore_pairs"}, common);
-  if (!cx.options || !cx.options->collision_model) {
-    Fail(path, "the model has no collision geometry loaded (collision goals need a URDF with "
+  if (!cx.options || !cx.options->collision_model ||
+      cx.options->collision_model->num_links() == 0) {
+    Fail(path, "the model has no collision geometry (collision goals need a URDF with "
                "<collision> elements)");
   }
   CollisionGoalOptions opt;

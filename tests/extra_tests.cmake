@@ -107,6 +107,38 @@ if(TARGET ikopt_cli)
     ARGS solve|--goals|data/goals/panda_reach.json|--out|${_cli_tmp}/no/such/dir/out.json
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --out .*out.json.*\n$")
   ikopt_cli_test(cli.solve_help ARGS solve|--help STDOUT_REGEX "--goals FILE.*--seed FILE.*--solver NAME.*--out FILE")
+
+  # ---- collision (ikopt check; solve with a collision goal) ---------------------------------
+  set(_panda ${IKOPT_MODELS_DIR}/panda/panda.urdf)
+  ikopt_cli_test(cli.check_panda ARGS check|--model|${_panda}
+    STDOUT_REGEX "collision: +11 links with geometry, 42 pairs checked, 13 disabled\n.*panda_link0 +convex [0-9]+ vertices.*panda_leftfinger +box .*panda_link7 +panda_hand +rigid\n.*panda_link0 +panda_link1 +adjacent\n")
+  ikopt_cli_test(cli.check_panda_pose ARGS check|--model|${_panda}|--pose|@INPUT@
+    INPUT_TEXT [=[{"panda_joint4": -0.1, "panda_joint2": 1.5}]=]
+    STDOUT_REGEX "pose .*check_panda_pose.input: [1-9][0-9]* checked pairs closer than 0.05 m.*panda_link5 +panda_link7 +0\\.0[0-9]+\n")
+  ikopt_cli_test(cli.check_panda_srdf ARGS check|--model|${_panda}|--srdf|@INPUT@
+    INPUT_TEXT [=[<robot name="panda"><disable_collisions link1="panda_link1" link2="panda_link5" reason="Never"/></robot>]=]
+    STDOUT_REGEX "41 pairs checked.*panda_link1 +panda_link5 +srdf\n")
+  ikopt_cli_test(cli.check_panda_sampled ARGS check|--model|${_panda}|--pair-samples|300
+    STDOUT_REGEX "panda_link0 +panda_link2 +never\n")
+  ikopt_cli_test(cli.check_iiwa_primitives
+    ARGS check|--model|${IKOPT_MODELS_DIR}/iiwa14/iiwa14_primitive_collision.urdf
+    STDOUT_REGEX "iiwa_link_0 +cylinder r=0.139 length=0.17 +at \\(-0.015, 0, 0.07\\)")
+  ikopt_cli_test(cli.check_missing_mesh ARGS check|--model|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT [=[<robot name="r"><link name="a"><collision><geometry><mesh filename="package://pkg/m/gone.stl"/></geometry></collision></link></robot>]=]
+    STDERR_ONE_LINE "^ikopt: --model .*check_missing_mesh.input: link 'a': mesh 'package://pkg/m/gone.stl' not found \\(tried: .*gone.stl\\)\n$")
+  ikopt_cli_test(cli.check_missing_mesh_ignored ARGS check|--model|@INPUT@|--ignore-missing-meshes
+    INPUT_TEXT [=[<robot name="r"><link name="a"><collision><geometry><mesh filename="package://pkg/m/gone.stl"/></geometry></collision></link></robot>]=]
+    STDOUT_REGEX "0 links with geometry")
+  ikopt_cli_test(cli.check_default_model ARGS check STDOUT_REGEX "has no <collision> elements")
+  ikopt_cli_test(cli.check_help ARGS check|--help
+    STDOUT_REGEX "--package-path DIR.*--srdf FILE.*--pose FILE")
+  ikopt_cli_test(cli.solve_panda_table ARGS solve|--model|${_panda}|--goals|data/goals/panda_table.json
+    STDOUT_REGEX "status: +converged.*clear +collision .* yes\n.*collision 'clear': closest pair [a-z_0-9]+ / [a-z_0-9]+ at 0\\.0[1-9]")
+  ikopt_cli_test(cli.solve_collision_without_geometry ARGS solve|--goals|data/goals/panda_table.json
+    EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --goals data/goals/panda_table.json.*goals\\[1\\].*no collision geometry.*\n$")
+  ikopt_cli_test(cli.solve_collision_bad_box ARGS solve|--model|${_panda}|--goals|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT [=[{"goals": [{"type": "collision", "obstacles": [{"shape": "box", "size": [0.2, -1, 0.2]}]}]}]=]
+    STDERR_ONE_LINE "^ikopt: --goals .*solve_collision_bad_box.input:1: goals\\[0\\].obstacles\\[0\\].size\\[1\\]: .*\n$")
 endif()
 
 # ---- install + link test (examples/link_as_backend) -----------------------------------------

@@ -96,6 +96,44 @@ std::shared_ptr<const Skeleton> LoadModel(const ModelOptions& options) {
   return std::make_shared<const Skeleton>(std::move(sk).value());
 }
 
+void AddCollisionOptions(CLI::App& command, CollisionCliOptions* options) {
+  command
+      .add_option("--package-path", options->package_paths,
+                  "folder that package://NAME/... mesh names resolve in (repeatable; tried as "
+                  "DIR/NAME/... then DIR/...; IKOPT_PACKAGE_PATH adds more, colon-separated)")
+      ->type_name("DIR");
+  command.add_option("--srdf", options->srdf_path, "SRDF whose <disable_collisions> pairs are not checked")
+      ->type_name("FILE");
+  command.add_flag("--ignore-missing-meshes", options->ignore_missing_meshes,
+                   "warn about a mesh that resolves nowhere and leave it out (default: error)");
+  command
+      .add_option("--pair-samples", options->samples,
+                  "random configurations for the never/always-in-collision pair rule (default 0: off; "
+                  "a pair disabled as never is not checked by collision goals)")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
+}
+
+CollisionSetup LoadCollision(const ModelOptions& model, const Skeleton& skeleton,
+                             const CollisionCliOptions& options) {
+  CollisionLoadOptions load;
+  load.package_paths = options.package_paths;
+  load.srdf_path = options.srdf_path;
+  load.ignore_missing_meshes = options.ignore_missing_meshes;
+  load.pairs.samples = options.samples;
+  Expected<CollisionSetup> setup =
+      model.path.empty()
+          ? LoadUrdfCollisionString(DefaultModelUrdf(), DefaultModelName(), ".", skeleton, load)
+          : LoadUrdfCollision(model.path, skeleton, load);
+  if (!setup.ok()) {
+    const bool srdf = !options.srdf_path.empty() &&
+                      setup.error().rfind(options.srdf_path, 0) == 0;
+    throw CommandError((srdf ? "--srdf " : "--model ") + OneLine(setup.error()));
+  }
+  for (const std::string& w : setup->warnings) std::cerr << "ikopt: warning: " << w << '\n';
+  return std::move(setup).value();
+}
+
 std::string ModelLabel(const ModelOptions& options) {
   std::string label = options.path.empty() ? std::string(DefaultModelName()) : options.path;
   if (options.floating_base) label += " + floating base";

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/collision_loader.h"
 #include "skeleton/skeleton.h"
 
 namespace ikopt::cli {
@@ -52,6 +53,22 @@ std::shared_ptr<const Skeleton> LoadModel(const ModelOptions& options);
 
 /// "panda (embedded, data/default_model/panda.urdf)" or the file path, plus " + floating base".
 std::string ModelLabel(const ModelOptions& options);
+
+/// The collision options of `check` and `solve` (io/collision_loader.h).
+struct CollisionCliOptions {
+  std::vector<std::string> package_paths;  ///< --package-path DIR (repeatable)
+  std::string srdf_path;                   ///< --srdf FILE
+  bool ignore_missing_meshes = false;      ///< --ignore-missing-meshes
+  int samples = 0;                         ///< --pair-samples N (never/always rule; 0: off)
+};
+
+/// Adds --package-path, --srdf, --ignore-missing-meshes and --pair-samples to a subcommand.
+void AddCollisionOptions(CLI::App& command, CollisionCliOptions* options);
+
+/// The collision geometry of the chosen model (the embedded model: its own URDF text).
+/// Throws CommandError("--model FILE: <loader error>").
+CollisionSetup LoadCollision(const ModelOptions& model, const Skeleton& skeleton,
+                             const CollisionCliOptions& options);
 
 /// x with `precision` significant digits ("%.*g"), "inf" / "-inf" for infinities.
 std::string FormatNumber(double x, int precision = 6);

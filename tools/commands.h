@@ -21,6 +21,10 @@ void AddInfoCommand(CLI::App& app);
 /// `ikopt solve`: solves a goal file on a model (tools/solve_command.cc).
 void AddSolveCommand(CLI::App& app);
 
+/// `ikopt check`: the collision model of a URDF and, for a pose, the close pairs
+/// (tools/check_command.cc, io/collision_loader.h).
+void AddCheckCommand(CLI::App& app);
+
 /// `ikopt animate`: edits a BVH clip frame by frame with whole-figure IK
 /// (tools/animate_command.cc, character/motion_edit.h).
 void AddAnimateCommand(CLI::App& app);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   ikopt::cli::AddBenchCommand(app);
   ikopt::cli::AddAnimateCommand(app);
   ikopt::cli::AddSolveCommand(app);
+  ikopt::cli::AddCheckCommand(app);
 
   return ikopt::cli::RunApp(app, argc, argv);
 }

@@ -1,9 +1,12 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // `ikopt solve [--model FILE] [--floating-base] --goals FILE.json [--seed FILE.json]
-//              [--solver NAME] [--out FILE.json] [--svg FILE]`: solves a goal file (docs/goals.md)
-//              on a model; --svg draws the seed and solved poses (render/solve_picture.h).
+//              [--solver NAME] [--out FILE.json] [--svg FILE] [--package-path DIR]...`: solves a
+//              goal file (docs/goals.md) on a model; --svg draws the seed and solved poses
+//              (render/solve_picture.h). A "collision" goal reads the model's collision
+//              geometry (io/collision_loader.h; --package-path, --srdf as for `ikopt check`).
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -12,6 +15,8 @@
 
 #include "io/atomic_file.h"
 #include "io/goal_file.h"
+#include "objectives/collision_goal.h"
+#include "skeleton/kinematics.h"
 #include "render/solve_picture.h"
 #include "solver/solver.h"
 #include "tools/cli_support.h"
@@ -22,6 +27,7 @@ namespace {
 
 struct SolveOptions {
   ModelOptions model;
+  CollisionCliOptions collision;
   std::string goals_path;
   std::string seed_path;
   std::string solver;  // empty: the goal file's "solver.name" (default "default")
@@ -89,11 +95,43 @@ void PrintResult(const Skeleton& sk, const SolveResult& result) {
   }
 }
 
+// True if the file's text names the "collision" goal type (a cheap scan; the parser decides).
+bool GoalFileMentionsCollision(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str().find("\"collision\"") != std::string::npos;
+}
+
+// The closest pair of every collision goal at the returned pose.
+void PrintCollisionSummaries(const Problem& problem, const SolveResult& result) {
+  if (result.q.size() != problem.skeleton().num_dofs()) return;
+  Kinematics kin(problem.skeleton());
+  kin.Update(result.q);
+  for (const auto& term : problem.terms()) {
+    const auto* goal = dynamic_cast<const CollisionGoal*>(term.objective.get());
+    if (!goal) continue;
+    const CollisionSummary s = goal->Closest(kin);
+    std::cout << "\ncollision '" << term.name << "': closest pair " << s.a << " / " << s.b
+              << " at " << FormatFixed(s.distance, 5) << " m (margin "
+              << FormatNumber(goal->options().margin) << " m, " << s.num_pairs
+              << " pairs checked)\n";
+  }
+}
+
 void RunSolve(const SolveOptions& opt) {
   const std::shared_ptr<const Skeleton> model = LoadModel(opt.model);
   const Skeleton& sk = *model;
 
-  Expected<GoalFile> read = ReadGoalFile(opt.goals_path, model);
+  // Collision geometry only when the goal file has a "collision" goal: loading meshes (and
+  // their errors) must not burden solves that never look at them.
+  GoalFileOptions goal_options;
+  if (GoalFileMentionsCollision(opt.goals_path)) {
+    CollisionSetup setup = LoadCollision(opt.model, sk, opt.collision);
+    goal_options.collision_model = setup.model;
+    goal_options.allowed = setup.allowed;
+  }
+  Expected<GoalFile> read = ReadGoalFile(opt.goals_path, model, goal_options);
   if (!read.ok()) throw CommandError("--goals " + read.error());
   GoalFile& file = read.value();
 
@@ -121,6 +159,7 @@ void RunSolve(const SolveOptions& opt) {
 
   const SolveResult result = solver->Solve(file.problem, file.options);
   PrintResult(sk, result);
+  PrintCollisionSummaries(file.problem, result);
 
   if (!opt.out_path.empty()) {
     Expected<bool> written = WriteSolvedPoseFile(opt.out_path, sk, result, solver_name);
@@ -163,6 +202,7 @@ void AddSolveCommand(CLI::App& app) {
       "2 bad command line.");
   auto opt = std::make_shared<SolveOptions>();
   AddModelOptions(*cmd, &opt->model);
+  AddCollisionOptions(*cmd, &opt->collision);
   cmd->add_option("--goals", opt->goals_path, "goal file (JSON, docs/goals.md)")
       ->required()
       ->type_name("FILE");
