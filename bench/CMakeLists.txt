@@ -51,3 +51,10 @@ add_executable(solver_benchmark solver_benchmark.cc)
 target_link_libraries(solver_benchmark PRIVATE ikopt::ikopt benchmark::benchmark Ceres::ceres)
 target_compile_definitions(solver_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(solver_benchmark PRIVATE ${IKOPT_WARNINGS})
+
+# Collision: the all-pairs self-distance query with gradients (objectives/collision_goal.h) on
+# the Panda's mesh hulls and the iiwa14's primitives.
+add_executable(collision_benchmark collision_benchmark.cc)
+target_link_libraries(collision_benchmark PRIVATE ikopt::ikopt benchmark::benchmark)
+target_compile_definitions(collision_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
+target_compile_options(collision_benchmark PRIVATE ${IKOPT_WARNINGS})

@@ -122,7 +122,11 @@ Expected<Shape> LoadMeshHull(const std::string& path, const Eigen::Vector3d& sca
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_JoinIdenticalVertices);
   if (!scene || !scene->mRootNode) {
-    return Result::Error(path + ": cannot read mesh (" + importer.GetErrorString() + ")");
+    std::string why = importer.GetErrorString();
+    for (char& c : why) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    return Result::Error(path + ": cannot read mesh (" + why + ")");
   }
   std::vector<Eigen::Vector3d> points;
   CollectVertices(scene, scene->mRootNode, aiMatrix4x4(), scale, &points);

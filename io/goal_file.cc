@@ -489,11 +489,6 @@ CollisionObstacle ParseObstacle(const Context& cx, const json& o, const std::str
 ObjectivePtr ParseCollision(const Context& cx, const json& g, const std::string& path,
                             std::initializer_list<const char*> common) {
   CheckKeys(g, path, {"self", "margin", "smoothing", "obstacles", "ignore_pairs"}, common);
-  if (!cx.options || !cx.options->collision_model ||
-      cx.options->collision_model->num_links() == 0) {
-    Fail(path, "the model has no collision geometry (collision goals need a URDF with "
-               "<collision> elements)");
-  }
   CollisionGoalOptions opt;
   if (const json* v = Find(g, "self")) opt.self = Bool(*v, Sub(path, "self"));
   if (const json* v = Find(g, "margin")) opt.margin = NonNegative(*v, Sub(path, "margin"));
@@ -521,6 +516,13 @@ ObjectivePtr ParseCollision(const Context& cx, const json& g, const std::string&
       }
       opt.ignore_pairs.emplace_back(names[0], names[1]);
     }
+  }
+  // Checked after the fields, so a file's own mistakes are reported first (and fuzzed on the
+  // embedded model, which has no collision geometry).
+  if (!cx.options || !cx.options->collision_model ||
+      cx.options->collision_model->num_links() == 0) {
+    Fail(path, "the model has no collision geometry (collision goals need a URDF with "
+               "<collision> elements)");
   }
   return std::make_shared<CollisionGoal>(cx.skeleton, cx.options->collision_model,
                                          cx.options->allowed, std::move(opt));

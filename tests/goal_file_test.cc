@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/collision_loader.h"
 #include "objectives/banded_goal.h"
 #include "solver/solver.h"
 #include "tests/support/test_support.h"
@@ -26,8 +27,22 @@ std::shared_ptr<const Skeleton> Panda() {
   return sk;
 }
 
+// The shared Panda's collision meshes, for the "collision" goal (io/collision_loader.h).
+const GoalFileOptions& PandaCollision() {
+  static const GoalFileOptions options = [] {
+    GoalFileOptions o;
+    auto setup = LoadUrdfCollision(testing::ModelPath("panda/panda.urdf"), *Panda());
+    if (setup.ok()) {
+      o.collision_model = setup->model;
+      o.allowed = setup->allowed;
+    }
+    return o;
+  }();
+  return options;
+}
+
 Expected<GoalFile> Parse(const std::string& text) {
-  return ParseGoalFile(text, "test.json", Panda());
+  return ParseGoalFile(text, "test.json", Panda(), PandaCollision());
 }
 
 // Expects a parse error equal to `message` (the whole message, file and line included).

@@ -2,11 +2,14 @@
 #include "tests/support/goal_registry.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <memory>
 
 #include "objectives/aim_goal.h"
 #include "objectives/banded_goal.h"
+#include "collision/link_distance.h"
+#include "objectives/collision_goal.h"
 #include "objectives/direction_goal.h"
 #include "objectives/distance_goal.h"
 #include "objectives/half_space_goal.h"
@@ -137,6 +140,53 @@ ObjectivePtr MakeHalfSpace(const Skeleton& sk, const Kinematics& kin, std::mt199
                                          p_FQ);
 }
 
+// Small spheres on up to three moving links (self pairs between them, unless they overlap at
+// the attained configuration) and a half-space obstacle below them; margin and band chosen so
+// every distance is beyond margin + band there (r = 0), while random configurations often
+// push a sphere into the half space (the goal is active).
+ObjectivePtr MakeCollision(const Skeleton& sk, const Kinematics& kin, std::mt19937_64& rng) {
+  std::vector<FrameId> links;
+  for (int i = 0; i < sk.num_frames(); ++i) {
+    const FrameId f{i};
+    if (sk.frame(f).is_link && !sk.SupportingDofs(f).empty()) links.push_back(f);
+  }
+  if (links.empty()) links.push_back(sk.root_frame());
+  auto model = std::make_shared<CollisionModel>();
+  const int count = std::min<int>(3, static_cast<int>(links.size()));
+  for (int k = 0; k < count; ++k) {
+    const FrameId f = links[UniformInt(rng, static_cast<int>(links.size()))];
+    if (model->Find(sk.frame(f).name)) continue;
+    PlacedShape s;
+    s.shape = Shape::Sphere(Uniform(rng, 0.01, 0.03));
+    s.X_LS.translation() = RandomPoint(rng, 0.05);
+    model->AddShape(sk.frame(f).name, f, s);
+  }
+  // Self pairs only if no two spheres are within 2 cm at the attained configuration.
+  AllowedCollisionMatrix allowed(model->num_links());
+  double min_self = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : allowed.CheckedPairs()) {
+    min_self = std::min(min_self, LinkDistance(*model, a, b, kin).distance);
+  }
+  CollisionGoalOptions o;
+  o.self = min_self > 0.02;
+  o.margin = o.self ? std::min(0.05, 0.4 * min_self) : 0.02;
+  o.smoothing = o.self ? std::min(0.02, 0.3 * min_self) : 0.01;
+  const Eigen::Vector3d n = RandomUnit(rng);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < model->num_links(); ++i) {
+    const LinkGeometry& g = model->link(i);
+    lowest = std::min(lowest, n.dot(kin.PointPosition(g.frame, g.shapes[0].X_LS.translation())) -
+                                  g.shapes[0].shape.radius());
+  }
+  CollisionObstacle floor;
+  floor.name = "floor";
+  floor.shape = Shape::HalfSpace();
+  floor.X_PS.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).matrix();
+  floor.X_PS.translation() = (lowest - o.margin - o.smoothing - Uniform(rng, 1e-3, 0.02)) * n;
+  o.obstacles.push_back(floor);
+  return std::make_shared<CollisionGoal>(sk, model, allowed, o);
+}
+
 ObjectivePtr MakeDistance(const Skeleton& sk, const Kinematics& kin, std::mt19937_64& rng) {
   const FrameId a = PickFrame(sk, rng);
   FrameId b = PickAnyFrame(sk, rng);
@@ -248,6 +298,7 @@ std::vector<GoalFactory> AllGoalFactories() {
       {"aim", MakeAim},
       {"banded", MakeBanded},
       {"direction", MakeDirection},
+      {"collision", MakeCollision},
       {"distance", MakeDistance},
       {"half_space", MakeHalfSpace},
       {"joint_limit_avoidance", MakeJointLimitAvoidance},
