@@ -11,6 +11,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <cstdio>
 #include <memory>
 #include <random>
 
@@ -124,7 +125,9 @@ TEST(CollisionDistance, AgreesWithFclOnSeparatedPrimitives) {
     }
     EXPECT_GT(checked, 300) << c.name;
     EXPECT_LE(worst, c.tol) << c.name << " over " << checked << " poses";
-    RecordProperty(std::string(c.name) + "_max_error_m", std::to_string(worst));
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.3g over %d poses", worst, checked);
+    RecordProperty(std::string(c.name) + "_max_error_m", text);
   }
 }
 
@@ -150,6 +153,9 @@ TEST(CollisionDistance, AgreesWithFclClosedFormsIncludingPenetration) {
     }
     EXPECT_GT(penetrating, 100) << c.name;
     EXPECT_LE(worst, c.tol) << c.name;
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.3g over 1000 poses, %d penetrating", worst, penetrating);
+    RecordProperty(std::string(c.name) + "_signed_max_error_m", text);
   }
 }
 
@@ -178,6 +184,10 @@ TEST(CollisionDistance, GjkEpaAgreesWithClosedForms) {
     EXPECT_GT(penetrating, 100) << c.name;
     EXPECT_LE(worst, c.tol) << c.name;
     EXPECT_LE(worst_n, 1e-6) << c.name;
+    char text[80];
+    std::snprintf(text, sizeof(text), "%.3g (normal %.3g) over 1000 poses, %d penetrating", worst,
+                  worst_n, penetrating);
+    RecordProperty(std::string(c.name) + "_gjk_vs_closed_form", text);
   }
 }
 
@@ -200,6 +210,9 @@ TEST(CollisionDistance, HullsAgreeWithFclConvex) {
     }
     EXPECT_GT(checked, 300);
     EXPECT_LE(worst, 1e-6) << other->Describe();
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.3g over %d poses", worst, checked);
+    RecordProperty("hull-" + other->Describe() + "_max_error_m", text);
   }
 }
 

@@ -129,6 +129,14 @@ if(TARGET ikopt_cli)
   ikopt_cli_test(cli.check_missing_mesh_ignored ARGS check|--model|@INPUT@|--ignore-missing-meshes
     INPUT_TEXT [=[<robot name="r"><link name="a"><collision><geometry><mesh filename="package://pkg/m/gone.stl"/></geometry></collision></link></robot>]=]
     STDOUT_REGEX "0 links with geometry")
+  # package://NAME/REST through --package-path DIR (DIR/NAME/REST); without it, a one-line error.
+  set(_pkg_urdf [=[<robot name="r"><link name="a"><collision><geometry><mesh filename="package://panda/meshes/collision/link0.stl"/></geometry></collision></link></robot>]=])
+  ikopt_cli_test(cli.check_package_path
+    ARGS check|--model|@INPUT@|--package-path|/nonexistent|--package-path|${IKOPT_MODELS_DIR}/panda/..
+    INPUT_TEXT "${_pkg_urdf}" STDOUT_REGEX "a +convex [0-9]+ vertices.*link0.stl")
+  ikopt_cli_test(cli.check_package_path_missing ARGS check|--model|@INPUT@ EXPECT_RC 1
+    INPUT_TEXT "${_pkg_urdf}"
+    STDERR_ONE_LINE "^ikopt: --model .*: link 'a': mesh 'package://panda/meshes/collision/link0.stl' not found.*\n$")
   ikopt_cli_test(cli.check_default_model ARGS check STDOUT_REGEX "has no <collision> elements")
   ikopt_cli_test(cli.check_help ARGS check|--help
     STDOUT_REGEX "--package-path DIR.*--srdf FILE.*--pose FILE")

@@ -32,6 +32,7 @@ const GoalFileOptions& PandaCollision() {
   static const GoalFileOptions options = [] {
     GoalFileOptions o;
     auto setup = LoadUrdfCollision(testing::ModelPath("panda/panda.urdf"), *Panda());
+    EXPECT_TRUE(setup.ok()) << setup.error();
     if (setup.ok()) {
       o.collision_model = setup->model;
       o.allowed = setup->allowed;
