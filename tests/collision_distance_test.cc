@@ -104,11 +104,13 @@ TEST(CollisionDistance, AgreesWithFclOnSeparatedPrimitives) {
        fcl::GST_LIBCCD},
       {"box-capsule", Shape::Box(Vector3d(0.1, 0.2, 0.3)), Shape::Capsule(0.05, 0.3), 1e-9,
        fcl::GST_LIBCCD},
-      {"cylinder-box", Shape::Cylinder(0.1, 0.3), Shape::Box(Vector3d(0.3, 0.1, 0.2)), 1e-6,
+      // Cylinders: FCL's libccd GJK stops ~1e-8 m short on cylinder–cylinder and cylinder–sphere
+      // (GST_INDEP, a closed form for sphere–cylinder, agrees with us to 1e-11 there).
+      {"cylinder-box", Shape::Cylinder(0.1, 0.3), Shape::Box(Vector3d(0.3, 0.1, 0.2)), 1e-9,
        fcl::GST_LIBCCD},
-      {"cylinder-sphere", Shape::Cylinder(0.1, 0.3), Shape::Sphere(0.1), 1e-6, fcl::GST_LIBCCD},
-      {"cylinder-cylinder", Shape::Cylinder(0.1, 0.3), Shape::Cylinder(0.05, 0.2), 1e-6,
-       fcl::GST_LIBCCD},
+      {"cylinder-sphere", Shape::Cylinder(0.1, 0.3), Shape::Sphere(0.1), 1e-9, fcl::GST_INDEP},
+      {"cylinder-cylinder", Shape::Cylinder(0.1, 0.3), Shape::Cylinder(0.05, 0.2), 1e-9,
+       fcl::GST_INDEP},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
@@ -205,11 +207,14 @@ TEST(CollisionDistance, HullsAgreeWithFclConvex) {
       const DistanceResult r = SignedDistance(a, Xa, *other, Xb);
       ExpectConsistent(r, 1e-9);
       if (r.distance < 1e-3) continue;
-      worst = std::max(worst, std::abs(r.distance - FclDistance(a, Xa, *other, Xb, fcl::GST_LIBCCD)));
+      // libccd for polytopes; GST_INDEP for the sphere (libccd iterates on its surface).
+      const fcl::GJKSolverType solver =
+          other->type() == ShapeType::kSphere ? fcl::GST_INDEP : fcl::GST_LIBCCD;
+      worst = std::max(worst, std::abs(r.distance - FclDistance(a, Xa, *other, Xb, solver)));
       ++checked;
     }
     EXPECT_GT(checked, 300);
-    EXPECT_LE(worst, 1e-6) << other->Describe();
+    EXPECT_LE(worst, 1e-9) << other->Describe();
     char text[64];
     std::snprintf(text, sizeof(text), "%.3g over %d poses", worst, checked);
     RecordProperty("hull-" + other->Describe() + "_max_error_m", text);

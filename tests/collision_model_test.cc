@@ -119,7 +119,8 @@ TEST(CollisionLoader, PandaHullsAgreeWithFclConvex) {
     ++checked;
   }
   EXPECT_GT(checked, 200);
-  EXPECT_LE(worst, 1e-6);
+  EXPECT_LE(worst, 1e-9);
+  ::testing::Test::RecordProperty("panda_link3_link5_max_error_m", std::to_string(worst * 1e12) + "e-12");
 }
 
 TEST(CollisionLoader, Iiwa14PrimitivesAndObjMeshes) {
