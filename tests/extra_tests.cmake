@@ -137,6 +137,12 @@ if(TARGET ikopt_cli)
   ikopt_cli_test(cli.check_package_path_missing ARGS check|--model|@INPUT@ EXPECT_RC 1
     INPUT_TEXT "${_pkg_urdf}"
     STDERR_ONE_LINE "^ikopt: --model .*: link 'a': mesh 'package://panda/meshes/collision/link0.stl' not found.*\n$")
+  ikopt_cli_test(cli.bench_collision ARGS bench|--collision|--model|${_panda}|--trials|50|--json|${_cli_tmp}/bench_collision.json
+    STDOUT_REGEX "all pairs, narrow phase +42 +[0-9.]+ .*margin 0.01 m +42 +[0-9.]+"
+    OUT_FILE ${_cli_tmp}/bench_collision.json
+    OUT_REGEX "\"pairs\": 42.*\"per_pair_us\": [0-9.e+-]+")
+  ikopt_cli_test(cli.bench_collision_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --model panda .*: no self pair to check.*\n$")
   ikopt_cli_test(cli.check_default_model ARGS check STDOUT_REGEX "has no <collision> elements")
   ikopt_cli_test(cli.check_help ARGS check|--help
     STDOUT_REGEX "--package-path DIR.*--srdf FILE.*--pose FILE")

@@ -5,13 +5,22 @@
 //              [--csv FILE] [--svg FILE] [--dump FILE.csv] [--exclude a,b,...]
 //              [--markdown FILE] [--quiet]`
 // The TRAC-IK protocol, ikopt's solvers and KDL's side by side (bench/harness.h).
+// `ikopt bench --collision [--model FILE] [--trials N] [--seed S] [--json FILE]
+//              [--package-path DIR]...`: instead, the time of the all-pairs self-distance query
+//              with gradients (objectives/collision_goal.h) over N random configurations.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <fstream>
+#include <random>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/harness.h"
+#include "objectives/collision_goal.h"
+#include "skeleton/kinematics.h"
 #include "tools/cli_support.h"
 #include "tools/commands.h"
 
@@ -29,6 +38,8 @@ struct BenchArgs {
   std::string exclude;
   std::string json, csv, svg, dump, markdown;
   bool quiet = false;
+  bool collision = false;  // --collision: time the self-distance query instead
+  CollisionCliOptions collision_options;
 };
 
 void WriteText(const std::string& path, const std::string& option, const std::string& text) {
@@ -39,7 +50,84 @@ void WriteText(const std::string& path, const std::string& option, const std::st
   if (!f) throw CommandError(option + " " + path + ": write failed");
 }
 
+// ---- --collision ----------------------------------------------------------------------------
+// Times CollisionGoal::Evaluate with the Jacobian (FK outside the timed region) at N random
+// configurations, twice: with a margin so large that every checked pair runs the narrow phase,
+// and as the goal is used (margin 0.01 m, band 0.005 m: the broad phase skips far pairs).
+void RunCollisionBench(const BenchArgs& a) {
+  if (a.trials <= 0) throw CommandError("--trials: must be > 0");
+  const std::shared_ptr<const Skeleton> model = LoadModel(a.model);
+  const Skeleton& sk = *model;
+  const CollisionSetup setup = LoadCollision(a.model, sk, a.collision_options);
+  if (setup.allowed.CheckedPairs().empty()) {
+    throw CommandError("--model " + ModelLabel(a.model) + ": no self pair to check (no "
+                       "<collision> elements, or every pair disabled)");
+  }
+  std::mt19937_64 rng(a.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Kinematics> kins;
+  for (int t = 0; t < a.trials; ++t) {
+    Eigen::VectorXd q(sk.num_dofs());
+    for (int i = 0; i < q.size(); ++i) {
+      const double span = sk.dof_is_translation(i) ? 1.0 : M_PI;
+      const double lo = std::isfinite(sk.lower_limits()[i]) ? sk.lower_limits()[i] : -span;
+      const double hi = std::isfinite(sk.upper_limits()[i]) ? sk.upper_limits()[i] : span;
+      q[i] = lo + (hi - lo) * u(rng);
+    }
+    kins.emplace_back(sk);
+    kins.back().Update(q);
+  }
+  nlohmann::json results = nlohmann::json::array();
+  TextTable table({"query", "pairs", "mean_us", "median_us", "p99_us", "per_pair_us", "active"});
+  for (const double margin : {1e3, 0.01}) {
+    CollisionGoalOptions o;
+    o.margin = margin;
+    o.smoothing = 0.005;
+    const CollisionGoal goal(sk, setup.model, setup.allowed, o);
+    const int m = goal.num_residuals();
+    Eigen::VectorXd r(m);
+    Eigen::MatrixXd J(m, sk.num_dofs());
+    std::vector<double> us;
+    long active = 0;
+    for (const Kinematics& kin : kins) {
+      J.setZero();
+      Eigen::Ref<Eigen::MatrixXd> Jr(J);
+      const auto t0 = std::chrono::steady_clock::now();
+      goal.Evaluate(kin, r, &Jr);
+      const auto t1 = std::chrono::steady_clock::now();
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      active += (r.array() > 0.0).count();
+    }
+    std::vector<double> sorted = us;
+    std::sort(sorted.begin(), sorted.end());
+    double mean = 0.0;
+    for (double x : us) mean += x / static_cast<double>(us.size());
+    const double median = sorted[sorted.size() / 2];
+    const double p99 = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+    const std::string name = margin > 1.0 ? "all pairs, narrow phase" : "margin 0.01 m";
+    table.AddRow({name, std::to_string(m), FormatNumber(mean, 4), FormatNumber(median, 4),
+                  FormatNumber(p99, 4), FormatNumber(mean / m, 4),
+                  FormatNumber(static_cast<double>(active) / a.trials, 4)});
+    results.push_back({{"query", name}, {"margin", margin}, {"pairs", m}, {"mean_us", mean},
+                       {"median_us", median}, {"p99_us", p99}, {"per_pair_us", mean / m},
+                       {"mean_active_pairs", static_cast<double>(active) / a.trials}});
+  }
+  std::cout << "collision self-distance query with gradients: " << ModelLabel(a.model) << ", "
+            << setup.model->num_links() << " links with geometry, " << a.trials
+            << " random configurations (FK not timed)\n";
+  table.Print(std::cout, "  ");
+  if (!a.json.empty()) {
+    const nlohmann::json doc = {{"model", ModelLabel(a.model)}, {"trials", a.trials},
+                                {"seed", a.seed}, {"results", results}};
+    WriteText(a.json, "--json", doc.dump(2) + "\n");
+  }
+}
+
 void RunBenchCommand(const BenchArgs& a) {
+  if (a.collision) {
+    RunCollisionBench(a);
+    return;
+  }
   bench::BenchOptions o;
   o.model_path = a.model.path;
   o.floating_base = a.model.floating_base;
@@ -103,6 +191,10 @@ void AddBenchCommand(CLI::App& app) {
                   "write one CSV row per solve: solver,trial,success,x,y,z,qx,qy,qz,qw,<joints>");
   cmd->add_option("--markdown", args->markdown, "write the summary as a Markdown table");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  cmd->add_flag("--collision", args->collision,
+                "instead of solving: time the all-pairs self-distance query with gradients (the "
+                "collision goal) at --trials random configurations; --json writes the numbers");
+  AddCollisionOptions(*cmd, &args->collision_options);
   cmd->callback([args] { RunBenchCommand(*args); });
 }
 
