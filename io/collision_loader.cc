@@ -76,6 +76,78 @@ Expected<bool> ApplySrdf(const std::string& path, const Skeleton& skeleton,
   return true;
 }
 
+// urdfdom knows sphere, box, cylinder and mesh and drops any other <geometry> child silently;
+// this reads <capsule radius length> (length: the core segment, as SDF and Drake define it)
+// itself, and reports other unknown shapes as warnings rather than dropping them unseen.
+struct ExtraShape {
+  std::string link;
+  PlacedShape shape;
+};
+
+Expected<std::vector<ExtraShape>> ReadCapsules(const std::string& xml, const std::string& source,
+                                               std::vector<std::string>* warnings) {
+  using Result = Expected<std::vector<ExtraShape>>;
+  std::vector<ExtraShape> out;
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error() || !doc.RootElement()) return out;  // urdfdom has reported it already
+  auto numbers = [](const char* text, int n, double* v) {
+    if (!text) return true;
+    std::istringstream in(text);
+    for (int i = 0; i < n; ++i) {
+      if (!(in >> v[i])) return false;
+    }
+    return true;
+  };
+  for (const TiXmlElement* link = doc.RootElement()->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
+    const char* name = link->Attribute("name");
+    if (!name) continue;
+    for (const TiXmlElement* c = link->FirstChildElement("collision"); c;
+         c = c->NextSiblingElement("collision")) {
+      const TiXmlElement* g = c->FirstChildElement("geometry");
+      const TiXmlElement* shape = g ? g->FirstChildElement() : nullptr;
+      if (!shape) continue;
+      const std::string type = shape->Value();
+      if (type == "sphere" || type == "box" || type == "cylinder" || type == "mesh") continue;
+      const std::string where = source + ": link '" + name + "': line " +
+                                std::to_string(shape->Row()) + ": <" + type + ">";
+      if (type != "capsule") {
+        warnings->push_back(where + ": unsupported collision geometry, ignored");
+        continue;
+      }
+      double r = 0.0, len = 0.0;
+      if (!numbers(shape->Attribute("radius"), 1, &r) ||
+          !numbers(shape->Attribute("length"), 1, &len) || !shape->Attribute("radius") ||
+          !shape->Attribute("length")) {
+        return Result::Error(where + ": needs numeric radius and length");
+      }
+      ExtraShape e;
+      e.link = name;
+      e.shape.source = "capsule";
+      double xyz[3] = {0, 0, 0}, rpy[3] = {0, 0, 0};
+      if (const TiXmlElement* o = c->FirstChildElement("origin")) {
+        if (!numbers(o->Attribute("xyz"), 3, xyz) || !numbers(o->Attribute("rpy"), 3, rpy)) {
+          return Result::Error(where + ": <origin> needs 3 numbers in xyz and rpy");
+        }
+      }
+      e.shape.X_LS.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+      e.shape.X_LS.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+      if (!e.shape.X_LS.matrix().allFinite()) return Result::Error(where + ": origin not finite");
+      try {
+        e.shape.shape = Shape::Capsule(r, len);
+      } catch (const std::invalid_argument& ex) {
+        return Result::Error(where + ": " + ex.what());
+      }
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> PackagePathsWithEnvironment(
@@ -222,6 +294,12 @@ Expected<CollisionSetup> LoadUrdfCollisionString(const std::string& xml,
       }
       model->AddShape(info.name, FrameId{f}, placed);
     }
+  }
+  const auto capsules = ReadCapsules(xml, source_name, &setup.warnings);
+  if (!capsules.ok()) return Result::Error(capsules.error());
+  for (const ExtraShape& e : *capsules) {
+    const auto f = skeleton.FindFrame(e.link);
+    if (f && skeleton.frame(*f).is_link) model->AddShape(e.link, *f, e.shape);
   }
   setup.allowed = ComputeAllowedCollisions(skeleton, *model, options.pairs);
   if (!options.srdf_path.empty()) {

@@ -16,7 +16,9 @@
 //   anything else        relative to the URDF's folder (absolute paths as they are).
 // A mesh that resolves nowhere is an error naming the file, the link and every path tried
 // (with ignore_missing_meshes: a warning, and that link gets no geometry from it).
-// URDF has no capsule element (urdfdom rejects unknown geometry), so URDF capsules are not read.
+// <capsule radius length> (length of the core segment, as in SDF and Drake) is read too: urdfdom
+// drops geometry it does not know, so the loader reads capsules from the XML itself. Any other
+// unknown <geometry> child is a warning ("unsupported collision geometry, ignored").
 //
 // Thread-safety: may run on several threads at once (urdfdom parses hold io's parse mutex).
 #pragma once

@@ -232,6 +232,50 @@ TEST(CollisionLoader, FlatMeshIsAnErrorNamingTheFile) {
   fs::remove_all(dir);
 }
 
+TEST(CollisionLoader, CapsulesAreReadAndUnknownShapesWarned) {
+  const std::string xml = R"(<robot name="c">
+  <link name="base"><collision><origin xyz="0 0 0.5" rpy="1.5707963267948966 0 0"/>
+    <geometry><capsule radius="0.05" length="0.4"/></geometry></collision>
+    <collision><geometry><cone radius="1"/></geometry></collision></link>
+  <link name="arm"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)";
+  const auto sk = LoadUrdfString(xml, "c.urdf");
+  ASSERT_TRUE(sk.ok()) << sk.error();
+  const auto r = LoadUrdfCollisionString(xml, "c.urdf", ".", *sk, NoSampling());
+  ASSERT_TRUE(r.ok()) << r.error();
+  const auto base = r->model->Find("base");
+  ASSERT_TRUE(base);
+  ASSERT_EQ(r->model->link(*base).shapes.size(), 1u);
+  const PlacedShape& c = r->model->link(*base).shapes[0];
+  EXPECT_EQ(c.shape.type(), ShapeType::kCapsule);
+  EXPECT_DOUBLE_EQ(c.shape.radius(), 0.05);
+  EXPECT_DOUBLE_EQ(c.shape.half_length(), 0.2);
+  // rpy (π/2, 0, 0): the capsule's z axis along −y of the link.
+  EXPECT_TRUE((c.X_LS.linear().col(2) - Eigen::Vector3d(0, -1, 0)).norm() < 1e-12);
+  EXPECT_TRUE(c.X_LS.translation().isApprox(Eigen::Vector3d(0, 0, 0.5)));
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_NE(r->warnings[0].find("c.urdf: link 'base': line 4: <cone>: unsupported"),
+            std::string::npos)
+      << r->warnings[0];
+  // The capsule's core is the segment (0, ±0.2, 0.5) and the arm's sphere is centred at
+  // (1, 0, 0): closest core point (0, 0, 0.5), distance √(1 + 0.25) − 0.05 − 0.1.
+  Kinematics kin(*sk);
+  kin.Update(Eigen::VectorXd::Zero(sk->num_dofs()));
+  EXPECT_NEAR(LinkDistance(*r->model, *base, *r->model->Find("arm"), kin).distance,
+              std::sqrt(1.25) - 0.15, 1e-12);
+  const std::string bad = R"(<robot name="c"><link name="base"><collision><geometry>
+    <capsule radius="0.05"/></geometry></collision></link></robot>)";
+  const auto sk2 = LoadUrdfString(bad, "bad.urdf");
+  ASSERT_TRUE(sk2.ok());
+  const auto e = LoadUrdfCollisionString(bad, "bad.urdf", ".", *sk2, NoSampling());
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().find("bad.urdf: link 'base': line 2: <capsule>: needs numeric radius and length"),
+            std::string::npos)
+      << e.error();
+}
+
 TEST(CollisionLoader, SrdfAndIgnorePairsAndSamplingAreReproducible) {
   IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "panda/meshes/collision/link0.stl");
   const fs::path dir = TempDir("srdf");
