@@ -159,9 +159,9 @@ DistanceResult ShapeHalfSpace(const Shape& a, const Eigen::Isometry3d& X_WA,
 // ---- GJK on the cores -------------------------------------------------------------------------
 
 struct Vertex {
-  Vector3d w;  // a − b
-  Vector3d a;  // support point of A's core, world
-  Vector3d b;  // support point of B's core, world
+  Vector3d w = Vector3d::Zero();  // a − b
+  Vector3d a = Vector3d::Zero();  // support point of A's core, world
+  Vector3d b = Vector3d::Zero();  // support point of B's core, world
 };
 
 class MinkowskiCores {

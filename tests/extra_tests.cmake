@@ -150,6 +150,10 @@ if(TARGET ikopt_cli)
     STDOUT_REGEX "status: +converged.*clear +collision .* yes\n.*collision 'clear': closest pair [a-z_0-9]+ / [a-z_0-9]+ at 0\\.0[1-9]")
   ikopt_cli_test(cli.solve_collision_without_geometry ARGS solve|--goals|data/goals/panda_table.json
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --goals data/goals/panda_table.json.*goals\\[1\\].*no collision geometry.*\n$")
+  # A mesh that resolves nowhere: reported when a collision goal needs it, not otherwise.
+  ikopt_cli_test(cli.solve_collision_missing_mesh ARGS solve|--model|@INPUT@|--goals|tests/data/collision_self_only.json
+    EXPECT_RC 1 INPUT_TEXT "${_pkg_urdf}"
+    STDERR_ONE_LINE "^ikopt: --model .*: link 'a': mesh 'package://panda/meshes/collision/link0.stl' not found.*\n$")
   ikopt_cli_test(cli.solve_collision_bad_box ARGS solve|--model|${_panda}|--goals|@INPUT@ EXPECT_RC 1
     INPUT_TEXT [=[{"goals": [{"type": "collision", "obstacles": [{"shape": "box", "size": [0.2, -1, 0.2]}]}]}]=]
     STDERR_ONE_LINE "^ikopt: --goals .*solve_collision_bad_box.input:1: goals\\[0\\].obstacles\\[0\\].size\\[1\\]: .*\n$")

@@ -125,14 +125,26 @@ void RunSolve(const SolveOptions& opt) {
 
   // Collision geometry only when the goal file has a "collision" goal: loading meshes (and
   // their errors) must not burden solves that never look at them.
+  // A failed load is reported only if a collision goal needed the geometry (the scan may match
+  // "collision" in a name or a comment).
   GoalFileOptions goal_options;
+  std::string collision_error;
   if (GoalFileMentionsCollision(opt.goals_path)) {
-    CollisionSetup setup = LoadCollision(opt.model, sk, opt.collision);
-    goal_options.collision_model = setup.model;
-    goal_options.allowed = setup.allowed;
+    try {
+      CollisionSetup setup = LoadCollision(opt.model, sk, opt.collision);
+      goal_options.collision_model = setup.model;
+      goal_options.allowed = setup.allowed;
+    } catch (const CommandError& e) {
+      collision_error = e.what();
+    }
   }
   Expected<GoalFile> read = ReadGoalFile(opt.goals_path, model, goal_options);
-  if (!read.ok()) throw CommandError("--goals " + read.error());
+  if (!read.ok()) {
+    if (!collision_error.empty() && read.error().find("no collision geometry") != std::string::npos) {
+      throw CommandError(collision_error);
+    }
+    throw CommandError("--goals " + read.error());
+  }
   GoalFile& file = read.value();
 
   if (!opt.seed_path.empty()) {
