@@ -221,24 +221,37 @@ TEST(CollisionDistance, HullsAgreeWithFclConvex) {
   }
 }
 
-// Hull–hull penetration: the EPA depth is the smallest translation that separates — moving B
-// by (−d + ε) n leaves the shapes apart, by (−d − ε) n still overlapping.
+// Penetration on the GJK/EPA pairs (FCL cannot cross-check them: its libccd EPA asserts): the
+// depth is the smallest translation that separates — moving B by (−d + ε) n leaves the shapes
+// apart, by (−d − ε) n still overlapping (ε = 1 µm).
 TEST(CollisionDistance, EpaDepthIsTheSeparatingTranslation) {
   std::mt19937_64 rng(19);
-  const Shape a = RandomHull(rng, 0.15), b = RandomHull(rng, 0.1);
-  int penetrating = 0;
-  for (int i = 0; i < 1000; ++i) {
-    const Isometry3d Xa = RandomPose(rng, 0.15), Xb = RandomPose(rng, 0.15);
-    const DistanceResult r = SignedDistance(a, Xa, b, Xb);
-    if (r.distance > -1e-4) continue;
-    ++penetrating;
-    Isometry3d moved = Xb;
-    moved.translation() += (-r.distance + 1e-6) * r.n_W;
-    EXPECT_GT(SignedDistance(a, Xa, b, moved).distance, 0.0);
-    moved.translation() = Xb.translation() + (-r.distance - 1e-6) * r.n_W;
-    EXPECT_LT(SignedDistance(a, Xa, b, moved).distance, 0.0);
+  const Shape hull_a = RandomHull(rng, 0.15), hull_b = RandomHull(rng, 0.1);
+  const std::vector<PairCase> cases = {
+      {"hull-hull", hull_a, hull_b, 1e-8},
+      {"box-box", Shape::Box(Vector3d(0.1, 0.2, 0.3)), Shape::Box(Vector3d(0.3, 0.1, 0.2)), 1e-8},
+      {"box-capsule", Shape::Box(Vector3d(0.1, 0.2, 0.3)), Shape::Capsule(0.05, 0.3), 1e-8},
+      {"cylinder-box", Shape::Cylinder(0.1, 0.3), Shape::Box(Vector3d(0.3, 0.1, 0.2)), 1e-6},
+      {"cylinder-cylinder", Shape::Cylinder(0.1, 0.3), Shape::Cylinder(0.05, 0.2), 1e-6},
+      {"hull-sphere", hull_a, Shape::Sphere(0.07), 1e-8},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    int penetrating = 0;
+    for (int i = 0; i < 1000; ++i) {
+      const Isometry3d Xa = RandomPose(rng, 0.15), Xb = RandomPose(rng, 0.15);
+      const DistanceResult r = SignedDistance(c.a, Xa, c.b, Xb);
+      if (r.distance > -1e-4) continue;
+      ++penetrating;
+      ExpectConsistent(r, 1e-9);
+      Isometry3d moved = Xb;
+      moved.translation() += (-r.distance + c.tol) * r.n_W;
+      EXPECT_GT(SignedDistance(c.a, Xa, c.b, moved).distance, 0.0);
+      moved.translation() = Xb.translation() + (-r.distance - c.tol) * r.n_W;
+      EXPECT_LT(SignedDistance(c.a, Xa, c.b, moved).distance, 0.0);
+    }
+    EXPECT_GT(penetrating, 100);
   }
-  EXPECT_GT(penetrating, 100);
 }
 
 TEST(CollisionDistance, HalfSpaceClosedForm) {
