@@ -16,7 +16,7 @@ target_compile_definitions(ikopt_test_support PUBLIC
 # One executable per *_test.cc file (one suite per module concept).
 # Suites that exercise threads carry the CTest label `threads` instead of `unit`: the "tsan"
 # preset builds and runs only those (ctest -L threads).
-set(IKOPT_THREAD_TESTS threads_test batch_test determinism_test)
+set(IKOPT_THREAD_TESTS threads_test batch_test determinism_test collision_threads_test)
 file(GLOB IKOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${IKOPT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
