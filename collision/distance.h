@@ -22,8 +22,9 @@
 //                                                    routines), minus the inflation radii; when
 //                                                    the cores overlap, EPA (expanding polytope)
 //                                                    for depth, normal and witnesses.
-// GJK and EPA are written here (not taken from FCL or libccd) so the library does not depend
-// on a collision library; tests/collision_distance_test.cc checks them against FCL.
+// GJK and EPA are written here: FCL is a test-only dependency by design, and libccd has no
+// distance query for separated shapes (intersection and penetration only);
+// tests/collision_distance_test.cc checks this code against FCL.
 // Accuracy: closed forms to rounding; GJK/EPA stop when the distance bound gap is below 1e-11 m
 // (or after 128 iterations; cylinders converge linearly, typically to ~1e-10 m).
 //
