@@ -101,7 +101,9 @@ void AddCollisionOptions(CLI::App& command, CollisionCliOptions* options) {
       .add_option("--package-path", options->package_paths,
                   "folder that package://NAME/... mesh names resolve in (repeatable; tried as "
                   "DIR/NAME/... then DIR/...; IKOPT_PACKAGE_PATH adds more, colon-separated)")
-      ->type_name("DIR");
+      ->type_name("DIR")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   command.add_option("--srdf", options->srdf_path, "SRDF whose <disable_collisions> pairs are not checked")
       ->type_name("FILE");
   command.add_flag("--ignore-missing-meshes", options->ignore_missing_meshes,
