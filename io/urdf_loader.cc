@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "io/default_model.h"
+#include "io/urdf_parse_mutex.h"
 
 namespace ikopt {
 namespace {
@@ -28,11 +29,6 @@ class CapturingHandler : public console_bridge::OutputHandler {
   }
   std::string messages;
 };
-
-std::mutex& ParseMutex() {
-  static std::mutex m;
-  return m;
-}
 
 // urdfdom walks the link tree recursively (parsing, and again when the model is destroyed), so
 // a deep chain overflows a default 8 MiB stack: 200 000 serial joints crashed it with SIGSEGV.
@@ -148,7 +144,7 @@ Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& sou
                                      std::to_string(kMaxJoints) + " ikopt loads");
   }
   Expected<Skeleton> result = Expected<Skeleton>::Error(source_name + ": not loaded");
-  std::lock_guard<std::mutex> lock(ParseMutex());
+  std::lock_guard<std::mutex> lock(UrdfParseMutex());
   const auto work = [&] {
     urdf::ModelInterfaceSharedPtr model;
     std::string messages;

@@ -16,7 +16,7 @@ target_compile_definitions(ikopt_test_support PUBLIC
 # One executable per *_test.cc file (one suite per module concept).
 # Suites that exercise threads carry the CTest label `threads` instead of `unit`: the "tsan"
 # preset builds and runs only those (ctest -L threads).
-set(IKOPT_THREAD_TESTS threads_test batch_test determinism_test)
+set(IKOPT_THREAD_TESTS threads_test batch_test determinism_test collision_threads_test)
 file(GLOB IKOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${IKOPT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -61,3 +61,16 @@ add_test(NAME layering.source_tree
 add_test(NAME layering.check_finds_violations
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering_test.py)
 set_tests_properties(layering.source_tree layering.check_finds_violations PROPERTIES LABELS unit)
+
+# Collision suites cross-check distances against FCL (a test-only dependency: the library
+# computes its distances itself).
+find_package(fcl REQUIRED)
+foreach(t collision_distance_test collision_model_test collision_goal_test)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE fcl)
+  endif()
+endforeach()
+# The table demo reads the original meshes (assimp) to check them with FCL.
+if(TARGET collision_goal_test)
+  target_link_libraries(collision_goal_test PRIVATE assimp::assimp)
+endif()
