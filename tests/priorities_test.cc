@@ -203,8 +203,12 @@ TEST(Priorities, AtlasFeetStayExactWhateverTheHandWeights) {
     const double right = TermNamed(r, "right hand").error.position;
     const double seed_cost = wl * 9.0 + wr * 10.0;
     EXPECT_LT(r.levels[1].cost, 0.8 * seed_cost);
-    if (wl >= wr) EXPECT_LT(left, 3.0 - 0.2);
-    if (wr >= wl) EXPECT_LT(right, std::sqrt(10.0) - 0.2);
+    if (wl >= wr) {
+      EXPECT_LT(left, 3.0 - 0.2);
+    }
+    if (wr >= wl) {
+      EXPECT_LT(right, std::sqrt(10.0) - 0.2);
+    }
     EXPECT_GT(r.levels[1].iterations, 0);
     EXPECT_LE(r.max_constraint_violation, 0.0);
   }
