@@ -47,7 +47,8 @@ class Problem {
   const Skeleton& skeleton() const { return *skeleton_; }
   const std::shared_ptr<const Skeleton>& skeleton_ptr() const { return skeleton_; }
 
-  /// Adds a soft goal with weight w ≥ 0. Throws on null objective or bad weight.
+  /// Adds a soft goal with weight w ≥ 0. Throws on null objective or bad weight. The returned
+  /// reference is valid until the next Add* (the terms are a vector).
   Term& AddGoal(ObjectivePtr objective, double weight = 1.0, const std::string& name = "");
   /// Adds a hard goal |r|∞ ≤ tolerance (nonlinear constraint; NLopt SLSQP).
   Term& AddHardGoal(ObjectivePtr objective, double tolerance, const std::string& name = "");

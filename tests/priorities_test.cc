@@ -171,9 +171,9 @@ TEST(Priorities, AtlasFeetStayExactWhateverTheHandWeights) {
 
   auto solve = [&](double w_left, double w_right) {
     Problem p(sk);
-    Term& a = p.AddGoal(std::make_shared<PoseGoal>(*sk, lf, lf_pose), 1.0, "left foot");
-    Term& b = p.AddGoal(std::make_shared<PoseGoal>(*sk, rf, rf_pose), 1.0, "right foot");
-    a.priority = b.priority = 0;
+    // (AddGoal's Term& is valid until the next AddGoal: set each priority right away.)
+    p.AddGoal(std::make_shared<PoseGoal>(*sk, lf, lf_pose), 1.0, "left foot").priority = 0;
+    p.AddGoal(std::make_shared<PoseGoal>(*sk, rf, rf_pose), 1.0, "right foot").priority = 0;
     p.AddGoal(std::make_shared<PositionGoal>(*sk, lh, lh_target), w_left, "left hand").priority = 1;
     p.AddGoal(std::make_shared<PositionGoal>(*sk, rh, rh_target), w_right, "right hand").priority =
         1;
