@@ -13,31 +13,12 @@
 #include <stdexcept>
 
 #include "collision/mesh_hull.h"
-#include "io/urdf_parse_mutex.h"
+#include "io/urdfdom_common.h"
 
 namespace ikopt {
 namespace {
 
 namespace fs = std::filesystem;
-
-class QuietHandler : public console_bridge::OutputHandler {
- public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
-  }
-  std::string messages;
-};
-
-Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-  X.linear() = q.normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return X;
-}
 
 bool IsFile(const fs::path& p) {
   std::error_code ec;
@@ -210,7 +191,7 @@ Expected<CollisionSetup> LoadUrdfCollisionString(const std::string& xml,
   std::string messages;
   {
     std::lock_guard<std::mutex> lock(UrdfParseMutex());
-    QuietHandler handler;
+    UrdfMessageCollector handler;
     console_bridge::useOutputHandler(&handler);
     try {
       urdf_model = urdf::parseURDF(xml);
@@ -240,7 +221,7 @@ Expected<CollisionSetup> LoadUrdfCollisionString(const std::string& xml,
     for (const auto& collision : link->collision_array) {
       if (!collision || !collision->geometry) continue;
       PlacedShape placed;
-      placed.X_LS = ToIsometry(collision->origin);
+      placed.X_LS = UrdfPoseToIsometry(collision->origin);
       if (!placed.X_LS.matrix().allFinite()) {
         return Result::Error(where + ": <collision><origin> not finite");
       }

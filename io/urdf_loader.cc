@@ -13,22 +13,10 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "io/default_model.h"
-#include "io/urdf_parse_mutex.h"
+#include "io/urdfdom_common.h"
 
 namespace ikopt {
 namespace {
-
-// Collects urdfdom's console_bridge messages while one parse runs (the handler is global).
-class CapturingHandler : public console_bridge::OutputHandler {
- public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
-  }
-  std::string messages;
-};
 
 // urdfdom walks the link tree recursively (parsing, and again when the model is destroyed), so
 // a deep chain overflows a default 8 MiB stack: 200 000 serial joints crashed it with SIGSEGV.
@@ -62,15 +50,6 @@ long long CountJointTags(const std::string& xml) {
   return n;
 }
 
-Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-  // A NaN in <origin rpy> stays NaN here and is reported by the builder with the joint name.
-  X.linear() = q.normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return X;
-}
-
 Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string& source,
                            const UrdfOptions& options) {
   SkeletonBuilder builder(model.getName());
@@ -92,7 +71,7 @@ Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string&
     js.name = name;
     js.parent_link = joint->parent_link_name;
     js.child_link = joint->child_link_name;
-    js.X_PJ = ToIsometry(joint->parent_to_joint_origin_transform);
+    js.X_PJ = UrdfPoseToIsometry(joint->parent_to_joint_origin_transform);
     js.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
     switch (joint->type) {
       case urdf::Joint::REVOLUTE: js.type = JointType::kRevolute; break;
@@ -148,7 +127,7 @@ Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& sou
   const auto work = [&] {
     urdf::ModelInterfaceSharedPtr model;
     std::string messages;
-    CapturingHandler handler;
+    UrdfMessageCollector handler;
     console_bridge::useOutputHandler(&handler);
     try {
       model = urdf::parseURDF(xml);

@@ -313,6 +313,19 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     F.reserve(k);
     keep.reserve(k);
     Fc.reserve(k);
+    // x moved by the Gauss–Newton correction of the held rows built at x, on the variables
+    // strictly inside their bounds, then clamped.
+    auto corrected = [&](const Eigen::VectorXd& xv, const HeldRows& at) {
+      Fc.clear();
+      for (int i = 0; i < k; ++i) {
+        if (xv[i] > lo[i] && xv[i] < hi[i]) Fc.push_back(i);
+      }
+      const Eigen::VectorXd dc = Correction(Columns(at.M(), Fc), at.h());
+      Eigen::VectorXd xc = xv;
+      for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
+      clamp(&xc);
+      return xc;
+    };
     Eigen::VectorXd x = out.x, r_try, x_try;
     Eigen::MatrixXd J_try;
     // (r, J) at x over levels ≤ l: the first level reuses the evaluation of the references.
@@ -457,14 +470,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       for (int c = 0; c < kCorrections && !is_held; ++c) {
         // Second-order correction from the trial point, on its non-bound variables.
         if (!at_try.Build(x_try, r_try, J_try)) break;
-        Fc.clear();
-        for (int i = 0; i < k; ++i) {
-          if (x_try[i] > lo[i] && x_try[i] < hi[i]) Fc.push_back(i);
-        }
-        const Eigen::VectorXd dc = Correction(Columns(at_try.M(), Fc), at_try.h());
-        Eigen::VectorXd xc = x_try;
-        for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
-        clamp(&xc);
+        Eigen::VectorXd xc = corrected(x_try, at_try);
         if (!evaluate(xc, &r_try, &J_try)) break;
         x_try = xc;
         is_held = held(r_try, x_try, l);
@@ -535,14 +541,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     };
     for (int c = 0; c < 3 && !out.numerical && drifted(r); ++c) {
       const double hn = rows.h().norm();
-      Fc.clear();
-      for (int i = 0; i < k; ++i) {
-        if (x[i] > lo[i] && x[i] < hi[i]) Fc.push_back(i);
-      }
-      const Eigen::VectorXd dc = Correction(Columns(rows.M(), Fc), rows.h());
-      Eigen::VectorXd xc = x;
-      for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
-      clamp(&xc);
+      Eigen::VectorXd xc = corrected(x, rows);
       if (!evaluate(xc, &r_try, &J_try)) break;
       if (!at_try.Build(xc, r_try, J_try) || !(at_try.h().norm() < 0.5 * hn)) break;
       if (!lin.empty() && lin.MaxViolation(ev.Full(xc)) > lin_ref) break;

@@ -87,20 +87,24 @@ ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& 
         std::lower_bound(level_number_.begin(), level_number_.end(), number[i]) -
         level_number_.begin());
   }
+  auto compile = [&options](const Term& t, int row) {
+    Compiled c;
+    c.term = &t;
+    c.size = t.objective->num_residuals();
+    c.sqrt_w = std::sqrt(t.weight);
+    c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
+    c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
+    c.row = row;
+    return c;
+  };
   // Soft rows level by level, each level in problem order (one level: the problem's order).
   for (int l = 0; l < L; ++l) {
     level_begin_[l] = m_;
     for (size_t i = 0; i < terms.size(); ++i) {
       const Term& t = terms[i];
       if (t.hard || term_level_[i] != l) continue;
-      Compiled c;
-      c.term = &t;
-      c.size = t.objective->num_residuals();
-      c.sqrt_w = std::sqrt(t.weight);
-      c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
-      c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
+      Compiled c = compile(t, m_);
       c.level = l;
-      c.row = m_;
       m_ += c.size;
       soft_.push_back(c);
       if (!t.objective->is_preference() && t.weight > 0.0) level_goals_[l] = true;
@@ -110,13 +114,7 @@ ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& 
   active_levels_ = L;
   for (const Term& t : terms) {
     if (!t.hard) continue;
-    Compiled c;
-    c.term = &t;
-    c.size = t.objective->num_residuals();
-    c.sqrt_w = std::sqrt(t.weight);
-    c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
-    c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
-    c.row = m_hard_;
+    const Compiled c = compile(t, m_hard_);
     m_hard_ += c.size;
     hard_.push_back(c);
   }
