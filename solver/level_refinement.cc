@@ -61,7 +61,6 @@ class HeldRows {
   }
   const Eigen::VectorXd& h() const { return h_; }
   const Eigen::MatrixXd& M() const { return M_; }
-  double hard_norm() const { return ev_.num_hard_residuals() > 0 ? c_.norm() : 0.0; }
 
  private:
   ProblemEvaluator& ev_;
@@ -71,6 +70,11 @@ class HeldRows {
   Eigen::MatrixXd Jc_, M_;
   std::vector<std::pair<int, double>> active_;
 };
+
+// |r_j|: the norm of level j's rows of a stacked residual.
+double LevelNorm(const ProblemEvaluator& ev, const Eigen::VectorXd& r, int j) {
+  return r.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
+}
 
 // Columns of F, as a matrix.
 Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& F) {
@@ -88,14 +92,29 @@ Eigen::MatrixXd Block(const Eigen::MatrixXd& A, const std::vector<int>& F) {
   return out;
 }
 
-// Minimum-norm Gauss–Newton correction −Mᵀ(MMᵀ + εI)⁻¹ h (over the columns of M).
+// Minimum-norm Gauss–Newton corrections −Mᵀ(MMᵀ + εI)⁻¹ h (over the columns of M), with
+// M Mᵀ factored once for any number of right-hand sides.
+class MinimumNormSolver {
+ public:
+  explicit MinimumNormSolver(const Eigen::MatrixXd& M) : M_(M) {
+    if (M.rows() == 0) return;
+    Eigen::MatrixXd S = M * M.transpose();
+    const double eps = 1e-14 * std::max(1.0, S.diagonal().maxCoeff());
+    S.diagonal().array() += eps;
+    ldlt_.compute(S);
+  }
+  Eigen::VectorXd Correction(const Eigen::VectorXd& h) const {
+    if (M_.rows() == 0) return Eigen::VectorXd::Zero(M_.cols());
+    return -M_.transpose() * ldlt_.solve(h);
+  }
+
+ private:
+  const Eigen::MatrixXd& M_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+};
+
 Eigen::VectorXd Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h) {
-  if (M.rows() == 0) return Eigen::VectorXd::Zero(M.cols());
-  Eigen::MatrixXd S = M * M.transpose();
-  const double eps = 1e-14 * std::max(1.0, S.diagonal().maxCoeff());
-  S.diagonal().array() += eps;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-  return -M.transpose() * ldlt.solve(h);
+  return MinimumNormSolver(M).Correction(h);
 }
 
 // One step of the header on the free columns, by the null-space method. A rank-revealing QR
@@ -219,11 +238,14 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
   const int p = static_cast<int>(M.rows());
   Eigen::VectorXd d;
   if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d)) {
-    const Eigen::VectorXd dh = Correction(M, h);
+    // One factorisation of M Mᵀ serves the correction δ_h = −Mᵀ(MMᵀ)⁻¹h and the projection
+    // g − Mᵀ(MMᵀ)⁻¹M g (both as Correction computes them).
+    const MinimumNormSolver mm(M);
+    const Eigen::VectorXd dh = mm.Correction(h);
     const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
     const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
-    out.projected_gradient =
-        p > 0 ? (g + Correction(M, M * g)).cwiseAbs().maxCoeff() : g.cwiseAbs().maxCoeff();
+    out.projected_gradient = p > 0 ? (g + mm.Correction(M * g)).cwiseAbs().maxCoeff()
+                                   : g.cwiseAbs().maxCoeff();
     if (p > 0) {
       const Eigen::MatrixXd Y = hinv.asDiagonal() * M.transpose();
       Eigen::MatrixXd S = M * Y;
@@ -271,7 +293,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   std::vector<double> ref_norm(L);
   std::vector<bool> ref_met(L);
   for (int j = 0; j < L; ++j) {
-    ref_norm[j] = r.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
+    ref_norm[j] = LevelNorm(ev, r, j);
     ref_met[j] = ev.level_has_goals(j) && ev.LevelGoalsMet(r, j);
   }
   double hard_ref = 0.0;
@@ -282,18 +304,16 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   const double lin_ref =
       std::max(opt.constraint_tolerance, lin.MaxViolation(ev.Full(out.x)));
 
+  // Level j of rt grew beyond its reference by more than kHeldRelative / kHeldAbsolute.
+  auto grew = [&](const Eigen::VectorXd& rt, int j) {
+    return LevelNorm(ev, rt, j) > ref_norm[j] * (1.0 + kHeldRelative) + kHeldAbsolute;
+  };
   // A level whose goals are met stays held while they stay within tolerance (the corrections
   // of the next steps and the final restoration bring it back to its residual); other levels
-  // must not grow beyond kHeldRelative / kHeldAbsolute.
+  // must not grow.
   auto held = [&](const Eigen::VectorXd& rt, const Eigen::VectorXd& xt, int level) {
     for (int j = 0; j < level; ++j) {
-      if (ref_met[j]) {
-        if (!ev.LevelGoalsMet(rt, j)) return false;
-        continue;
-      }
-      const double n =
-          rt.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
-      if (n > ref_norm[j] * (1.0 + kHeldRelative) + kHeldAbsolute) return false;
+      if (ref_met[j] ? !ev.LevelGoalsMet(rt, j) : grew(rt, j)) return false;
     }
     if (ev.num_hard_residuals() > 0) {
       Eigen::VectorXd c;
@@ -328,8 +348,9 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     };
     Eigen::VectorXd x = out.x, r_try, x_try;
     Eigen::MatrixXd J_try;
-    // (r, J) at x over levels ≤ l: the first level reuses the evaluation of the references.
-    const bool fresh = l == L - 1 && l == 1;
+    // (r, J) at x over levels ≤ l. With two levels the evaluation of the references (all
+    // levels, at out.x) is exactly that.
+    const bool fresh = L == 2;
     if ((!fresh && !ev.Evaluate(x, &r, &J)) || !rows.Build(x, r, J)) {
       out.numerical = true;
       break;
@@ -533,9 +554,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // exact as the level-0 attempt left them, or better.
     auto drifted = [&](const Eigen::VectorXd& rt) {
       for (int j = 0; j < l; ++j) {
-        const double n =
-            rt.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
-        if (n > ref_norm[j] * (1.0 + kHeldRelative) + kHeldAbsolute) return true;
+        if (grew(rt, j)) return true;
       }
       return false;
     };

@@ -276,11 +276,16 @@ bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q, SolveResult* report, i
   SolveResult local;
   SolveResult& tmp = report ? *report : local;
   Report(q, &tmp);
+  return Satisfies(q, tmp, levels);
+}
+
+bool ProblemEvaluator::Satisfies(const Eigen::VectorXd& q, const SolveResult& report,
+                                 int levels) const {
   if (problem_->bounds().Violation(q) > 0.0) return false;
   if (problem_->linear_constraints().MaxViolation(q) > options_->constraint_tolerance) return false;
-  for (size_t i = 0; i < tmp.terms.size(); ++i) {
+  for (size_t i = 0; i < report.terms.size(); ++i) {
     const bool judged = levels < 0 || problem_->terms()[i].hard || term_level_[i] < levels;
-    if (judged && !tmp.terms[i].satisfied) return false;
+    if (judged && !report.terms[i].satisfied) return false;
   }
   return true;
 }

@@ -82,6 +82,8 @@ class ProblemEvaluator {
   /// True if θ satisfies every goal of the levels < `levels` (< 0: all levels), every hard term,
   /// bound and linear constraint. If report is given, it receives Report(q).
   bool Feasible(const Eigen::VectorXd& q, SolveResult* report = nullptr, int levels = -1);
+  /// The test of Feasible on a report already made at θ (report = Report(q)).
+  bool Satisfies(const Eigen::VectorXd& q, const SolveResult& report, int levels = -1) const;
   /// Internal level of problem term i (hard terms: 0).
   int term_level(int i) const { return term_level_[i]; }
 

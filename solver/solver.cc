@@ -217,7 +217,6 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
       }
     }
     result.restarts = std::max(0, attempts - 1);
-    result.evaluations = ev.evaluations();
 
     if (!solved.empty()) {
       size_t pick = 0;
@@ -275,6 +274,7 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
     std::vector<int> level_iterations(num_levels, 0);
     std::vector<bool> level_stationary(num_levels, true);
     level_iterations[0] = result.iterations;
+    bool reported = false;  // result holds Report(result.q)
     if (num_levels > 1) {
       ev.set_active_levels(num_levels);
       const bool have_point = result.status == SolveStatus::kConverged ||
@@ -286,10 +286,13 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
         const bool level0_feasible = result.status == SolveStatus::kConverged;
         const LevelRefinement ref = RefineLevels(ev, ev.Reduce(result.q), budget);
         result.q = ev.Full(ref.x);
+        ev.Report(result.q, &result);
+        reported = true;
         // The refinement holds the levels above by construction; should it ever fail to (a
         // restoration that could not converge), the level-0 answer stands unrefined.
-        if (level0_feasible && !ev.Feasible(result.q, nullptr, 1)) {
+        if (level0_feasible && !ev.Satisfies(result.q, result, 1)) {
           result.q = q_level0;
+          reported = false;
           result.message += "; the refinement of the lower levels was undone (it lost level 0)";
         }
         for (int l = 1; l < num_levels; ++l) {
@@ -305,7 +308,7 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
       }
     }
     result.evaluations = ev.evaluations();
-    ev.Report(result.q, &result);
+    if (!reported) ev.Report(result.q, &result);
     for (int l = 0; l < num_levels; ++l) {
       LevelReport& lr = result.levels[l];
       lr.iterations = level_iterations[l];
