@@ -266,11 +266,9 @@ void AddAnimateCommand(CLI::App& app) {
   cmd->add_option("--solver", opt->solver,
                   "backend, overriding the goal file's solver.name (default: \"default\")")
       ->type_name("NAME");
-  cmd->add_option("--priorities", opt->priorities,
+  AddPrioritiesOption(*cmd, &opt->priorities,
                   "lexicographic (default): the goals, then the preferences (posture, "
-                  "smoothness) within their solutions; weighted: one weighted sum")
-      ->check(CLI::IsMember({"lexicographic", "weighted"}))
-      ->type_name("MODE");
+                  "smoothness) within their solutions; weighted: one weighted sum");
   cmd->callback([opt] { RunAnimate(*opt); });
 }
 

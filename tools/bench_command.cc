@@ -192,10 +192,8 @@ void AddBenchCommand(CLI::App& app) {
                   "add a posture preference (rest = the mid-limit seed) of this stiffness; at "
                   "priority level 1 it never disturbs the pose (0 = none)")
       ->capture_default_str();
-  cmd->add_option("--priorities", args->priorities,
-                  "lexicographic (default) or weighted: how ikopt's solvers treat the levels")
-      ->check(CLI::IsMember({"lexicographic", "weighted"}))
-      ->type_name("MODE");
+  AddPrioritiesOption(*cmd, &args->priorities,
+                  "lexicographic (default) or weighted: how ikopt's solvers treat the levels");
   cmd->add_option("--json", args->json, "write the summary as JSON");
   cmd->add_option("--csv", args->csv, "write the summary as CSV (one row per solver)");
   cmd->add_option("--svg", args->svg, "write bar charts and solve-time curves as SVG");

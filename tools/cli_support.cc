@@ -9,6 +9,7 @@
 
 #include "io/default_model.h"
 #include "io/urdf_loader.h"
+#include "solver/solver_options.h"
 
 namespace ikopt::cli {
 
@@ -72,6 +73,13 @@ int RunApp(CLI::App& app, int argc, char** argv) {
   } catch (...) {
     return PrintError("internal error (unknown exception)", kExitFailure);
   }
+}
+
+void AddPrioritiesOption(CLI::App& command, std::string* mode, const std::string& help) {
+  command.add_option("--priorities", *mode, help)
+      ->check(CLI::IsMember({std::string(PrioritiesName(Priorities::kLexicographic)),
+                             std::string(PrioritiesName(Priorities::kWeighted))}))
+      ->type_name("MODE");
 }
 
 void AddModelOptions(CLI::App& command, ModelOptions* options) {

@@ -48,6 +48,10 @@ struct ModelOptions {
 /// outlive the app).
 void AddModelOptions(CLI::App& command, ModelOptions* options);
 
+/// Adds --priorities MODE (the names of solver/solver_options.h's Priorities) with `help`,
+/// writing into *mode (empty when not given; ParsePriorities reads it).
+void AddPrioritiesOption(CLI::App& command, std::string* mode, const std::string& help);
+
 /// Loads the model chosen by the options. Throws CommandError("--model FILE: <loader error>").
 std::shared_ptr<const Skeleton> LoadModel(const ModelOptions& options);
 

@@ -242,12 +242,10 @@ void AddSolveCommand(CLI::App& app) {
                   "Known: " +
                       JoinNames(SolverNames()))
       ->type_name("NAME");
-  cmd->add_option("--priorities", opt->priorities,
+  AddPrioritiesOption(*cmd, &opt->priorities,
                   "lexicographic: each priority level (goal field \"priority\"; default goals 0, "
                   "preferences 1) is minimised within the solutions of the levels above; "
-                  "weighted: one weighted sum of every term (overrides solver.priorities)")
-      ->check(CLI::IsMember({"lexicographic", "weighted"}))
-      ->type_name("MODE");
+                  "weighted: one weighted sum of every term (overrides solver.priorities)");
   cmd->add_option("--out", opt->out_path,
                   "write the solved pose (JSON: status, joints by name, terms) to this file")
       ->type_name("FILE");
