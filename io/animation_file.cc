@@ -7,6 +7,7 @@
 #include "io/json_document.h"
 #include "io/json_fields.h"
 #include "io/mass_table_file.h"
+#include "io/option_fields.h"
 
 namespace ikopt {
 namespace {
@@ -47,39 +48,7 @@ class Reader {
 
   ContactDetectionOptions Contacts(const json& v, const std::string& path,
                                    ContactDetectionOptions c, const Eigen::Vector3d& up) {
-    CheckKeys(v, path,
-              {"ground", "height_on", "height_off", "speed_on", "speed_off", "min_frames",
-               "max_gap_frames", "comment"});
-    c.up = up;
-    if (v.contains("ground")) {
-      if (v["ground"].is_null()) {
-        c.ground.reset();
-      } else {
-        c.ground = Number(v["ground"], Sub(path, "ground"));
-      }
-    }
-    if (v.contains("height_on")) c.height_on = NonNegative(v["height_on"], Sub(path, "height_on"));
-    if (v.contains("height_off")) {
-      c.height_off = NonNegative(v["height_off"], Sub(path, "height_off"));
-    }
-    if (v.contains("speed_on")) c.speed_on = NonNegative(v["speed_on"], Sub(path, "speed_on"));
-    if (v.contains("speed_off")) c.speed_off = NonNegative(v["speed_off"], Sub(path, "speed_off"));
-    if (v.contains("min_frames")) c.min_frames = Integer(v["min_frames"], Sub(path, "min_frames"));
-    if (v.contains("max_gap_frames")) {
-      c.max_gap_frames = Integer(v["max_gap_frames"], Sub(path, "max_gap_frames"));
-    }
-    try {
-      c.Validate();
-    } catch (const std::invalid_argument& e) {
-      // "contacts.height_off: ..." → the field under this path.
-      std::string what = e.what();
-      const std::string prefix = "contacts.";
-      if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-      const std::size_t colon = what.find(':');
-      const std::string field = what.substr(0, colon);
-      Fail(Sub(path, field), colon == std::string::npos ? what : what.substr(colon + 2));
-    }
-    return c;
+    return option_fields::ContactsField(v, path, c, up);
   }
 
   void Window(const json& g, const std::string& path, AnimationGoal* out) {
@@ -241,16 +210,8 @@ class Reader {
     CheckKeys(doc, "",
               {"comment", "description", "bvh_scale", "up", "range", "contacts", "locked_joints",
                "lock_static_channels", "body_mass_kg", "solver", "goals"});
-    if (doc.contains("bvh_scale")) {
-      const json& s = doc["bvh_scale"];
-      if (s.is_string() && s.get<std::string>() == "cmu") {
-        spec.bvh_scale = kCmuLengthScale;
-      } else if (s.is_number()) {
-        spec.bvh_scale = Positive(s, "bvh_scale");
-      } else {
-        Fail("bvh_scale", "expected \"cmu\" or a number of metres per BVH unit");
-      }
-    }
+    if (doc.contains("bvh_scale"))
+      spec.bvh_scale = option_fields::BvhScaleField(doc["bvh_scale"], "bvh_scale");
     if (doc.contains("up")) spec.up = NonZero(doc["up"], "up").normalized();
     spec.contacts.up = spec.up;
     if (doc.contains("range")) {
@@ -282,10 +243,7 @@ class Reader {
            "rotation_tolerance", "other_tolerance", "time_limit_s", "priorities", "comment"});
       SolverOptions& o = spec.solver_options;
       if (s.contains("priorities")) {
-        const std::string m = String(s["priorities"], "solver.priorities");
-        if (!ParsePriorities(m, &o.priorities)) {
-          Fail("solver.priorities", "expected \"lexicographic\" or \"weighted\", got \"" + m + "\"");
-        }
+        o.priorities = option_fields::PrioritiesField(s["priorities"], "solver.priorities");
       }
       if (s.contains("name")) spec.solver = String(s["name"], "solver.name");
       if (s.contains("max_iterations")) {

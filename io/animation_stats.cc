@@ -1,31 +1,11 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 #include "io/animation_stats.h"
 
-#include <cmath>
 #include <sstream>
 
+#include "io/csv_text.h"
+
 namespace ikopt {
-namespace {
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
-std::string CsvNumber(double x) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
-}  // namespace
 
 std::string AnimationStatsCsv(const AnimationResult& result) {
   std::ostringstream out;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -11,10 +12,10 @@
 #include <set>
 #include <stdexcept>
 
+#include "collision/mesh_hull.h"
 #include "io/json_document.h"
 #include "io/json_fields.h"
-#include "collision/mesh_hull.h"
-#include <filesystem>
+#include "io/option_fields.h"
 #include "objectives/aim_goal.h"
 #include "objectives/banded_goal.h"
 #include "objectives/collision_goal.h"
@@ -67,7 +68,7 @@ Eigen::Vector3d OptionalVec3(const json& obj, const std::string& path, const cha
 // ---- context -------------------------------------------------------------------------------
 struct Context {
   const Skeleton& skeleton;
-  const Problem& problem;  // bounds and seed are read before the goals
+  const Problem& problem;                    // bounds and seed are read before the goals
   const GoalFileOptions* options = nullptr;  // collision model, goal-file folder
 };
 
@@ -159,7 +160,7 @@ Eigen::Isometry3d Pose(const json& obj, const std::string& path, bool orientatio
 // ---- the goal types ------------------------------------------------------------------------
 // Keys every top-level goal may have besides its own.
 const std::initializer_list<const char*> kCommonKeys = {
-    "type",   "name", "weight", "hard", "tolerance", "position_tolerance", "rotation_tolerance",
+    "type",     "name",   "weight", "hard", "tolerance", "position_tolerance", "rotation_tolerance",
     "priority", "comment"};
 // Keys an inner goal (of "banded") may have besides its own.
 const std::initializer_list<const char*> kInnerKeys = {"type", "comment"};
@@ -452,8 +453,8 @@ CollisionObstacle ParseObstacle(const Context& cx, const json& o, const std::str
     const Eigen::Vector3d z = n.normalized();
     const double offset = Find(o, "offset") ? Number(*Find(o, "offset"), Sub(path, "offset")) : 0.0;
     ob.shape = Shape::HalfSpace();
-    ob.X_PS.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), z)
-                           .toRotationMatrix();
+    ob.X_PS.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), z).toRotationMatrix();
     ob.X_PS.translation() = offset * z;
   } else if (shape == "mesh") {
     CheckKeys(o, path, {"file", "scale", "position", "pose"}, common);
@@ -521,8 +522,9 @@ ObjectivePtr ParseCollision(const Context& cx, const json& g, const std::string&
   // embedded model, which has no collision geometry).
   if (!cx.options || !cx.options->collision_model ||
       cx.options->collision_model->num_links() == 0) {
-    Fail(path, "the model has no collision geometry (collision goals need a URDF with "
-               "<collision> elements)");
+    Fail(path,
+         "the model has no collision geometry (collision goals need a URDF with "
+         "<collision> elements)");
   }
   return std::make_shared<CollisionGoal>(cx.skeleton, cx.options->collision_model,
                                          cx.options->allowed, std::move(opt));
@@ -707,11 +709,7 @@ void ParseSolver(const json& j, const std::string& path, GoalFile* out) {
     }
   }
   if (const json* v = Find(j, "priorities")) {
-    const std::string m = String(*v, Sub(path, "priorities"));
-    if (!ParsePriorities(m, &o.priorities)) {
-      Fail(Sub(path, "priorities"),
-           "expected \"lexicographic\" or \"weighted\", got " + Quote(m));
-    }
+    o.priorities = option_fields::PrioritiesField(*v, Sub(path, "priorities"));
   }
 }
 

@@ -2,15 +2,15 @@
 #include "io/urdf_loader.h"
 
 #include <console_bridge/console.h>
-
 #include <pthread.h>
+#include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <urdf_parser/urdf_parser.h>
 
 #include "io/default_model.h"
 #include "io/urdfdom_common.h"
@@ -23,9 +23,9 @@ namespace {
 // The parse, the conversion and the model's destruction therefore run on a thread whose stack
 // grows with the number of joints. std::thread cannot size its stack, so this is POSIX threads
 // directly (what std::thread wraps here).
-constexpr long long kMaxJoints = 1000000;                   // beyond: refused, see below
-constexpr size_t kStackBase = size_t{8} << 20;              // 8 MiB
-constexpr size_t kStackPerJoint = 1024;                     // bytes per joint, measured need < 100
+constexpr long long kMaxJoints = 1000000;       // beyond: refused, see below
+constexpr size_t kStackBase = size_t{8} << 20;  // 8 MiB
+constexpr size_t kStackPerJoint = 1024;         // bytes per joint, measured need < 100
 
 bool RunWithStack(size_t stack_bytes, const std::function<void()>& work) {
   pthread_attr_t attr;
@@ -36,8 +36,8 @@ bool RunWithStack(size_t stack_bytes, const std::function<void()>& work) {
     (*static_cast<const std::function<void()>*>(arg))();
     return nullptr;
   };
-  ok = ok && pthread_create(&thread, &attr, trampoline,
-                            const_cast<std::function<void()>*>(&work)) == 0;
+  ok = ok &&
+       pthread_create(&thread, &attr, trampoline, const_cast<std::function<void()>*>(&work)) == 0;
   pthread_attr_destroy(&attr);
   if (ok) pthread_join(thread, nullptr);
   return ok;
@@ -74,10 +74,18 @@ Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string&
     js.X_PJ = UrdfPoseToIsometry(joint->parent_to_joint_origin_transform);
     js.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
     switch (joint->type) {
-      case urdf::Joint::REVOLUTE: js.type = JointType::kRevolute; break;
-      case urdf::Joint::CONTINUOUS: js.type = JointType::kContinuous; break;
-      case urdf::Joint::PRISMATIC: js.type = JointType::kPrismatic; break;
-      case urdf::Joint::FIXED: js.type = JointType::kFixed; break;
+      case urdf::Joint::REVOLUTE:
+        js.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        js.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        js.type = JointType::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        js.type = JointType::kFixed;
+        break;
       case urdf::Joint::FLOATING: {
         js.type = JointType::kFloating;
         js.channels = FloatingJointChannels();
@@ -96,6 +104,15 @@ Expected<Skeleton> Convert(const urdf::ModelInterface& model, const std::string&
       }
       js.lower = joint->limits->lower;
       js.upper = joint->limits->upper;
+    }
+    // <limit velocity> (urdfdom reads a missing one as 0): a speed limit where it is positive.
+    if (joint->limits && !(joint->limits->velocity >= 0.0)) {
+      return Expected<Skeleton>::Error(source + ": joint '" + name +
+                                       "': <limit velocity> must be >= 0");
+    }
+    if (js.type != JointType::kFixed && joint->limits && joint->limits->velocity > 0.0 &&
+        std::isfinite(joint->limits->velocity)) {
+      js.max_speed = joint->limits->velocity;
     }
     if (joint->mimic) {
       js.mimic_joint = joint->mimic->joint_name;
@@ -138,8 +155,8 @@ Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& sou
     console_bridge::restorePreviousOutputHandler();
     messages = handler.messages;
     if (!model) {
-      result = Expected<Skeleton>::Error(
-          source_name + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
+      result = Expected<Skeleton>::Error(source_name + ": not a valid URDF" +
+                                         (messages.empty() ? "" : " (" + messages + ")"));
       return;
     }
     try {

@@ -105,6 +105,14 @@ std::string RenderStickFigures(const Skeleton& sk, const std::vector<StickFigure
         pts.push_back(b);
       }
     }
+    for (const StickFigureSegments& f : columns[c].figures) {
+      for (const auto& [a, b] : f.segments) {
+        if (a.allFinite() && b.allFinite()) {
+          pts.push_back(a);
+          pts.push_back(b);
+        }
+      }
+    }
     for (size_t v = 0; v < views.size(); ++v) {
       for (const Eigen::Vector3d& p : pts) {
         const double x = views[v].right.dot(p), y = up.dot(p);
@@ -187,6 +195,17 @@ std::string RenderStickFigures(const Skeleton& sk, const std::vector<StickFigure
         gs.dash = "5 3";
         gs.css_class = "guide";
         svg.Line(X(a), Y(a), X(b), Y(b), gs);
+      }
+      for (const StickFigureSegments& f : columns[c].figures) {
+        SvgStyle bs;
+        bs.stroke = f.color;
+        bs.stroke_width = f.stroke_width;
+        bs.opacity = f.opacity;
+        bs.dash = f.dash;
+        bs.css_class = "bone " + f.css_class;
+        for (const auto& [a, b] : f.segments) {
+          if (a.allFinite() && b.allFinite()) svg.Line(X(a), Y(a), X(b), Y(b), bs);
+        }
       }
       for (size_t k = 0; k < columns[c].poses.size(); ++k) {
         const StickFigurePose& pose = columns[c].poses[k];

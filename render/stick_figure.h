@@ -55,10 +55,23 @@ struct StickFigureMarker {
   bool filled = false;  ///< a small filled dot (e.g. foot locks) instead of a ring
 };
 
+/// Bones given as world segments (m): a figure of another skeleton drawn in the same panels
+/// (the source figure beside a retargeted robot). Drawn like a pose's bones, class
+/// "bone <css_class>", and counted for the fit.
+struct StickFigureSegments {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> segments;
+  std::string css_class = "other";
+  std::string color = "#7f7f7f";
+  double stroke_width = 2.0;  ///< px
+  double opacity = 1.0;
+  std::string dash;
+};
+
 /// One column of the strip.
 struct StickFigureColumn {
   std::string title;
   std::vector<StickFigurePose> poses;
+  std::vector<StickFigureSegments> figures;  ///< other skeletons' bones, world segments
   std::vector<StickFigureMarker> markers;
   std::vector<std::vector<Eigen::Vector3d>> polygons;  ///< world points, e.g. support polygons
   /// Guide segments (world points): a table edge, the line a hand must stay on.

@@ -88,13 +88,20 @@ std::vector<Channel> FloatingJointChannels() {
 
 const char* JointTypeName(JointType type) {
   switch (type) {
-    case JointType::kFixed: return "fixed";
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
-    case JointType::kBall: return "ball";
-    case JointType::kFloating: return "floating";
-    case JointType::kChannels: return "channels";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kBall:
+      return "ball";
+    case JointType::kFloating:
+      return "floating";
+    case JointType::kChannels:
+      return "channels";
   }
   return "unknown";
 }
@@ -105,10 +112,23 @@ std::vector<Channel> EulerChannels(const std::string& order) {
   for (char c : order) {
     Channel ch;
     switch (c) {
-      case 'X': case 'x': ch.axis = Eigen::Vector3d::UnitX(); ch.suffix = "Xrotation"; break;
-      case 'Y': case 'y': ch.axis = Eigen::Vector3d::UnitY(); ch.suffix = "Yrotation"; break;
-      case 'Z': case 'z': ch.axis = Eigen::Vector3d::UnitZ(); ch.suffix = "Zrotation"; break;
-      default: Fail("euler order '" + order + "': unknown axis '" + std::string(1, c) + "'");
+      case 'X':
+      case 'x':
+        ch.axis = Eigen::Vector3d::UnitX();
+        ch.suffix = "Xrotation";
+        break;
+      case 'Y':
+      case 'y':
+        ch.axis = Eigen::Vector3d::UnitY();
+        ch.suffix = "Yrotation";
+        break;
+      case 'Z':
+      case 'z':
+        ch.axis = Eigen::Vector3d::UnitZ();
+        ch.suffix = "Zrotation";
+        break;
+      default:
+        Fail("euler order '" + order + "': unknown axis '" + std::string(1, c) + "'");
     }
     channels.push_back(ch);
   }
@@ -321,7 +341,8 @@ Skeleton SkeletonBuilder::Build() const {
     CheckLength(js.X_PJ.translation(), where, "origin");
     Expanded& e = expanded[j];
     switch (js.type) {
-      case JointType::kFixed: break;
+      case JointType::kFixed:
+        break;
       case JointType::kRevolute:
       case JointType::kContinuous:
       case JointType::kPrismatic: {
@@ -333,6 +354,8 @@ Skeleton SkeletonBuilder::Build() const {
           c.lower = js.lower;
           c.upper = js.upper;
         }
+        if (!(js.max_speed > 0.0)) Fail(where + ": speed limit must be > 0");
+        c.max_speed = js.max_speed;
         e.channels.push_back(c);
         break;
       }
@@ -358,6 +381,9 @@ Skeleton SkeletonBuilder::Build() const {
           c.axis = UnitAxis(c0.axis, where + " channel '" + c0.suffix + "'");
           CheckLimits(c.lower, c.upper, where + " channel '" + c0.suffix + "'");
           if (c.suffix.empty()) Fail(where + ": channel without a name suffix");
+          if (!(c.max_speed > 0.0)) {
+            Fail(where + " channel '" + c0.suffix + "': speed limit must be > 0");
+          }
           if (seen[c.suffix]++) Fail(where + ": duplicate channel '" + c.suffix + "'");
           e.channels.push_back(c);
         }
@@ -451,7 +477,7 @@ Skeleton SkeletonBuilder::Build() const {
     sk.joints_.push_back(ji);
   }
   // DOF assignment in joint order (leaders before followers is not required).
-  std::vector<double> lower, upper;
+  std::vector<double> lower, upper, max_speed;
   for (int j : joint_order) {
     if (leader[j] >= 0) continue;
     JointInfo& ji = sk.joints_[joint_id[j]];
@@ -460,19 +486,20 @@ Skeleton SkeletonBuilder::Build() const {
     ji.first_dof = static_cast<int>(sk.dof_names_.size());
     ji.num_dofs = static_cast<int>(ch.size());
     for (const Channel& c : ch) {
-      const std::string dn = (joints[j].type == JointType::kBall ||
-                              joints[j].type == JointType::kFloating ||
-                              joints[j].type == JointType::kChannels)
-                                 ? joints[j].name + "_" + c.suffix
-                                 : joints[j].name;
-      if (sk.dof_index_.count(dn)) Fail("joint '" + joints[j].name + "': DOF name '" + dn +
-                                        "' clashes with another DOF");
+      const std::string dn =
+          (joints[j].type == JointType::kBall || joints[j].type == JointType::kFloating ||
+           joints[j].type == JointType::kChannels)
+              ? joints[j].name + "_" + c.suffix
+              : joints[j].name;
+      if (sk.dof_index_.count(dn))
+        Fail("joint '" + joints[j].name + "': DOF name '" + dn + "' clashes with another DOF");
       sk.dof_index_[dn] = static_cast<int>(sk.dof_names_.size());
       sk.dof_names_.push_back(dn);
       sk.dof_joint_.push_back(JointId{joint_id[j]});
       sk.dof_is_translation_.push_back(c.translation);
       lower.push_back(c.lower);
       upper.push_back(c.upper);
+      max_speed.push_back(c.max_speed);
     }
   }
   for (int j : joint_order) {
@@ -484,6 +511,7 @@ Skeleton SkeletonBuilder::Build() const {
   }
   sk.lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), lower.size());
   sk.upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), upper.size());
+  sk.max_speed_ = Eigen::Map<Eigen::VectorXd>(max_speed.data(), max_speed.size());
 
   // Segments in DFS pre-order: each link's joint expands into 1..k segments (a fixed joint
   // and a joint whose first segment carries the origin give one segment per channel).
@@ -509,8 +537,7 @@ Skeleton SkeletonBuilder::Build() const {
           s.p_PJ = js.X_PJ.translation();
         }
         if (!ch.empty()) {
-          s.motion = ch[k].translation ? Segment::Motion::kTranslation
-                                       : Segment::Motion::kRotation;
+          s.motion = ch[k].translation ? Segment::Motion::kTranslation : Segment::Motion::kRotation;
           s.axis = ch[k].axis;
           if (leader[pj] >= 0) {
             s.dof = sk.joints_[joint_id[leader[pj]]].first_dof;
@@ -539,8 +566,7 @@ Skeleton SkeletonBuilder::Build() const {
   for (int s = 0; s < sk.num_segments(); ++s) {
     const int p = sk.segments_[s].parent;
     if (p < 0) continue;
-    sk.segments_[s].motion_parent =
-        sk.segments_[p].dof >= 0 ? p : sk.segments_[p].motion_parent;
+    sk.segments_[s].motion_parent = sk.segments_[p].dof >= 0 ? p : sk.segments_[p].motion_parent;
   }
 
   for (int f = 0; f < sk.num_frames(); ++f) sk.frame_index_[sk.frames_[f].name] = f;

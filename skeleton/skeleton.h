@@ -42,11 +42,13 @@ const char* JointTypeName(JointType type);
 
 /// One elementary motion of a multi-channel joint.
 struct Channel {
-  bool translation = false;                        ///< true: prismatic along axis; false: rotation
+  bool translation = false;                         ///< true: prismatic along axis; false: rotation
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit axis in the joint frame
   std::string suffix;  ///< DOF name is joint name + "_" + suffix (e.g. "Zrotation")
   double lower = -std::numeric_limits<double>::infinity();  ///< rad or m
   double upper = std::numeric_limits<double>::infinity();   ///< rad or m
+  /// Speed limit |dq/dt| (rad/s or m/s); +infinity: none.
+  double max_speed = std::numeric_limits<double>::infinity();
 };
 
 /// The channels of a floating joint as URDF floating joints and floating bases get them:
@@ -57,8 +59,8 @@ std::vector<Channel> FloatingJointChannels();
 /// Mass properties of a link, in the link frame. Inertia tensors are not needed for kinematics
 /// and are not kept.
 struct Inertial {
-  double mass = 0.0;                                  ///< kg, >= 0
-  Eigen::Vector3d p_LC = Eigen::Vector3d::Zero();     ///< centre of mass in the link frame L, m
+  double mass = 0.0;                               ///< kg, >= 0
+  Eigen::Vector3d p_LC = Eigen::Vector3d::Zero();  ///< centre of mass in the link frame L, m
 };
 
 /// Description of one joint handed to the builder.
@@ -75,6 +77,9 @@ struct JointSpec {
   /// Revolute / prismatic limits (rad or m). Continuous ignores them (unbounded).
   double lower = -std::numeric_limits<double>::infinity();
   double upper = std::numeric_limits<double>::infinity();
+  /// Revolute / continuous / prismatic: speed limit |dq/dt| (rad/s or m/s; URDF
+  /// <limit velocity>); +infinity: none. Must be > 0.
+  double max_speed = std::numeric_limits<double>::infinity();
   /// kBall (3 rotations), kFloating (3 translations then 3 rotations), kChannels (any): the
   /// channels in application order (intrinsic: R = R_1(q_1) R_2(q_2) ...).
   std::vector<Channel> channels;
@@ -89,10 +94,10 @@ struct JointSpec {
 struct JointInfo {
   std::string name;
   JointType type = JointType::kFixed;
-  FrameId parent_frame;  ///< parent link frame
-  FrameId child_frame;   ///< child link frame
-  int first_dof = -1;    ///< first index in q, -1 if the joint owns no DOF
-  int num_dofs = 0;      ///< DOF owned (0 for fixed and mimic)
+  FrameId parent_frame;                 ///< parent link frame
+  FrameId child_frame;                  ///< child link frame
+  int first_dof = -1;                   ///< first index in q, -1 if the joint owns no DOF
+  int num_dofs = 0;                     ///< DOF owned (0 for fixed and mimic)
   std::optional<JointId> mimic_leader;  ///< set for mimic followers
   double mimic_multiplier = 1.0;
   double mimic_offset = 0.0;
@@ -104,24 +109,24 @@ struct FrameInfo {
   bool is_link = true;
   FrameId parent_link;  ///< the link this frame is attached to (itself for links)
   Eigen::Isometry3d X_LF = Eigen::Isometry3d::Identity();  ///< pose in that link's frame
-  int segment = -1;     ///< internal: segment whose frame carries this frame
+  int segment = -1;  ///< internal: segment whose frame carries this frame
 };
 
 /// Internal elementary segment (exposed read-only for the kinematics pass and tests).
 struct Segment {
-  int parent = -1;  ///< parent segment, -1 for the root (world)
+  int parent = -1;                                     ///< parent segment, -1 for the root (world)
   Eigen::Matrix3d R_PJ = Eigen::Matrix3d::Identity();  ///< fixed placement rotation
   Eigen::Vector3d p_PJ = Eigen::Vector3d::Zero();      ///< fixed placement translation, m
   enum class Motion { kNone, kRotation, kTranslation } motion = Motion::kNone;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit motion axis in the segment frame
-  int dof = -1;              ///< q index driving the motion (leader's for mimic), -1 if none
-  double multiplier = 1.0;   ///< value = multiplier * q[dof] + offset
+  int dof = -1;             ///< q index driving the motion (leader's for mimic), -1 if none
+  double multiplier = 1.0;  ///< value = multiplier * q[dof] + offset
   double offset = 0.0;
-  int motion_parent = -1;    ///< nearest strict ancestor segment with a motion, -1 if none
-  int subtree_size = 1;      ///< number of segments in the subtree rooted here (self included)
-  double mass = 0.0;         ///< kg carried by this segment's frame
+  int motion_parent = -1;  ///< nearest strict ancestor segment with a motion, -1 if none
+  int subtree_size = 1;    ///< number of segments in the subtree rooted here (self included)
+  double mass = 0.0;       ///< kg carried by this segment's frame
   Eigen::Vector3d p_SC = Eigen::Vector3d::Zero();  ///< its centre of mass in the segment frame
-  JointId joint;             ///< joint this segment belongs to
+  JointId joint;                                   ///< joint this segment belongs to
 };
 
 class SkeletonBuilder;
@@ -152,6 +157,8 @@ class Skeleton {
   /// Model limits per DOF (rad or m); ±infinity where unbounded.
   const Eigen::VectorXd& lower_limits() const { return lower_; }
   const Eigen::VectorXd& upper_limits() const { return upper_; }
+  /// Speed limit per DOF |dq/dt| (rad/s or m/s); +infinity where the model gives none.
+  const Eigen::VectorXd& speed_limits() const { return max_speed_; }
   /// Mid-point of the limits; 0 for a DOF with an infinite bound.
   Eigen::VectorXd MidConfiguration() const;
   /// Zero configuration (size num_dofs()).
@@ -172,9 +179,7 @@ class Skeleton {
   std::vector<FrameId> LeafFrames() const;
 
   /// True if segment a is an ancestor of (or equal to) segment s.
-  bool IsAncestorSegment(int a, int s) const {
-    return a <= s && s < a + segments_[a].subtree_size;
-  }
+  bool IsAncestorSegment(int a, int s) const { return a <= s && s < a + segments_[a].subtree_size; }
   /// DOF indices that move frame `tip` relative to frame `base` (mimic leaders included),
   /// ascending. Throws std::invalid_argument if `base` is not an ancestor of `tip`.
   std::vector<int> DofsBetween(FrameId base, FrameId tip) const;
@@ -195,7 +200,7 @@ class Skeleton {
   std::vector<std::string> dof_names_;
   std::vector<JointId> dof_joint_;
   std::vector<bool> dof_is_translation_;
-  Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd lower_, upper_, max_speed_;
   std::unordered_map<std::string, int> frame_index_, joint_index_, dof_index_;
 };
 

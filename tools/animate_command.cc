@@ -62,14 +62,6 @@ std::vector<int> ParseFrames(const std::string& text) {
   return frames;
 }
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k =
-      std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p / 100.0 * v.size())) - 1);
-  return v[std::max<std::size_t>(k, 0)];
-}
-
 // Largest slide (m) over the contacts of a foot_lock point, on a clip.
 double MaxSlide(const Motion& clip, const FigureSkeleton& bvh, FrameId frame,
                 const Eigen::Vector3d& p, const std::vector<ContactInterval>& contacts) {
@@ -267,8 +259,8 @@ void AddAnimateCommand(CLI::App& app) {
                   "backend, overriding the goal file's solver.name (default: \"default\")")
       ->type_name("NAME");
   AddPrioritiesOption(*cmd, &opt->priorities,
-                  "lexicographic (default): the goals, then the preferences (posture, "
-                  "smoothness) within their solutions; weighted: one weighted sum");
+                      "lexicographic (default): the goals, then the preferences (posture, "
+                      "smoothness) within their solutions; weighted: one weighted sum");
   cmd->callback([opt] { RunAnimate(*opt); });
 }
 

@@ -13,6 +13,14 @@
 
 namespace ikopt::cli {
 
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()));
+  const std::size_t k = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
+  return v[std::min(v.size() - 1, k)];
+}
+
 std::string OneLine(const std::string& text) {
   std::string out;
   out.reserve(text.size());
@@ -112,14 +120,17 @@ void AddCollisionOptions(CLI::App& command, CollisionCliOptions* options) {
       ->type_name("DIR")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  command.add_option("--srdf", options->srdf_path, "SRDF whose <disable_collisions> pairs are not checked")
+  command
+      .add_option("--srdf", options->srdf_path,
+                  "SRDF whose <disable_collisions> pairs are not checked")
       ->type_name("FILE");
   command.add_flag("--ignore-missing-meshes", options->ignore_missing_meshes,
                    "warn about a mesh that resolves nowhere and leave it out (default: error)");
   command
-      .add_option("--pair-samples", options->samples,
-                  "random configurations for the never/always-in-collision pair rule (default 0: off; "
-                  "a pair disabled as never is not checked by collision goals)")
+      .add_option(
+          "--pair-samples", options->samples,
+          "random configurations for the never/always-in-collision pair rule (default 0: off; "
+          "a pair disabled as never is not checked by collision goals)")
       ->type_name("N")
       ->check(CLI::NonNegativeNumber);
 }
@@ -136,8 +147,7 @@ CollisionSetup LoadCollision(const ModelOptions& model, const Skeleton& skeleton
           ? LoadUrdfCollisionString(DefaultModelUrdf(), DefaultModelName(), ".", skeleton, load)
           : LoadUrdfCollision(model.path, skeleton, load);
   if (!setup.ok()) {
-    const bool srdf = !options.srdf_path.empty() &&
-                      setup.error().rfind(options.srdf_path, 0) == 0;
+    const bool srdf = !options.srdf_path.empty() && setup.error().rfind(options.srdf_path, 0) == 0;
     throw CommandError((srdf ? "--srdf " : "--model ") + OneLine(setup.error()));
   }
   for (const std::string& w : setup->warnings) std::cerr << "ikopt: warning: " << w << '\n';

@@ -79,6 +79,9 @@ std::string FormatNumber(double x, int precision = 6);
 /// x with a fixed number of decimals, "inf" / "-inf" for infinities.
 std::string FormatFixed(double x, int decimals);
 
+/// The p-th percentile (0 < p ≤ 100, nearest rank) of v; 0 for an empty v.
+double Percentile(std::vector<double> v, double p);
+
 /// Replaces line breaks by "; " so that an error message stays on one line.
 std::string OneLine(const std::string& text);
 

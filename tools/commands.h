@@ -29,6 +29,10 @@ void AddCheckCommand(CLI::App& app);
 /// (tools/animate_command.cc, character/motion_edit.h).
 void AddAnimateCommand(CLI::App& app);
 
+/// `ikopt retarget`: plays a BVH clip on a humanoid robot (tools/retarget_command.cc,
+/// character/retarget.h).
+void AddRetargetCommand(CLI::App& app);
+
 /// `ikopt bench`: solve rate and time, TRAC-IK protocol, KDL side by side
 /// (tools/bench_command.cc, bench/harness.h).
 void AddBenchCommand(CLI::App& app);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   ikopt::cli::AddInfoCommand(app);
   ikopt::cli::AddBenchCommand(app);
   ikopt::cli::AddAnimateCommand(app);
+  ikopt::cli::AddRetargetCommand(app);
   ikopt::cli::AddSolveCommand(app);
   ikopt::cli::AddCheckCommand(app);
 
