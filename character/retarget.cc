@@ -379,6 +379,7 @@ class Retargeter {
       return src + ": posture_weight: must be finite and >= 0";
     }
     if (map_.release_frames < 0) return src + ": release_frames: must be >= 0";
+    if (map_.touchdown_frames < 0) return src + ": touchdown_frames: must be >= 0";
     return "";
   }
 
@@ -443,6 +444,7 @@ class Retargeter {
     st->position_error.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
     st->rotation_error.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
     st->contact_slide.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
+    st->lock_error.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
     std::vector<Eigen::Vector3d> target_now(links_.size());
     std::vector<Eigen::Matrix3d> rotation_now(links_.size());
     try {
@@ -454,14 +456,20 @@ class Retargeter {
         if (ls.contact) {
           const int k = l.contact_at[t];
           if (k >= 0) {
+            const ContactInterval& ci = l.contacts[k];
             if (t == first_ || !have_prev) {
-              l.lock[k] = target;
+              l.lock[k] = target;  // a contact under way at the first frame: on the floor
               l.lock[k].z() = 0.0;
-            } else if (t == l.contacts[k].first) {
+            } else if (t == ci.first) {
+              // Touchdown: held where the point is, at most at its height (≥ 0).
               l.lock[k] = kin_prev->PointPosition(l.robot_frame, ls.point);
-              l.lock[k].z() = 0.0;
+              l.lock[k].z() = std::max(0.0, l.lock[k].z());
             }
+            // Horizontally fixed; the height settles onto the floor over touchdown_frames.
             target = l.lock[k];
+            const int since = t - std::max(ci.first, first_);
+            target.z() *=
+                1.0 - Smoothstep(static_cast<double>(since + 1) / (map_.touchdown_frames + 1));
             locked = true;
           } else if (l.release_of[t] >= 0 && t > first_) {
             const double s = l.release_s[t];
@@ -562,7 +570,11 @@ class Retargeter {
         st->rotation_error[i] = Eigen::AngleAxisd(E).angle();
       }
       if (ls.contact) {
-        if (l.contact_at[t] >= 0) st->contact_slide[i] = (p - l.lock[l.contact_at[t]]).norm();
+        if (l.contact_at[t] >= 0) {
+          const Eigen::Vector3d d = p - l.lock[l.contact_at[t]];
+          st->contact_slide[i] = std::hypot(d.x(), d.y());
+          st->lock_error[i] = (p - target_now[i]).norm();
+        }
         any_floor = true;
         st->lowest_floor_point = std::min(st->lowest_floor_point, p.z());
         for (const Eigen::Vector3d& f : ls.floor_points) {
@@ -587,11 +599,11 @@ class Retargeter {
     double worst = 0.0;
     std::string reason;
     for (size_t k = 0; k < lock_terms.size(); ++k) {
-      const double slide = st->contact_slide[lock_link[k]];
-      if (slide > map_.position_tolerance && slide > worst) {
-        worst = slide;
+      const double off = st->lock_error[lock_link[k]];
+      if (off > map_.position_tolerance && off > worst) {
+        worst = off;
         reason = "contact lock of " + links_[lock_link[k]].spec->robot + " off by " +
-                 Num(slide * 1000.0) + " mm (tolerance " + Num(map_.position_tolerance * 1000.0) +
+                 Num(off * 1000.0) + " mm (tolerance " + Num(map_.position_tolerance * 1000.0) +
                  " mm)";
       }
     }

@@ -18,10 +18,11 @@
 // Per frame t, one lexicographic problem (solver/solver_options.h priorities) over every robot
 // DOF at once, warm-started from frame t − 1:
 //   level 0  contact locks: during a contact of a contact link's bone (DetectContacts on the
-//            bone's clip trajectory), its point is held where it was on the frame before the
-//            contact began, put on the floor (z = 0) — or where the clip puts it, on the floor,
-//            for a contact under way at the first frame; and floor: every contact point and
-//            floor point keeps z ≥ 0 (objectives/half_space_goal.h), in every frame;
+//            bone's clip trajectory), its point is held horizontally where it was on the frame
+//            before the contact began (touchdown), and its height settles from there onto the
+//            floor (z = 0) over touchdown_frames (smoothstep) — a contact under way at the first
+//            frame is put where the clip puts it, on the floor; and floor: every contact point
+//            and floor point keeps z ≥ 0 (objectives/half_space_goal.h), in every frame;
 //   level 1  tracking: Σ_i w_p,i |p_WQ,i − s R_WB(p_B,i(t) − g û)|² + w_o,i |Log(R_targetᵀ
 //   R_WL,i)|²
 //            (a contact link released from a lock blends its target back over release_frames),
@@ -65,8 +66,12 @@ struct RetargetFrameStats {
   /// Per map link: |p_WQ − target| (m) and the rotation angle to its target (rad; NaN when its
   /// orientation weight is 0).
   std::vector<double> position_error, rotation_error;
-  /// Per map link: distance of a locked contact point from its lock (m); NaN when not locked.
+  /// Per map link: horizontal distance of a locked contact point from where its contact began
+  /// (m; the slide); NaN when not locked.
   std::vector<double> contact_slide;
+  /// Per map link: distance of a locked contact point from its lock target this frame (m;
+  /// judged against position_tolerance); NaN when not locked.
+  std::vector<double> lock_error;
   /// The contact locks held this frame (world points, m).
   std::vector<Eigen::Vector3d> locks;
   double lowest_floor_point = 0.0;  ///< min z over every contact and floor point (m)

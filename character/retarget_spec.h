@@ -64,6 +64,8 @@ struct RetargetMap {
   std::optional<double> max_joint_speed;
   ContactDetectionOptions contacts;  ///< up is bvh_up
   int release_frames = 6;            ///< after a contact, its lock blends back to tracking (frames)
+  /// At touchdown a lock's height settles from where the point was onto the floor (frames).
+  int touchdown_frames = 6;
   /// Weight of the step from the previous frame, per DOF (1/rad², 1/m²): damps jitter.
   double smoothness_weight = 1e-3;
   /// Weight of the pull toward the rest pose (1/rad²): settles DOF no link decides.

@@ -35,8 +35,8 @@ RetargetMap Read(const JsonDocument& doc) {
   RequireObject(root, "");
   CheckKeys(root, "",
             {"comment", "description", "bvh_scale", "bvh_up", "bvh_forward", "robot_root", "scale",
-             "rest_pose", "max_joint_speed", "contacts", "release_frames", "smoothness_weight",
-             "posture_weight", "solver", "links"});
+             "rest_pose", "max_joint_speed", "contacts", "release_frames", "touchdown_frames",
+             "smoothness_weight", "posture_weight", "solver", "links"});
   RetargetMap m;
   m.source = doc.source();
   if (const json* v = json_fields::Find(root, "bvh_scale")) {
@@ -74,6 +74,9 @@ RetargetMap Read(const JsonDocument& doc) {
   }
   if (const json* v = json_fields::Find(root, "release_frames")) {
     m.release_frames = static_cast<int>(json_fields::Integer(*v, "release_frames", 0, 100000));
+  }
+  if (const json* v = json_fields::Find(root, "touchdown_frames")) {
+    m.touchdown_frames = static_cast<int>(json_fields::Integer(*v, "touchdown_frames", 0, 100000));
   }
   if (const json* v = json_fields::Find(root, "smoothness_weight")) {
     m.smoothness_weight = NonNegative(*v, "smoothness_weight");

@@ -17,7 +17,8 @@ std::string RetargetStatsCsv(const RetargetResult& result) {
   }
   for (size_t i = 0; i < n; ++i) {
     if (!result.contacts[i].empty()) {
-      out << ',' << CsvField(result.link_names[i] + ":contact_slide");
+      out << ',' << CsvField(result.link_names[i] + ":contact_slide") << ','
+          << CsvField(result.link_names[i] + ":lock_error");
     }
   }
   out << ",lowest_floor_point,max_speed_ratio,max_speed_dof,reason\n";
@@ -28,7 +29,9 @@ std::string RetargetStatsCsv(const RetargetResult& result) {
       out << ',' << CsvNumber(f.position_error[i]) << ',' << CsvNumber(f.rotation_error[i]);
     }
     for (size_t i = 0; i < n; ++i) {
-      if (!result.contacts[i].empty()) out << ',' << CsvNumber(f.contact_slide[i]);
+      if (!result.contacts[i].empty()) {
+        out << ',' << CsvNumber(f.contact_slide[i]) << ',' << CsvNumber(f.lock_error[i]);
+      }
     }
     out << ',' << CsvNumber(f.lowest_floor_point) << ',' << CsvNumber(f.max_speed_ratio) << ','
         << CsvField(f.max_speed_dof) << ',' << CsvField(f.reason) << '\n';
