@@ -244,6 +244,42 @@ if(TARGET ikopt_cli)
     ABSENT "${_anim_tmp}/bad4.bvh|${_anim_tmp}/bad4.svg")
   ikopt_cli_test(cli.animate_help TIMEOUT 300 ARGS animate|--help
     STDOUT_REGEX "--bvh FILE.*--goals FILE.*--out FILE.*--limits FILE.*--masses FILE.*--stats FILE.*--svg FILE.*--frames.*--solver NAME")
+  # ikopt retarget (issue #15): 131_01 on the Unitree H1 with the project's map, every output
+  # written; bad maps and clips: one line naming the file, line and field, nothing written.
+  set(_h1 ${IKOPT_MODELS_DIR}/unitree_h1/h1.urdf)
+  ikopt_cli_test(cli.retarget_h1 TIMEOUT 300
+    ARGS retarget|--bvh|${_clip}|--model|${_h1}|--map|data/retarget/h1_cmu.json|--out|${_anim_tmp}/h1.csv|--stats|${_anim_tmp}/h1_stats.csv|--svg|${_anim_tmp}/h1.svg
+    STDOUT_REGEX "frames: +0\\.\\.993 \\(994\\).*status: +994 converged, 0 best-effort.*left_ankle_link<-LeftAnkle +[1-9][0-9]* .*quality: +worst contact slide 0\\.0[0-9]* mm; worst floor penetration 0\\.[0-9]* mm; worst joint speed (100\\.00|[0-9]?[0-9]\\.[0-9][0-9]) % of its limit"
+    WRITTEN "${_anim_tmp}/h1.csv|${_anim_tmp}/h1_stats.csv|${_anim_tmp}/h1.svg"
+    OUT_FILE ${_anim_tmp}/h1.csv
+    OUT_REGEX "^frame,time,root_x,root_y,root_z,root_qx,root_qy,root_qz,root_qw,left_hip_yaw_joint,.*right_elbow_joint\n0,0,")
+  set(_map_head "{\"bvh_scale\": \"cmu\", \"robot_root\": \"pelvis\",\n")
+  set(_map_links "\"links\": [{\"robot\": \"pelvis\", \"bvh\": \"Hips\"},\n {\"robot\": \"left_ankle_link\", \"bvh\": \"LeftAnkle\", \"contact\": true}]}")
+  function(ikopt_retarget_bad_map name text message)
+    ikopt_cli_test(cli.retarget_${name} TIMEOUT 300
+      ARGS retarget|--bvh|${_clip}|--model|${_h1}|--map|@INPUT@|--out|${_anim_tmp}/bad_${name}.csv|--stats|${_anim_tmp}/bad_${name}_s.csv|--svg|${_anim_tmp}/bad_${name}.svg
+      INPUT_TEXT "${text}"
+      EXPECT_RC 1
+      STDERR_ONE_LINE "^ikopt: --map .*cli\\.retarget_${name}\\.input${message}.*\n$"
+      ABSENT "${_anim_tmp}/bad_${name}.csv|${_anim_tmp}/bad_${name}_s.csv|${_anim_tmp}/bad_${name}.svg")
+  endfunction()
+  ikopt_retarget_bad_map(unknown_link
+    "${_map_head}\"links\": [{\"robot\": \"pelvis\", \"bvh\": \"Hips\"},\n {\"robot\": \"left_foot\", \"bvh\": \"LeftAnkle\", \"contact\": true}]}"
+    ":3: links\\[1\\]\\.robot: 'left_foot' is not a link of .*h1\\.urdf")
+  ikopt_retarget_bad_map(unknown_bone
+    "${_map_head}\"links\": [{\"robot\": \"pelvis\", \"bvh\": \"Pelvis\"}]}"
+    ":2: links\\[0\\]\\.bvh: 'Pelvis' is neither a joint nor an End Site of the BVH")
+  ikopt_retarget_bad_map(giant_clip
+    "{\"bvh_scale\": 1.66, \"robot_root\": \"pelvis\",\n${_map_links}"
+    ": bvh_scale: at 1\\.66 m per BVH unit the clip's figure is [0-9.]+ m tall")
+  ikopt_retarget_bad_map(rest_outside_limits
+    "${_map_head}\"rest_pose\": {\"left_knee_joint\": 3},\n${_map_links}"
+    ":2: rest_pose\\.left_knee_joint: 3 is outside the joint's limits \\[-0\\.26, 2\\.05\\]")
+  ikopt_retarget_bad_map(no_such_root
+    "{\"bvh_scale\": \"cmu\", \"robot_root\": \"base_link\",\n${_map_links}"
+    ":1: robot_root: 'base_link' is not a link of .*h1\\.urdf")
+  ikopt_cli_test(cli.retarget_help TIMEOUT 300 ARGS retarget|--help
+    STDOUT_REGEX "--bvh FILE.*--model FILE.*--map FILE.*--out FILE.*--stats FILE.*--svg FILE.*--frames a:b.*--solver NAME")
   # ikopt solve --svg: the seed and the solved pose of the Panda with the goal's target.
   ikopt_cli_test(cli.solve_svg TIMEOUT 300
     ARGS solve|--goals|data/goals/panda_reach.json|--svg|${_anim_tmp}/solve.svg
