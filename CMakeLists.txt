@@ -119,12 +119,13 @@ set(IKOPT_PUBLIC_HEADERS
   solver/backends.h
   character/motion.h character/figure.h character/figure_masses.h character/figure_limits.h
   character/foot_contacts.h character/support_polygon.h character/motion_edit_spec.h
-  character/motion_edit.h
+  character/motion_edit.h character/retarget_spec.h character/retarget.h
   render/svg.h render/stick_figure.h render/solve_picture.h render/motion_edit_picture.h
+  render/retarget_picture.h
   render/plot_colors.h render/line_plot.h render/bar_chart.h
   io/urdf_loader.h io/default_model.h io/bvh.h io/bvh_limits.h io/goal_file.h
   io/animation_file.h io/animation_stats.h io/atomic_file.h io/mass_table_file.h
-  io/collision_loader.h)
+  io/collision_loader.h io/retarget_map_file.h io/retarget_motion_file.h io/retarget_stats.h)
 set(IKOPT_INTERNAL_HEADERS "")
 foreach(h ${IKOPT_HEADERS})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})

@@ -564,7 +564,8 @@ class Retargeter {
       const Link& l = links_[i];
       const RetargetLink& ls = *l.spec;
       const Eigen::Vector3d p = kin.PointPosition(l.robot_frame, ls.point);
-      st->position_error[i] = (p - target_now[i]).norm();
+      if (ls.position_weight > 0.0 || ls.contact)
+        st->position_error[i] = (p - target_now[i]).norm();
       if (ls.orientation_weight > 0.0) {
         const Eigen::Matrix3d E = rotation_now[i].transpose() * kin.FrameRotation(l.robot_frame);
         st->rotation_error[i] = Eigen::AngleAxisd(E).angle();

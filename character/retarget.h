@@ -63,8 +63,8 @@ struct RetargetFrameStats {
   int iterations = 0;
   std::string status;  ///< "converged" | "best-effort" | "numerical-failure"
   std::string reason;  ///< why not converged (empty when converged)
-  /// Per map link: |p_WQ − target| (m) and the rotation angle to its target (rad; NaN when its
-  /// orientation weight is 0).
+  /// Per map link: |p_WQ − target| (m; NaN when its position weight is 0 and it is no contact
+  /// link) and the rotation angle to its target (rad; NaN when its orientation weight is 0).
   std::vector<double> position_error, rotation_error;
   /// Per map link: horizontal distance of a locked contact point from where its contact began
   /// (m; the slide); NaN when not locked.

@@ -270,8 +270,8 @@ if(TARGET ikopt_cli)
     "${_map_head}\"links\": [{\"robot\": \"pelvis\", \"bvh\": \"Pelvis\"}]}"
     ":2: links\\[0\\]\\.bvh: 'Pelvis' is neither a joint nor an End Site of the BVH")
   ikopt_retarget_bad_map(giant_clip
-    "{\"bvh_scale\": 1.66, \"robot_root\": \"pelvis\",\n${_map_links}"
-    ": bvh_scale: at 1\\.66 m per BVH unit the clip's figure is [0-9.]+ m tall")
+    "{\"bvh_scale\": 2.06, \"robot_root\": \"pelvis\",\n${_map_links}"
+    ": bvh_scale: at 2\\.06 m per BVH unit the clip's figure is [0-9.]+ m tall")
   ikopt_retarget_bad_map(rest_outside_limits
     "${_map_head}\"rest_pose\": {\"left_knee_joint\": 3},\n${_map_links}"
     ":2: rest_pose\\.left_knee_joint: 3 is outside the joint's limits \\[-0\\.26, 2\\.05\\]")

@@ -237,18 +237,18 @@ TEST_F(RetargetTest, BadMapsNameTheFileAndField) {
 
 TEST_F(RetargetTest, AClipFiftyMetresTallIsRefused) {
   const Case c = Load(kH1, "h1_cmu.json");
-  // 131_01 read at 1.66 m per BVH unit instead of 0.0564: a figure about 50 m tall.
+  // 131_01 read at 2.06 m per BVH unit instead of 0.0564: a figure about 50 m tall.
   BvhReadOptions read;
-  read.length_scale = 1.66;
+  read.length_scale = 2.06;
   Expected<Motion> giant = ReadBvhFile(testing::ModelPath(kClip), read);
   ASSERT_TRUE(giant.ok());
   const std::string e =
       Error(c,
-            "{\"bvh_scale\": 1.66, \"robot_root\": \"pelvis\", \"links\": [{\"robot\": "
+            "{\"bvh_scale\": 2.06, \"robot_root\": \"pelvis\", \"links\": [{\"robot\": "
             "\"pelvis\", \"bvh\": \"Hips\"}, {\"robot\": \"left_ankle_link\", \"bvh\": "
             "\"LeftAnkle\", \"contact\": true}]}",
             &giant.value());
-  EXPECT_EQ(e.rfind("bad.json: bvh_scale: at 1.66 m per BVH unit the clip's figure is ", 0), 0u)
+  EXPECT_EQ(e.rfind("bad.json: bvh_scale: at 2.06 m per BVH unit the clip's figure is ", 0), 0u)
       << e;
   EXPECT_NE(e.find(" m tall in its rest pose (a humanoid is 0.2-4 m): set bvh_scale"),
             std::string::npos)
