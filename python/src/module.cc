@@ -20,4 +20,5 @@ PYBIND11_MODULE(_ikopt, m) {
   ikopt::python::BindSolver(m);
   ikopt::python::BindChainIk(m);
   ikopt::python::BindBvh(m);
+  ikopt::python::BindRetarget(m);
 }
