@@ -96,4 +96,29 @@ double ContactSlide(const std::vector<Eigen::Vector3d>& p_W, const ContactInterv
   return slide;
 }
 
+double Smoothstep(double s) {
+  s = std::min(1.0, std::max(0.0, s));
+  return s * s * (3.0 - 2.0 * s);
+}
+
+ContactTimeline MakeContactTimeline(const std::vector<ContactInterval>& contacts, int num_frames,
+                                    int release_frames) {
+  ContactTimeline tl;
+  tl.contact_at.assign(num_frames, -1);
+  tl.release_of.assign(num_frames, -1);
+  tl.release_s.assign(num_frames, 0.0);
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const ContactInterval& ci = contacts[k];
+    for (int t = std::max(0, ci.first); t <= std::min(num_frames - 1, ci.last); ++t) {
+      tl.contact_at[t] = static_cast<int>(k);
+    }
+    for (int t = ci.last + 1; t <= std::min(num_frames - 1, ci.last + release_frames); ++t) {
+      if (tl.contact_at[t] >= 0) break;
+      tl.release_of[t] = static_cast<int>(k);
+      tl.release_s[t] = Smoothstep(static_cast<double>(t - ci.last) / (release_frames + 1));
+    }
+  }
+  return tl;
+}
+
 }  // namespace ikopt

@@ -62,6 +62,20 @@ std::vector<ContactInterval> DetectContacts(const std::vector<Eigen::Vector3d>& 
                                             double frame_time,
                                             const ContactDetectionOptions& options = {});
 
+/// Smoothstep s² (3 − 2s) of s clamped to [0, 1]: the blend of locks, releases and ramps.
+double Smoothstep(double s);
+
+/// Per frame of a clip of `num_frames` frames: the contact it lies in (contact_at, an index into
+/// `contacts`, or −1) and, in the `release_frames` frames after a contact (until the next one),
+/// the contact being released (release_of, or −1) with its blend weight release_s =
+/// Smoothstep((t − last) / (release_frames + 1)) (0 elsewhere).
+struct ContactTimeline {
+  std::vector<int> contact_at, release_of;
+  std::vector<double> release_s;
+};
+ContactTimeline MakeContactTimeline(const std::vector<ContactInterval>& contacts, int num_frames,
+                                    int release_frames);
+
 /// The slide of a contact (see the file comment), m. Throws std::invalid_argument if the
 /// interval is outside the trajectory.
 double ContactSlide(const std::vector<Eigen::Vector3d>& p_W, const ContactInterval& contact);

@@ -12,6 +12,7 @@
 
 #include "character/figure_masses.h"
 #include "character/support_polygon.h"
+#include "common/thread_cpu_time.h"
 #include "objectives/aim_goal.h"
 #include "objectives/direction_goal.h"
 #include "objectives/position_goal.h"
@@ -31,11 +32,6 @@ int AnimationResult::num_converged() const {
 namespace {
 
 using Kind = AnimationGoal::Kind;
-
-double Smoothstep(double s) {
-  s = std::min(1.0, std::max(0.0, s));
-  return s * s * (3.0 - 2.0 * s);
-}
 
 // A 3-D point of a frame (its `point` offset) over every frame of the clip.
 struct Trajectory {
@@ -83,13 +79,6 @@ struct Compiled {
   Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
   double ramp_scale = 1.0;
 };
-
-// CPU time of the calling thread (excludes time the thread waited for a core), µs.
-double ThreadCpuMicroseconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
 
 std::string Millimetres(double m) {
   std::ostringstream s;
@@ -393,19 +382,11 @@ class Animator {
       ContactDetectionOptions opt = g.contacts.value_or(spec_.contacts);
       const std::vector<Eigen::Vector3d>& p = trajectories_[c.trajectory].p_W;
       c.contacts = DetectContacts(p, clip_.frame_time, opt);
-      c.contact_at.assign(n, -1);
-      c.release_of.assign(n, -1);
-      c.release_s.assign(n, 0.0);
+      ContactTimeline tl = MakeContactTimeline(c.contacts, n, g.release_frames);
+      c.contact_at = std::move(tl.contact_at);
+      c.release_of = std::move(tl.release_of);
+      c.release_s = std::move(tl.release_s);
       c.lock.assign(c.contacts.size(), Eigen::Vector3d::Zero());
-      for (size_t k = 0; k < c.contacts.size(); ++k) {
-        const ContactInterval& ci = c.contacts[k];
-        for (int t = ci.first; t <= ci.last; ++t) c.contact_at[t] = static_cast<int>(k);
-        for (int t = ci.last + 1; t <= std::min(n - 1, ci.last + g.release_frames); ++t) {
-          if (c.contact_at[t] >= 0) break;
-          c.release_of[t] = static_cast<int>(k);
-          c.release_s[t] = Smoothstep(static_cast<double>(t - ci.last) / (g.release_frames + 1));
-        }
-      }
     } else if (g.kind == Kind::kBalance) {
       for (size_t k = 0; k < c.feet.size(); ++k) {
         Compiled::Foot& foot = c.feet[k];

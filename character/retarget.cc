@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "character/figure.h"
+#include "common/thread_cpu_time.h"
 #include "objectives/half_space_goal.h"
 #include "objectives/orientation_goal.h"
 #include "objectives/position_goal.h"
@@ -59,17 +60,6 @@ double RetargetResult::worst_speed_ratio() const {
 }
 
 namespace {
-
-double Smoothstep(double s) {
-  s = std::min(1.0, std::max(0.0, s));
-  return s * s * (3.0 - 2.0 * s);
-}
-
-double ThreadCpuMicroseconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -309,19 +299,11 @@ class Retargeter {
     for (Link& l : links_) {
       if (!l.spec->contact) continue;
       l.contacts = DetectContacts(l.p_B, clip_.frame_time, copt);
-      l.contact_at.assign(n, -1);
-      l.release_of.assign(n, -1);
-      l.release_s.assign(n, 0.0);
+      ContactTimeline tl = MakeContactTimeline(l.contacts, n, map_.release_frames);
+      l.contact_at = std::move(tl.contact_at);
+      l.release_of = std::move(tl.release_of);
+      l.release_s = std::move(tl.release_s);
       l.lock.assign(l.contacts.size(), Eigen::Vector3d::Zero());
-      for (size_t k = 0; k < l.contacts.size(); ++k) {
-        const ContactInterval& ci = l.contacts[k];
-        for (int t = ci.first; t <= ci.last; ++t) l.contact_at[t] = static_cast<int>(k);
-        for (int t = ci.last + 1; t <= std::min(n - 1, ci.last + map_.release_frames); ++t) {
-          if (l.contact_at[t] >= 0) break;
-          l.release_of[t] = static_cast<int>(k);
-          l.release_s[t] = Smoothstep(static_cast<double>(t - ci.last) / (map_.release_frames + 1));
-        }
-      }
     }
     if (map_.scale) {
       if (!(std::isfinite(*map_.scale) && *map_.scale > 0.0)) return src + ": scale: must be > 0";

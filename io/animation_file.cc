@@ -32,12 +32,6 @@ int Integer(const json& v, const std::string& path) {
   return static_cast<int>(json_fields::Integer(v, path, -1000000000LL, 1000000000LL));
 }
 
-Eigen::Vector3d NonZero(const json& v, const std::string& path) {
-  const Eigen::Vector3d x = Vec3(v, path);
-  if (x.norm() < 1e-12) Fail(path, "must be a non-zero vector");
-  return x;
-}
-
 // Keys every goal may have besides those of its type.
 const std::initializer_list<const char*> kCommonKeys = {
     "type", "name", "weight", "comment", "position_tolerance", "rotation_tolerance"};
@@ -154,12 +148,13 @@ class Reader {
         break;
       case AnimationGoal::Kind::kAim:
         out.target = Vec3(Required(g, path, "target"), Sub(path, "target"));
-        out.axis = NonZero(Required(g, path, "axis"), Sub(path, "axis"));
+        out.axis = json_fields::NonZeroVec3(Required(g, path, "axis"), Sub(path, "axis"));
         Window(g, path, &out);
         break;
       case AnimationGoal::Kind::kDirection:
-        out.axis = NonZero(Required(g, path, "axis"), Sub(path, "axis"));
-        out.direction = NonZero(Required(g, path, "direction"), Sub(path, "direction"));
+        out.axis = json_fields::NonZeroVec3(Required(g, path, "axis"), Sub(path, "axis"));
+        out.direction =
+            json_fields::NonZeroVec3(Required(g, path, "direction"), Sub(path, "direction"));
         Window(g, path, &out);
         break;
       case AnimationGoal::Kind::kBalance: {
@@ -212,7 +207,7 @@ class Reader {
                "lock_static_channels", "body_mass_kg", "solver", "goals"});
     if (doc.contains("bvh_scale"))
       spec.bvh_scale = option_fields::BvhScaleField(doc["bvh_scale"], "bvh_scale");
-    if (doc.contains("up")) spec.up = NonZero(doc["up"], "up").normalized();
+    if (doc.contains("up")) spec.up = json_fields::NonZeroVec3(doc["up"], "up").normalized();
     spec.contacts.up = spec.up;
     if (doc.contains("range")) {
       const json& r = doc["range"];

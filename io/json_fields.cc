@@ -112,6 +112,12 @@ Eigen::VectorXd Numbers(const Json& j, const std::string& path, int n) {
 
 Eigen::Vector3d Vec3(const Json& j, const std::string& path) { return Numbers(j, path, 3); }
 
+Eigen::Vector3d NonZeroVec3(const Json& j, const std::string& path) {
+  const Eigen::Vector3d x = Vec3(j, path);
+  if (x.norm() < 1e-12) Fail(path, "must be a non-zero vector");
+  return x;
+}
+
 std::vector<std::string> Names(const Json& j, const std::string& path) {
   if (!j.is_array()) Fail(path, "expected an array of names");
   std::vector<std::string> out;

@@ -8,7 +8,7 @@
 //   expected an object | expected a number | expected an integer | expected true or false |
 //   expected a string | expected <n> numbers | expected an array of names | not finite |
 //   must be >= 0, got <v> | must be > 0, got <v> | must be in [<lo>, <hi>] | missing |
-//   unknown key (expected one of: <keys>)
+//   must be a non-zero vector | unknown key (expected one of: <keys>)
 // (JSON text has no NaN or infinity: "not finite" guards values built in memory.)
 //
 // Thread-safety: reentrant.
@@ -64,6 +64,8 @@ std::string String(const Json& j, const std::string& path);
 Eigen::VectorXd Numbers(const Json& j, const std::string& path, int n);
 /// An array of 3 finite numbers.
 Eigen::Vector3d Vec3(const Json& j, const std::string& path);
+/// An array of 3 finite numbers, not all zero ("must be a non-zero vector").
+Eigen::Vector3d NonZeroVec3(const Json& j, const std::string& path);
 /// An array of strings.
 std::vector<std::string> Names(const Json& j, const std::string& path);
 

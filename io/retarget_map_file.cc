@@ -24,12 +24,6 @@ using json_fields::String;
 using json_fields::Sub;
 using json_fields::Vec3;
 
-Eigen::Vector3d NonZero(const json& v, const std::string& path) {
-  const Eigen::Vector3d x = Vec3(v, path);
-  if (x.norm() < 1e-12) Fail(path, "must be a non-zero vector");
-  return x;
-}
-
 RetargetMap Read(const JsonDocument& doc) {
   const json& root = doc.root();
   RequireObject(root, "");
@@ -42,9 +36,10 @@ RetargetMap Read(const JsonDocument& doc) {
   if (const json* v = json_fields::Find(root, "bvh_scale")) {
     m.bvh_scale = option_fields::BvhScaleField(*v, "bvh_scale");
   }
-  if (const json* v = json_fields::Find(root, "bvh_up")) m.bvh_up = NonZero(*v, "bvh_up");
+  if (const json* v = json_fields::Find(root, "bvh_up"))
+    m.bvh_up = json_fields::NonZeroVec3(*v, "bvh_up");
   if (const json* v = json_fields::Find(root, "bvh_forward")) {
-    m.bvh_forward = NonZero(*v, "bvh_forward");
+    m.bvh_forward = json_fields::NonZeroVec3(*v, "bvh_forward");
   }
   m.robot_root = String(Required(root, "", "robot_root"), "robot_root");
   m.robot_root_where = doc.Where("robot_root") + ": robot_root";

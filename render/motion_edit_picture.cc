@@ -9,15 +9,7 @@
 namespace ikopt {
 
 std::vector<int> DefaultAnimationSvgFrames(const AnimationResult& result, int count) {
-  std::vector<int> frames;
-  const int a = result.first_frame, b = result.last_frame;
-  if (b < a || count < 1) return frames;
-  if (count == 1 || a == b) return {a};
-  for (int i = 0; i < count; ++i) {
-    const int t = a + static_cast<int>((static_cast<long long>(b - a) * i) / (count - 1));
-    if (frames.empty() || frames.back() != t) frames.push_back(t);
-  }
-  return frames;
+  return SpreadFrames(result.first_frame, result.last_frame, count);
 }
 
 std::string AnimationSvg(const Motion& source, const AnimationResult& result,

@@ -44,6 +44,18 @@ std::vector<StickFigureBone> StickFigureBones(const Skeleton& sk, const Eigen::V
   return bones;
 }
 
+std::vector<int> SpreadFrames(int first, int last, int count) {
+  std::vector<int> frames;
+  if (last < first || count < 1) return frames;
+  if (count == 1 || first == last) return {first};
+  for (int i = 0; i < count; ++i) {
+    const int t =
+        first + static_cast<int>((static_cast<long long>(last - first) * i) / (count - 1));
+    if (frames.empty() || frames.back() != t) frames.push_back(t);
+  }
+  return frames;
+}
+
 std::string RenderStickFigures(const Skeleton& sk, const std::vector<StickFigureColumn>& columns,
                                const StickFigureOptions& options) {
   if (columns.empty()) Fail("columns: nothing to draw");

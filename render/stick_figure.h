@@ -98,6 +98,10 @@ struct StickFigureBone {
 /// The bones drawn for `skeleton` at configuration q (see the file comment).
 std::vector<StickFigureBone> StickFigureBones(const Skeleton& skeleton, const Eigen::VectorXd& q);
 
+/// `count` frames evenly spread over [first, last] (both included; fewer when the range is
+/// shorter; empty when last < first or count < 1): the default frames of a strip.
+std::vector<int> SpreadFrames(int first, int last, int count);
+
 /// The SVG document of the strip. Throws std::invalid_argument naming the field on an empty
 /// strip ("columns"), a pose of the wrong size or not finite ("columns[i].poses[k].q"), up and
 /// forward parallel or zero ("forward_W"), or non-positive panel sizes.

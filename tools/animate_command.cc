@@ -94,11 +94,7 @@ void RunAnimate(const AnimateCliOptions& opt) {
   if (!opt.priorities.empty()) ParsePriorities(opt.priorities, &spec->solver_options.priorities);
   AnimateOptions aopt;
   aopt.solver = opt.solver;
-  if (!opt.solver.empty() && !MakeSolver(opt.solver)) {
-    std::string known;
-    for (const std::string& n : SolverNames()) known += (known.empty() ? "" : ", ") + n;
-    throw CommandError("--solver " + opt.solver + ": unknown solver (known: " + known + ")");
-  }
+  CheckSolverOption(opt.solver);
   if (!opt.limits_path.empty()) {
     Expected<FigureLimits> lim = ReadBvhLimitsFile(opt.limits_path, clip.value());
     if (!lim.ok()) throw CommandError("--limits " + lim.error());
@@ -185,30 +181,12 @@ void RunAnimate(const AnimateCliOptions& opt) {
     }
     t.Print(std::cout, "  ");
   }
-  int shown = 0;
-  for (const AnimationFrameStats& f : r.frames) {
-    if (f.status == "converged") continue;
-    if (shown == 0) std::cout << "\nframes not converged (first 10):\n";
-    if (shown++ < 10)
-      std::cout << "  frame " << f.frame << ": " << f.status << ": " << f.reason << '\n';
-  }
-
-  // Write.
-  auto write = [](const std::string& option, const std::string& path, const std::string& text) {
-    Expected<bool> w = WriteFileAtomically(path, text);
-    if (!w.ok()) throw CommandError(option + " " + w.error());
-    std::cout << "wrote " << path << '\n';
-  };
+  PrintNotConverged(r.frames, std::cout);
   std::cout << '\n';
-  write("--out", opt.out_path, bvh_text);
-  if (!opt.stats_path.empty()) write("--stats", opt.stats_path, csv_text);
-  if (!opt.svg_path.empty()) write("--svg", opt.svg_path, svg_text);
-  if (failed > 0) {
-    throw CommandError(std::to_string(failed) + " of " + std::to_string(n) +
-                           " frames failed numerically (they keep their warm start); outputs "
-                           "written",
-                       kExitNotConverged);
-  }
+  WriteOutputs({{"--out", opt.out_path, bvh_text},
+                {"--stats", opt.stats_path, csv_text},
+                {"--svg", opt.svg_path, svg_text}});
+  ThrowIfFramesFailed(failed, n);
 }
 
 }  // namespace

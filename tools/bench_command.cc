@@ -12,8 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <iostream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,7 +34,7 @@ struct BenchArgs {
   std::string solvers = "default,kdl-nr-jl,kdl-lma,kdl-rr";
   double timeout_ms = 5.0;
   double eps = 1e-5;
-  double posture = 0.0;     // --posture: stiffness of a posture preference, 0 = none
+  double posture = 0.0;    // --posture: stiffness of a posture preference, 0 = none
   std::string priorities;  // --priorities: empty = lexicographic
   std::uint64_t seed = 0;
   std::string exclude;
@@ -62,7 +62,8 @@ void RunCollisionBench(const BenchArgs& a) {
   const Skeleton& sk = *model;
   const CollisionSetup setup = LoadCollision(a.model, sk, a.collision_options);
   if (setup.allowed.CheckedPairs().empty()) {
-    throw CommandError("--model " + ModelLabel(a.model) + ": no self pair to check (no "
+    throw CommandError("--model " + ModelLabel(a.model) +
+                       ": no self pair to check (no "
                        "<collision> elements, or every pair disabled)");
   }
   std::mt19937_64 rng(a.seed);
@@ -110,8 +111,13 @@ void RunCollisionBench(const BenchArgs& a) {
     table.AddRow({name, std::to_string(m), FormatNumber(mean, 4), FormatNumber(median, 4),
                   FormatNumber(p99, 4), FormatNumber(mean / m, 4),
                   FormatNumber(static_cast<double>(active) / a.trials, 4)});
-    results.push_back({{"query", name}, {"margin", margin}, {"pairs", m}, {"mean_us", mean},
-                       {"median_us", median}, {"p99_us", p99}, {"per_pair_us", mean / m},
+    results.push_back({{"query", name},
+                       {"margin", margin},
+                       {"pairs", m},
+                       {"mean_us", mean},
+                       {"median_us", median},
+                       {"p99_us", p99},
+                       {"per_pair_us", mean / m},
                        {"mean_active_pairs", static_cast<double>(active) / a.trials}});
   }
   std::cout << "collision self-distance query with gradients: " << ModelLabel(a.model) << ", "
@@ -119,8 +125,10 @@ void RunCollisionBench(const BenchArgs& a) {
             << " random configurations (FK not timed)\n";
   table.Print(std::cout, "  ");
   if (!a.json.empty()) {
-    const nlohmann::json doc = {{"model", ModelLabel(a.model)}, {"trials", a.trials},
-                                {"seed", a.seed}, {"results", results}};
+    const nlohmann::json doc = {{"model", ModelLabel(a.model)},
+                                {"trials", a.trials},
+                                {"seed", a.seed},
+                                {"results", results}};
     WriteText(a.json, "--json", doc.dump(2) + "\n");
   }
 }
@@ -193,7 +201,7 @@ void AddBenchCommand(CLI::App& app) {
                   "priority level 1 it never disturbs the pose (0 = none)")
       ->capture_default_str();
   AddPrioritiesOption(*cmd, &args->priorities,
-                  "lexicographic (default) or weighted: how ikopt's solvers treat the levels");
+                      "lexicographic (default) or weighted: how ikopt's solvers treat the levels");
   cmd->add_option("--json", args->json, "write the summary as JSON");
   cmd->add_option("--csv", args->csv, "write the summary as CSV (one row per solver)");
   cmd->add_option("--svg", args->svg, "write bar charts and solve-time curves as SVG");

@@ -88,8 +88,8 @@ void RunCheck(const CheckOptions& opt) {
     if (d < kReportDistance) close.push_back({cm.link(a).link, cm.link(b).link, d});
   }
   std::sort(close.begin(), close.end(), [](const Close& x, const Close& y) { return x.d < y.d; });
-  std::cout << "\npose " << opt.pose_path << ": " << close.size()
-            << " checked pairs closer than " << FormatNumber(kReportDistance) << " m"
+  std::cout << "\npose " << opt.pose_path << ": " << close.size() << " checked pairs closer than "
+            << FormatNumber(kReportDistance) << " m"
             << (close.empty() ? "" : " (negative: penetration depth)") << '\n';
   if (!close.empty()) {
     TextTable t({"link", "link", "distance (m)"});

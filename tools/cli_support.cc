@@ -7,11 +7,38 @@
 #include <exception>
 #include <iostream>
 
+#include "io/atomic_file.h"
 #include "io/default_model.h"
 #include "io/urdf_loader.h"
+#include "solver/solver.h"
+#include "solver/solver_names.h"
 #include "solver/solver_options.h"
 
 namespace ikopt::cli {
+
+void CheckSolverOption(const std::string& name) {
+  if (name.empty() || MakeSolver(name)) return;
+  std::string known;
+  for (const std::string& n : SolverNames()) known += (known.empty() ? "" : ", ") + n;
+  throw CommandError("--solver " + name + ": unknown solver (known: " + known + ")");
+}
+
+void WriteOutputs(const std::vector<OutputFile>& outputs) {
+  for (const OutputFile& o : outputs) {
+    if (o.path.empty()) continue;
+    Expected<bool> w = WriteFileAtomically(o.path, o.text);
+    if (!w.ok()) throw CommandError(o.option + " " + w.error());
+    std::cout << "wrote " << o.path << '\n';
+  }
+}
+
+void ThrowIfFramesFailed(int failed, int n) {
+  if (failed == 0) return;
+  throw CommandError(std::to_string(failed) + " of " + std::to_string(n) +
+                         " frames failed numerically (they keep their warm start); outputs "
+                         "written",
+                     kExitNotConverged);
+}
 
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;

@@ -79,6 +79,34 @@ std::string FormatNumber(double x, int precision = 6);
 /// x with a fixed number of decimals, "inf" / "-inf" for infinities.
 std::string FormatFixed(double x, int decimals);
 
+/// Throws CommandError("--solver NAME: unknown solver (known: ...)") unless `name` is empty or a
+/// solver MakeSolver knows.
+void CheckSolverOption(const std::string& name);
+
+/// One output file of a command: written only when path is non-empty.
+struct OutputFile {
+  std::string option, path, text;
+};
+/// Writes each output atomically (io/atomic_file.h), printing "wrote <path>"; a failure throws
+/// CommandError("<option> <path>: <reason>").
+void WriteOutputs(const std::vector<OutputFile>& outputs);
+
+/// Prints the first 10 frames whose status is not "converged", with their reason. Frames: a range
+/// of structs with frame, status and reason (AnimationFrameStats, RetargetFrameStats).
+template <typename Frames>
+void PrintNotConverged(const Frames& frames, std::ostream& out) {
+  int shown = 0;
+  for (const auto& f : frames) {
+    if (f.status == "converged") continue;
+    if (shown == 0) out << "\nframes not converged (first 10):\n";
+    if (shown++ < 10) out << "  frame " << f.frame << ": " << f.status << ": " << f.reason << '\n';
+  }
+}
+
+/// Throws CommandError("<failed> of <n> frames failed numerically ...", kExitNotConverged) when
+/// failed > 0 (the outputs are written before).
+void ThrowIfFramesFailed(int failed, int n);
+
 /// The p-th percentile (0 < p ≤ 100, nearest rank) of v; 0 for an empty v.
 double Percentile(std::vector<double> v, double p);
 

@@ -65,11 +65,7 @@ void RunRetarget(const RetargetCliOptions& opt) {
   Expected<Skeleton> robot = LoadUrdfFile(opt.model_path, uo);
   if (!robot.ok()) throw CommandError("--model " + robot.error());
   auto sk = std::make_shared<const Skeleton>(std::move(robot.value()));
-  if (!opt.solver.empty() && !MakeSolver(opt.solver)) {
-    std::string known;
-    for (const std::string& n : SolverNames()) known += (known.empty() ? "" : ", ") + n;
-    throw CommandError("--solver " + opt.solver + ": unknown solver (known: " + known + ")");
-  }
+  CheckSolverOption(opt.solver);
   RetargetOptions ro;
   ro.solver = opt.solver;
   if (!opt.frames.empty()) {
@@ -174,30 +170,12 @@ void RunRetarget(const RetargetCliOptions& opt) {
             << FormatFixed(1e3 * r.worst_floor_penetration(), 4) << " mm; worst joint speed "
             << FormatFixed(100.0 * r.worst_speed_ratio(), 2) << " % of its limit; "
             << best_effort + failed << " frames best-effort or failed\n";
-  int shown = 0;
-  for (const RetargetFrameStats& f : r.frames) {
-    if (f.status == "converged") continue;
-    if (shown == 0) std::cout << "\nframes not converged (first 10):\n";
-    if (shown++ < 10) {
-      std::cout << "  frame " << f.frame << ": " << f.status << ": " << f.reason << '\n';
-    }
-  }
-
-  auto write = [](const std::string& option, const std::string& path, const std::string& text) {
-    Expected<bool> w = WriteFileAtomically(path, text);
-    if (!w.ok()) throw CommandError(option + " " + w.error());
-    std::cout << "wrote " << path << '\n';
-  };
+  PrintNotConverged(r.frames, std::cout);
   std::cout << '\n';
-  write("--out", opt.out_path, csv_text);
-  if (!opt.stats_path.empty()) write("--stats", opt.stats_path, stats_text);
-  if (!opt.svg_path.empty()) write("--svg", opt.svg_path, svg_text);
-  if (failed > 0) {
-    throw CommandError(std::to_string(failed) + " of " + std::to_string(n) +
-                           " frames failed numerically (they keep their warm start); outputs "
-                           "written",
-                       kExitNotConverged);
-  }
+  WriteOutputs({{"--out", opt.out_path, csv_text},
+                {"--stats", opt.stats_path, stats_text},
+                {"--svg", opt.svg_path, svg_text}});
+  ThrowIfFramesFailed(failed, n);
 }
 
 }  // namespace

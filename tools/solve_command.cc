@@ -16,8 +16,8 @@
 #include "io/atomic_file.h"
 #include "io/goal_file.h"
 #include "objectives/collision_goal.h"
-#include "skeleton/kinematics.h"
 #include "render/solve_picture.h"
+#include "skeleton/kinematics.h"
 #include "solver/solver.h"
 #include "tools/cli_support.h"
 #include "tools/commands.h"
@@ -30,7 +30,7 @@ struct SolveOptions {
   CollisionCliOptions collision;
   std::string goals_path;
   std::string seed_path;
-  std::string solver;  // empty: the goal file's "solver.name" (default "default")
+  std::string solver;      // empty: the goal file's "solver.name" (default "default")
   std::string priorities;  // empty: the goal file's "solver.priorities" (default lexicographic)
   std::string out_path;
   std::string svg_path;  // stick-figure picture of the seed and solved poses
@@ -64,7 +64,8 @@ void PrintResult(const Skeleton& sk, const SolveResult& result) {
     std::string satisfied = t.satisfied ? "yes" : "NO";
     if (t.preference) satisfied = "preference";
     terms.AddRow({t.name, t.type + (t.hard ? " (hard)" : ""),
-                  t.hard ? "all" : std::to_string(t.level), t.hard ? "-" : FormatNumber(t.weight, 4), FormatNumber(t.residual.norm(), 3),
+                  t.hard ? "all" : std::to_string(t.level),
+                  t.hard ? "-" : FormatNumber(t.weight, 4), FormatNumber(t.residual.norm(), 3),
                   FormatNumber(t.error.position, 3), FormatNumber(t.error.rotation, 3),
                   FormatNumber(t.error.other, 3), satisfied});
   }
@@ -124,10 +125,9 @@ void PrintCollisionSummaries(const Problem& problem, const SolveResult& result) 
     const auto* goal = dynamic_cast<const CollisionGoal*>(term.objective.get());
     if (!goal) continue;
     const CollisionSummary s = goal->Closest(kin);
-    std::cout << "\ncollision '" << term.name << "': closest pair " << s.a << " / " << s.b
-              << " at " << FormatFixed(s.distance, 5) << " m (margin "
-              << FormatNumber(goal->options().margin) << " m, " << s.num_pairs
-              << " pairs checked)\n";
+    std::cout << "\ncollision '" << term.name << "': closest pair " << s.a << " / " << s.b << " at "
+              << FormatFixed(s.distance, 5) << " m (margin " << FormatNumber(goal->options().margin)
+              << " m, " << s.num_pairs << " pairs checked)\n";
   }
 }
 
@@ -152,7 +152,8 @@ void RunSolve(const SolveOptions& opt) {
   }
   Expected<GoalFile> read = ReadGoalFile(opt.goals_path, model, goal_options);
   if (!read.ok()) {
-    if (!collision_error.empty() && read.error().find("no collision geometry") != std::string::npos) {
+    if (!collision_error.empty() &&
+        read.error().find("no collision geometry") != std::string::npos) {
       throw CommandError(collision_error);
     }
     throw CommandError("--goals " + read.error());
@@ -242,10 +243,11 @@ void AddSolveCommand(CLI::App& app) {
                   "Known: " +
                       JoinNames(SolverNames()))
       ->type_name("NAME");
-  AddPrioritiesOption(*cmd, &opt->priorities,
-                  "lexicographic: each priority level (goal field \"priority\"; default goals 0, "
-                  "preferences 1) is minimised within the solutions of the levels above; "
-                  "weighted: one weighted sum of every term (overrides solver.priorities)");
+  AddPrioritiesOption(
+      *cmd, &opt->priorities,
+      "lexicographic: each priority level (goal field \"priority\"; default goals 0, "
+      "preferences 1) is minimised within the solutions of the levels above; "
+      "weighted: one weighted sum of every term (overrides solver.priorities)");
   cmd->add_option("--out", opt->out_path,
                   "write the solved pose (JSON: status, joints by name, terms) to this file")
       ->type_name("FILE");
