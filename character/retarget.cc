@@ -14,6 +14,7 @@
 
 #include "character/figure.h"
 #include "common/thread_cpu_time.h"
+#include "objectives/collision_goal.h"
 #include "objectives/half_space_goal.h"
 #include "objectives/orientation_goal.h"
 #include "objectives/position_goal.h"
@@ -51,6 +52,14 @@ double RetargetResult::worst_floor_penetration() const {
   double w = 0.0;
   for (const RetargetFrameStats& f : frames) w = std::max(w, -f.lowest_floor_point);
   return w;
+}
+
+double RetargetResult::min_self_distance() const {
+  double m = std::numeric_limits<double>::quiet_NaN();
+  for (const RetargetFrameStats& f : frames) {
+    if (std::isfinite(f.min_self_distance) && !(m <= f.min_self_distance)) m = f.min_self_distance;
+  }
+  return m;
 }
 
 double RetargetResult::worst_speed_ratio() const {
@@ -362,6 +371,19 @@ class Retargeter {
     }
     if (map_.release_frames < 0) return src + ": release_frames: must be >= 0";
     if (map_.touchdown_frames < 0) return src + ": touchdown_frames: must be >= 0";
+    if (map_.self_collision_margin) {
+      const std::string at = At(map_.self_collision_where, Src(), "self_collision");
+      if (!options_.collision) return at + ": the robot's collision geometry was not loaded";
+      CollisionGoalOptions co;
+      co.self = true;
+      co.margin = *map_.self_collision_margin;
+      co.ignore_pairs = map_.self_collision_ignore;
+      try {
+        collision_ = std::make_shared<CollisionGoal>(sk, options_.collision, options_.allowed, co);
+      } catch (const std::exception& e) {
+        return at + ": " + e.what();
+      }
+    }
     return "";
   }
 
@@ -490,6 +512,10 @@ class Retargeter {
           term.priority = 1;
         }
       }
+      if (collision_) {
+        Term& term = problem.AddGoal(collision_, 1.0, "self_collision");
+        term.priority = 0;
+      }
       // Smoothness toward the previous frame and posture toward the rest pose, folded into one
       // term: Σ ws (θ − θprev)² + wp (θ − θrest)² = Σ W (θ − c)² + const.
       Eigen::VectorXd W = Eigen::VectorXd::Zero(sk.num_dofs());
@@ -567,6 +593,11 @@ class Retargeter {
       }
     }
     if (!any_floor) st->lowest_floor_point = 0.0;
+    if (collision_) {
+      const CollisionSummary c = collision_->Closest(kin);
+      st->min_self_distance = c.distance;
+      st->closest_pair = c.a + " / " + c.b;
+    }
     st->max_speed_ratio = 0.0;
     if (have_prev) {
       for (int d = 0; d < sk.num_dofs(); ++d) {
@@ -597,6 +628,16 @@ class Retargeter {
                Num(map_.position_tolerance * 1000.0) + " mm)";
     }
     (void)floor_terms;
+    if (collision_ &&
+        st->min_self_distance < *map_.self_collision_margin - map_.position_tolerance) {
+      const double depth = *map_.self_collision_margin - st->min_self_distance;
+      if (depth > worst) {
+        worst = depth;
+        reason = "self-collision: " + st->closest_pair + " at " +
+                 Num(st->min_self_distance * 1000.0) + " mm (margin " +
+                 Num(*map_.self_collision_margin * 1000.0) + " mm)";
+      }
+    }
     if (reason.empty()) {
       st->status = "converged";
     } else {
@@ -622,6 +663,7 @@ class Retargeter {
   Eigen::VectorXd q_rest_, limits_lo_, limits_hi_, speed_;
   double scale_ = 1.0, ground_ = 0.0;
   std::vector<Link> links_;
+  std::shared_ptr<const CollisionGoal> collision_;
 };
 
 }  // namespace

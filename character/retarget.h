@@ -26,7 +26,8 @@
 //   level 1  tracking: Σ_i w_p,i |p_WQ,i − s R_WB(p_B,i(t) − g û)|² + w_o,i |Log(R_targetᵀ
 //   R_WL,i)|²
 //            (a contact link released from a lock blends its target back over release_frames),
-//            plus smoothness_weight |θ − θ(t−1)|² and posture_weight |θ − θ_rest|² (joints only).
+//            plus smoothness_weight |θ − θ(t−1)|² and posture_weight |θ − θ_rest|² (joints only);
+//            with self_collision, every checked link pair at least the margin apart (level 0).
 //   bounds   the URDF limits, intersected with the speed limits as per-frame bounds
 //            θ(t−1) − v Δt ≤ θ ≤ θ(t−1) + v Δt (v: the URDF's <limit velocity>, capped by
 //            max_joint_speed; the floating base is not speed limited), so limits and speeds hold
@@ -43,6 +44,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,6 +76,9 @@ struct RetargetFrameStats {
   std::vector<double> lock_error;
   /// The contact locks held this frame (world points, m).
   std::vector<Eigen::Vector3d> locks;
+  /// With self_collision: the closest checked pair's signed distance (m) and its names.
+  double min_self_distance = std::numeric_limits<double>::quiet_NaN();
+  std::string closest_pair;
   double lowest_floor_point = 0.0;  ///< min z over every contact and floor point (m)
   double max_speed_ratio = 0.0;  ///< max over DOF |θ(t) − θ(t−1)| / (v Δt) (0 on frame one)
   std::string max_speed_dof;
@@ -103,6 +108,8 @@ struct RetargetResult {
   double worst_contact_slide() const;      ///< m
   double worst_floor_penetration() const;  ///< m (≥ 0)
   double worst_speed_ratio() const;
+  /// Smallest min_self_distance over the frames (m; NaN without self_collision).
+  double min_self_distance() const;
 };
 
 /// Retargets `clip` onto `robot` (loaded with a floating base above its root link, e.g.

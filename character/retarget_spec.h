@@ -16,11 +16,15 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "character/foot_contacts.h"
+#include "collision/allowed_pairs.h"
+#include "collision/collision_model.h"
 #include "solver/solver_options.h"
 
 namespace ikopt {
@@ -70,6 +74,13 @@ struct RetargetMap {
   double smoothness_weight = 1e-3;
   /// Weight of the pull toward the rest pose (1/rad²): settles DOF no link decides.
   double posture_weight = 1e-5;
+  /// Self-collision: when set, the robot's links keep at least this distance (m) from each
+  /// other (objectives/collision_goal.h on the pairs the allowed-collision matrix checks), at
+  /// level 0 with the contacts; the geometry comes with RetargetOptions::collision.
+  std::optional<double> self_collision_margin;
+  /// Link pairs (names) not checked, besides those the matrix disables.
+  std::vector<std::pair<std::string, std::string>> self_collision_ignore;
+  std::string self_collision_where;  ///< "map.json:9: self_collision" for messages
   std::string solver = "default";
   SolverOptions solver_options;      ///< iteration budget etc. (defaults: RetargetMap())
   double position_tolerance = 1e-3;  ///< m: a contact lock or floor point is met within this
@@ -80,6 +91,10 @@ struct RetargetMap {
 struct RetargetOptions {
   std::optional<int> first_frame, last_frame;  ///< frames retargeted (inclusive); default all
   std::string solver;                          ///< non-empty: overrides map.solver (--solver)
+  /// The robot's collision geometry and checked pairs (io/collision_loader.h), needed when the
+  /// map asks for self_collision.
+  std::shared_ptr<const CollisionModel> collision;
+  AllowedCollisionMatrix allowed;
 };
 
 }  // namespace ikopt

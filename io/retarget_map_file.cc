@@ -30,7 +30,7 @@ RetargetMap Read(const JsonDocument& doc) {
   CheckKeys(root, "",
             {"comment", "description", "bvh_scale", "bvh_up", "bvh_forward", "robot_root", "scale",
              "rest_pose", "max_joint_speed", "contacts", "release_frames", "touchdown_frames",
-             "smoothness_weight", "posture_weight", "solver", "links"});
+             "smoothness_weight", "posture_weight", "self_collision", "solver", "links"});
   RetargetMap m;
   m.source = doc.source();
   if (const json* v = json_fields::Find(root, "bvh_scale")) {
@@ -78,6 +78,23 @@ RetargetMap Read(const JsonDocument& doc) {
   }
   if (const json* v = json_fields::Find(root, "posture_weight")) {
     m.posture_weight = NonNegative(*v, "posture_weight");
+  }
+  if (const json* v = json_fields::Find(root, "self_collision")) {
+    CheckKeys(*v, "self_collision", {"margin", "ignore_pairs", "comment"});
+    m.self_collision_margin = 0.01;
+    if (const json* g = json_fields::Find(*v, "margin")) {
+      m.self_collision_margin = NonNegative(*g, "self_collision.margin");
+    }
+    if (const json* ip = json_fields::Find(*v, "ignore_pairs")) {
+      if (!ip->is_array()) Fail("self_collision.ignore_pairs", "expected an array of [link, link]");
+      for (std::size_t k = 0; k < ip->size(); ++k) {
+        const std::string p = Index("self_collision.ignore_pairs", k);
+        const std::vector<std::string> pair = json_fields::Names((*ip)[k], p);
+        if (pair.size() != 2) Fail(p, "expected [link, link]");
+        m.self_collision_ignore.emplace_back(pair[0], pair[1]);
+      }
+    }
+    m.self_collision_where = doc.Where("self_collision") + ": self_collision";
   }
   if (const json* s = json_fields::Find(root, "solver")) {
     CheckKeys(*s, "solver",

@@ -21,7 +21,8 @@ std::string RetargetStatsCsv(const RetargetResult& result) {
           << CsvField(result.link_names[i] + ":lock_error");
     }
   }
-  out << ",lowest_floor_point,max_speed_ratio,max_speed_dof,reason\n";
+  out << ",lowest_floor_point,min_self_distance,closest_pair,max_speed_ratio,max_speed_dof,"
+         "reason\n";
   for (const RetargetFrameStats& f : result.frames) {
     out << f.frame << ',' << CsvNumber(f.solve_us) << ',' << CsvNumber(f.solve_cpu_us) << ','
         << f.iterations << ',' << f.status;
@@ -33,7 +34,8 @@ std::string RetargetStatsCsv(const RetargetResult& result) {
         out << ',' << CsvNumber(f.contact_slide[i]) << ',' << CsvNumber(f.lock_error[i]);
       }
     }
-    out << ',' << CsvNumber(f.lowest_floor_point) << ',' << CsvNumber(f.max_speed_ratio) << ','
+    out << ',' << CsvNumber(f.lowest_floor_point) << ',' << CsvNumber(f.min_self_distance) << ','
+        << CsvField(f.closest_pair) << ',' << CsvNumber(f.max_speed_ratio) << ','
         << CsvField(f.max_speed_dof) << ',' << CsvField(f.reason) << '\n';
   }
   return out.str();

@@ -5,7 +5,7 @@
 //   frame,solve_us,solve_cpu_us,iterations,status,
 //   <link>:position_error,<link>:rotation_error (per map link, "robot<-bvh"),
 //   <link>:contact_slide,<link>:lock_error (per contact link),
-//   lowest_floor_point,max_speed_ratio,max_speed_dof, reason
+//   lowest_floor_point,min_self_distance,closest_pair,max_speed_ratio,max_speed_dof, reason
 // Units m and rad (RetargetFrameStats, character/retarget.h); numbers with 6 significant
 // digits; empty where not applicable (a rotation error of a link without an orientation weight,
 // a slide outside contacts). The timing columns differ from run to run; the rest do not.

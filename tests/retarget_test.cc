@@ -21,6 +21,7 @@
 
 #include "character/foot_contacts.h"
 #include "io/bvh.h"
+#include "io/collision_loader.h"
 #include "io/retarget_map_file.h"
 #include "io/retarget_motion_file.h"
 #include "io/retarget_stats.h"
@@ -253,6 +254,28 @@ TEST_F(RetargetTest, AClipFiftyMetresTallIsRefused) {
   EXPECT_NE(e.find(" m tall in its rest pose (a humanoid is 0.2-4 m): set bvh_scale"),
             std::string::npos)
       << e;
+}
+
+TEST_F(RetargetTest, SelfCollisionKeepsTheFeetApart) {
+  Case c = Load(kH1, "h1_cmu.json");
+  Expected<CollisionSetup> setup = LoadUrdfCollision(c.robot_path, *c.robot);
+  ASSERT_TRUE(setup.ok()) << setup.error();
+  RetargetOptions o;
+  o.first_frame = 80;  // the feet pass within millimetres of each other around frame 90
+  o.last_frame = 100;
+  c.map.self_collision_margin = 0.01;
+  Expected<RetargetResult> none = RetargetClip(c.clip, c.robot, c.robot_path, c.map, o);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().find("h1_cmu.json: self_collision: the robot's collision geometry was "
+                              "not loaded"),
+            std::string::npos)
+      << none.error();
+  o.collision = setup->model;
+  o.allowed = setup->allowed;
+  Expected<RetargetResult> r = RetargetClip(c.clip, c.robot, c.robot_path, c.map, o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_GE(r->min_self_distance(), 0.01 - c.map.position_tolerance);
+  EXPECT_EQ(r->num_converged(), 21);
 }
 
 TEST(RetargetMotionFile, BadCsvIsRefusedWithItsLine) {

@@ -34,6 +34,7 @@ namespace {
 struct RetargetCliOptions {
   std::string bvh_path, model_path, map_path, out_path, stats_path, svg_path, svg_frames, frames,
       solver;
+  CollisionCliOptions collision;  // --package-path, --srdf, ... (used when the map asks)
 };
 
 int ParseInt(const std::string& text, const std::string& option, const std::string& whole) {
@@ -68,6 +69,14 @@ void RunRetarget(const RetargetCliOptions& opt) {
   CheckSolverOption(opt.solver);
   RetargetOptions ro;
   ro.solver = opt.solver;
+  if (map->self_collision_margin) {
+    ModelOptions mo;
+    mo.path = opt.model_path;
+    mo.floating_base = true;
+    CollisionSetup setup = LoadCollision(mo, *sk, opt.collision);
+    ro.collision = setup.model;
+    ro.allowed = setup.allowed;
+  }
   if (!opt.frames.empty()) {
     const std::size_t colon = opt.frames.find(':');
     if (colon == std::string::npos) {
@@ -169,7 +178,12 @@ void RunRetarget(const RetargetCliOptions& opt) {
             << FormatFixed(1e3 * r.worst_contact_slide(), 4) << " mm; worst floor penetration "
             << FormatFixed(1e3 * r.worst_floor_penetration(), 4) << " mm; worst joint speed "
             << FormatFixed(100.0 * r.worst_speed_ratio(), 2) << " % of its limit; "
-            << best_effort + failed << " frames best-effort or failed\n";
+            << best_effort + failed << " frames best-effort or failed";
+  if (map->self_collision_margin) {
+    std::cout << "; closest self pair " << FormatFixed(1e3 * r.min_self_distance(), 2)
+              << " mm (margin " << FormatFixed(1e3 * *map->self_collision_margin, 2) << " mm)";
+  }
+  std::cout << '\n';
   PrintNotConverged(r.frames, std::cout);
   std::cout << '\n';
   WriteOutputs({{"--out", opt.out_path, csv_text},
@@ -220,6 +234,7 @@ void AddRetargetCommand(CLI::App& app) {
   cmd->add_option("--solver", opt->solver,
                   "backend, overriding the map's solver.name (default: \"default\")")
       ->type_name("NAME");
+  AddCollisionOptions(*cmd, &opt->collision);
   cmd->callback([opt] { RunRetarget(*opt); });
 }
 
