@@ -184,10 +184,10 @@ Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bo
     if (rank > 0) {
       const Vec ph = qr.colsPermutation().transpose() * h;
       const Vec w = qr.matrixR()
-                                    .topLeftCorner(rank, rank)
-                                    .transpose()
-                                    .template triangularView<Eigen::Lower>()
-                                    .solve(-ph.head(rank));
+                        .topLeftCorner(rank, rank)
+                        .transpose()
+                        .template triangularView<Eigen::Lower>()
+                        .solve(-ph.head(rank));
       dh.noalias() = Q.leftCols(rank) * w;
     }
   }
@@ -218,9 +218,9 @@ Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bo
     Vec g_model = g + Jl.transpose() * (Jl * step);
     if (use_c) g_model.noalias() += C * step;
     const Vec w = qr.matrixR()
-                                  .topLeftCorner(rank, rank)
-                                  .template triangularView<Eigen::Upper>()
-                                  .solve(-(Q.leftCols(rank).transpose() * g_model));
+                      .topLeftCorner(rank, rank)
+                      .template triangularView<Eigen::Upper>()
+                      .solve(-(Q.leftCols(rank).transpose() * g_model));
     Vec lp = Vec::Zero(p);
     lp.head(rank) = w;
     out.lambda = Vec(qr.colsPermutation() * lp);
@@ -230,9 +230,11 @@ Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bo
   return out;
 }
 
+// *range_space: whether the dense range-space form may be tried (it is switched off for the
+// rest of a refinement the first time it fails, so a problem it does not suit pays once).
 Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
                const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
-               double mu) {
+               double mu, bool* range_space) {
   Step out;
   const int nf = static_cast<int>(Jl.cols());
   const int p = static_cast<int>(M.rows());
@@ -244,8 +246,8 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     const Eigen::VectorXd dh = mm.Correction(h);
     const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
     const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
-    out.projected_gradient = p > 0 ? (g + mm.Correction(M * g)).cwiseAbs().maxCoeff()
-                                   : g.cwiseAbs().maxCoeff();
+    out.projected_gradient =
+        p > 0 ? (g + mm.Correction(M * g)).cwiseAbs().maxCoeff() : g.cwiseAbs().maxCoeff();
     if (p > 0) {
       const Eigen::MatrixXd Y = hinv.asDiagonal() * M.transpose();
       Eigen::MatrixXd S = M * Y;
@@ -263,6 +265,56 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
   if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {
     return NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
   }
+  if (*range_space && p > 0 && p < nf) {
+    // Bigger problems (whole bodies): the same step in range-space form with the dense
+    // H = J_lᵀJ_l (+ C) + μI when H is positive definite — one n × n Cholesky and a p × p
+    // system instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the
+    // null-space form's cost on 25–66 variables). Equal to the null-space step when M has full
+    // row rank; a singular H or M falls through to the null-space form.
+    Eigen::MatrixXd H = Jl.transpose() * Jl;
+    if (use_c) H += C;
+    H.diagonal().array() += mu;
+    Eigen::LLT<Eigen::MatrixXd> llt(H);
+    // Rows of M that are zero (a one-sided goal away from its bound) constrain nothing: they
+    // are left out (their h is 0 too, or the correction could not reach them anyway).
+    std::vector<int> rows;
+    for (int i = 0; i < p; ++i) {
+      if (M.row(i).squaredNorm() > 0.0) rows.push_back(i);
+    }
+    const int q = static_cast<int>(rows.size());
+    bool zero_rows_hold = true;
+    for (int i = 0; i < p; ++i) {
+      if (M.row(i).squaredNorm() == 0.0 && h[i] != 0.0) zero_rows_hold = false;
+    }
+    if (llt.info() == Eigen::Success && zero_rows_hold && q > 0) {
+      Eigen::MatrixXd Mq(q, nf);
+      Eigen::VectorXd hq(q);
+      for (int a = 0; a < q; ++a) {
+        Mq.row(a) = M.row(rows[a]);
+        hq[a] = h[rows[a]];
+      }
+      const MinimumNormSolver mm(Mq);
+      const Eigen::VectorXd dh = mm.Correction(hq);
+      const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
+      const Eigen::MatrixXd Y = llt.solve(Mq.transpose());  // H⁻¹ Mᵀ
+      const Eigen::MatrixXd S = Mq * Y;
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+      const Eigen::VectorXd Hg = llt.solve(g);
+      const double smax = S.diagonal().cwiseAbs().maxCoeff();
+      const double smin = ldlt.vectorD().cwiseAbs().minCoeff();
+      if (ldlt.info() == Eigen::Success && smax > 0.0 && smin > 1e-10 * smax) {
+        const Eigen::VectorXd lq = -ldlt.solve(Mq * Hg);
+        out.delta = dh - Hg - Y * lq;
+        out.lambda = Eigen::VectorXd::Zero(p);
+        for (int a = 0; a < q; ++a) out.lambda[rows[a]] = lq[a];
+        out.projected_gradient = (g + mm.Correction(Mq * g)).cwiseAbs().maxCoeff();
+        out.ok = out.delta.allFinite() && out.lambda.allFinite();
+        if (out.ok) return out;
+      }
+    }
+    out = Step();
+    *range_space = false;
+  }
   return NullSpaceStep<Eigen::Dynamic>(Jl, C, use_c, rl, h, M, mu);
 }
 
@@ -271,6 +323,7 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
 LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
                              const LocalBudget& budget) {
   const int L = ev.num_levels();
+  bool range_space = true;  // LevelStep: the dense range-space form until it fails once
   LevelRefinement out;
   out.x = x0;
   out.iterations.assign(L, 0);
@@ -301,8 +354,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     Eigen::VectorXd c;
     if (ev.EvaluateHard(out.x, &c, nullptr)) hard_ref = c.norm();
   }
-  const double lin_ref =
-      std::max(opt.constraint_tolerance, lin.MaxViolation(ev.Full(out.x)));
+  const double lin_ref = std::max(opt.constraint_tolerance, lin.MaxViolation(ev.Full(out.x)));
 
   // Level j of rt grew beyond its reference by more than kHeldRelative / kHeldAbsolute.
   auto grew = [&](const Eigen::VectorXd& rt, int j) {
@@ -392,7 +444,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // iterations converge only linearly).
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(k, k);
     Eigen::VectorXd lambda_full;  // multipliers of the last step, on the held rows
-    bool c_used = false;           // C holds an update
+    bool c_used = false;          // C holds an update
     bool stationary = false;
     int it = 0;
     for (; it < opt.max_refine_iterations; ++it) {
@@ -427,11 +479,12 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
           for (int a = 0; a < Jf.cols(); ++a) md = std::max(md, Jf.col(a).squaredNorm());
           mu = 1e-3 * std::max(md, 1e-300);
         }
-        Step st = LevelStep(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu);
+        Step st = LevelStep(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu,
+                            &range_space);
         if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
           C.setZero();
           c_used = false;
-          st = LevelStep(Jf, C, false, rl, rows.h(), Mf, mu);
+          st = LevelStep(Jf, C, false, rl, rows.h(), Mf, mu, &range_space);
         }
         ok = st.ok;
         if (!ok) break;
