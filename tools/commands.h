@@ -33,4 +33,12 @@ void AddAnimateCommand(CLI::App& app);
 /// (tools/bench_command.cc, bench/harness.h).
 void AddBenchCommand(CLI::App& app);
 
+/// `ikopt view`: a self-contained 3D page of a model, pose, motion or edited clip
+/// (tools/view_command.cc, docs/viewer.md).
+void AddViewCommand(CLI::App& app);
+
+/// `ikopt serve`: the same page live on a local HTTP server with drag-to-solve
+/// (tools/serve_command.cc, docs/viewer.md).
+void AddServeCommand(CLI::App& app);
+
 }  // namespace ikopt::cli

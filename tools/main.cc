@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   ikopt::cli::AddAnimateCommand(app);
   ikopt::cli::AddSolveCommand(app);
   ikopt::cli::AddCheckCommand(app);
+  ikopt::cli::AddViewCommand(app);
+  ikopt::cli::AddServeCommand(app);
 
   return ikopt::cli::RunApp(app, argc, argv);
 }
