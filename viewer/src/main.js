@@ -189,6 +189,15 @@ function start() {
       return [v.x, v.y, v.z];
     },
     live: () => viewer.live,
+    // A magenta ball drawn over everything at a node's origin (the tests find it on screenshots).
+    highlight: (figure, node) => {
+      const f = viewer.figures.find((x) => x.name === figure);
+      const ball = new THREE.Mesh(new THREE.SphereGeometry(viewer.extent * 0.012, 16, 12),
+                                  new THREE.MeshBasicMaterial({ color: 0xff00ff, depthTest: false }));
+      ball.renderOrder = 999;
+      f.nodes[f.nodeIndex.get(node)].add(ball);
+      viewer.requestRender();
+    },
   };
 }
 
