@@ -8,6 +8,17 @@ target_link_libraries(ikopt_bench PUBLIC ikopt::ikopt nlohmann_json::nlohmann_js
   PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model console_bridge::console_bridge)
 target_compile_options(ikopt_bench PRIVATE ${IKOPT_WARNINGS})
 
+# ---- the load test of `ikopt serve` (bench/serve_load.cc; CTest serve.load) -----------------
+# Built with the program when cpp-httplib was found (tools/CMakeLists.txt).
+if(IKOPT_HAVE_HTTPLIB)
+  find_package(Threads REQUIRED)
+  add_executable(serve_load serve_load.cc)
+  target_include_directories(serve_load SYSTEM PRIVATE ${IKOPT_HTTPLIB_INCLUDE_DIR})
+  target_link_libraries(serve_load PRIVATE ${IKOPT_HTTPLIB_LIBRARY} Threads::Threads
+    nlohmann_json::nlohmann_json)
+  target_compile_options(serve_load PRIVATE ${IKOPT_WARNINGS})
+endif()
+
 # ---- benchmarks (Google Benchmark and the scaling study) ----------------------------------
 if(NOT IKOPT_BUILD_BENCH)
   return()

@@ -35,6 +35,7 @@ endforeach()
 
 # Extra CTest entries (install + link test, CLI tests) live in their own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/viewer_tests.cmake)  # ikopt view / serve, browser tests
 
 # The character-IK lecture cases test links the cases library (examples/character).
 if(TARGET character_cases_test)

@@ -52,7 +52,7 @@ struct ServeCliOptions {
   std::string goals_path;
   std::string host = "127.0.0.1";
   int port = 8080;
-  int threads = 0;  // 0: hardware threads (at least 2)
+  int threads = 16;  // workers; each keep-alive connection holds one while it is open
 };
 
 using nlohmann::json;
@@ -241,16 +241,22 @@ void RunServe(const ServeCliOptions& opt) {
   state->page = ViewerPageHtml(scene);
 
   httplib::Server server;
-  const int threads =
-      opt.threads > 0 ? opt.threads : std::max(2u, std::thread::hardware_concurrency());
+  if (opt.threads < 1 || opt.threads > 1024) {
+    throw CommandError("--threads " + std::to_string(opt.threads) + ": expected 1..1024");
+  }
+  const int threads = opt.threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(kMaxBody);
   server.set_read_timeout(5, 0);
   server.set_write_timeout(5, 0);
-  server.set_keep_alive_timeout(5);
+  server.set_keep_alive_timeout(2);  // an idle connection frees its worker after 2 s
+  server.set_tcp_nodelay(true);       // small answers leave at once (no Nagle delay)
   server.set_keep_alive_max_count(100000);
   server.Get("/", [state](const httplib::Request&, httplib::Response& res) {
     res.set_content(state->page, "text/html; charset=utf-8");
+  });
+  server.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) {
+    res.status = 204;  // no icon; answered so that browsers log no error
   });
   server.Get("/model", [state](const httplib::Request&, httplib::Response& res) {
     res.set_content(state->scene_text, "application/json");
@@ -267,7 +273,7 @@ void RunServe(const ServeCliOptions& opt) {
   // Errors httplib raises itself (a body over the limit: 413; unknown path: 404) become the
   // same one-line JSON; an oversized body is a bad request (400) like any other.
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty()) return;
+    if (!res.body.empty() || res.status == 204) return;
     if (res.status == 413) {
       SetError(res, 400, "request body over the limit of 1 MiB");
     } else if (res.status == 404) {
@@ -330,7 +336,8 @@ void AddServeCommand(CLI::App& app) {
       ->type_name("P");
   cmd->add_option("--host", opt->host, "address to bind (default 127.0.0.1: this machine only)")
       ->type_name("ADDR");
-  cmd->add_option("--threads", opt->threads, "worker threads (default: hardware threads, >= 2)")
+  cmd->add_option("--threads", opt->threads, "worker threads (default 16; an open keep-alive connection holds one, so more connections "
+                  "than workers wait)")
       ->type_name("N");
   cmd->callback([opt] { RunServe(*opt); });
 }
