@@ -18,7 +18,7 @@ if(IKOPT_VIEWER_BUNDLE_FOUND)
     ARGS view|--goals|data/goals/panda_reach.json|--out|${_view_tmp}/default.html
     STDOUT_REGEX "wrote .*default.html \\([0-9]+ KiB, 1 figure\\(s\\), 1 marker\\(s\\)\\)"
     OUT_FILE ${_view_tmp}/default.html
-    OUT_REGEX "^<!doctype html>.*<script id=\"ikopt-scene\" type=\"application/json\">{.*\"format\":\"ikopt-scene\".*\"name\":\"panda_link8\".*\"type\":\"target\".*</script>\n<script>\n.*</html>\n$")
+    OUT_REGEX "^<!doctype html>.*<script id=\"ikopt-scene\" type=\"application/json\">{\"figures\":.*\"name\":\"panda_link8\".*\"format\":\"ikopt-scene\".*\"markers\":..\"draggable\":false,\"goal\":\"pose\",\"name\":\"reach\",.*\"type\":\"target\".*</script>\n<script>\n.*</html>\n$")
   ikopt_cli_test(cli.view_missing_pose
     ARGS view|--pose|missing.json|--out|${_view_tmp}/missing_pose.html EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --pose missing.json: cannot open file\n$"
@@ -58,6 +58,10 @@ if(NOT IKOPT_NODE)
   set(_browser_skip "node not found (scripts/setup-deps installs nodejs)")
 elseif(NOT IKOPT_VIEWER_BUNDLE_FOUND)
   set(_browser_skip "the viewer bundle was not built (bash scripts/build-viewer, then cmake again)")
+elseif(IKOPT_SANITIZE)
+  # The pages test the JavaScript and the scene, which a sanitizer build does not change; the
+  # server's C++ runs under the sanitizers in serve.load below.
+  set(_browser_skip "browser tests run in the release suite only (IKOPT_SANITIZE=${IKOPT_SANITIZE})")
 endif()
 set(_shots ${CMAKE_CURRENT_BINARY_DIR}/view_test_files/shots)
 file(MAKE_DIRECTORY ${_shots})

@@ -102,7 +102,10 @@ nlohmann::json RobotScene(const ViewCliOptions& opt) {
     qs.push_back(q);
   }
   nlohmann::json scene = SceneHeader(
-      opt.title.empty() ? "ikopt view: " + Basename(ModelLabel(opt.model)) : opt.title, "z",
+      opt.title.empty() ? "ikopt view: " + (opt.model.path.empty() ? sk.name() + " (embedded)"
+                                                                   : Basename(opt.model.path))
+                        : opt.title,
+      "z",
       frame_time);
   std::string subtitle = std::to_string(sk.num_dofs()) + " DOF";
   if (!opt.pose_path.empty()) subtitle += ", pose " + Basename(opt.pose_path);
