@@ -232,7 +232,11 @@ void RunServe(const ServeCliOptions& opt) {
     q = read->problem.seed();
     markers = ProblemMarkersJson(read->problem, q, true);
   }
-  json scene = SceneHeader("ikopt serve: " + state->view.label, "z", 1.0 / 30.0);
+  const std::size_t slash = opt.model.path.find_last_of('/');
+  json scene = SceneHeader(
+      "ikopt serve: " + (opt.model.path.empty() ? sk.name() + " (embedded)"
+                                                : opt.model.path.substr(slash == std::string::npos ? 0 : slash + 1)),
+      "z", 1.0 / 30.0);
   scene["subtitle"] = "drag a target: the robot follows (POST /solve)";
   scene["figures"].push_back(RobotFigure(state->view, {PosesAt(sk, q)}));
   scene["markers"] = markers;
