@@ -14,6 +14,7 @@
 // request must be answered 200 with a status. Stops after the requests or --max-seconds, then
 // checks that the server still answers GET /model and a solve, stops it with SIGTERM and checks
 // that it exits 0. Prints a table; --json writes the figures. Exit 0 only if no request failed.
+#include <httplib.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -33,8 +34,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <httplib.h>
 
 extern char** environ;
 
@@ -60,19 +59,31 @@ Options Parse(int argc, char** argv) {
     const std::string k = argv[i];
     if (i + 1 >= argc) Usage(k + ": missing value");
     const std::string v = argv[i + 1];
-    if (k == "--ikopt") o.ikopt = v;
-    else if (k == "--model") o.model = v;
-    else if (k == "--goals") o.goals = v;
-    else if (k == "--goal") o.goal = v;
-    else if (k == "--json") o.json_out = v;
-    else if (k == "--requests") o.requests = std::stoi(v);
-    else if (k == "--connections") o.connections = std::stoi(v);
-    else if (k == "--bad-every") o.bad_every = std::stoi(v);
-    else if (k == "--spread") o.spread = std::stod(v);
-    else if (k == "--max-seconds") o.max_seconds = std::stod(v);
-    else Usage("unknown option " + k);
+    if (k == "--ikopt")
+      o.ikopt = v;
+    else if (k == "--model")
+      o.model = v;
+    else if (k == "--goals")
+      o.goals = v;
+    else if (k == "--goal")
+      o.goal = v;
+    else if (k == "--json")
+      o.json_out = v;
+    else if (k == "--requests")
+      o.requests = std::stoi(v);
+    else if (k == "--connections")
+      o.connections = std::stoi(v);
+    else if (k == "--bad-every")
+      o.bad_every = std::stoi(v);
+    else if (k == "--spread")
+      o.spread = std::stod(v);
+    else if (k == "--max-seconds")
+      o.max_seconds = std::stod(v);
+    else
+      Usage("unknown option " + k);
   }
-  if (o.ikopt.empty() || o.goals.empty() || o.goal.empty()) Usage("--ikopt, --goals and --goal are required");
+  if (o.ikopt.empty() || o.goals.empty() || o.goal.empty())
+    Usage("--ikopt, --goals and --goal are required");
   if (o.requests < 1 || o.connections < 1) Usage("--requests and --connections must be >= 1");
   return o;
 }
@@ -90,8 +101,8 @@ Server Start(const Options& o) {
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, out[1], 1);
   posix_spawn_file_actions_addclose(&fa, out[0]);
-  std::vector<std::string> args = {o.ikopt, "serve", "--goals", o.goals, "--port", "0",
-                                   "--host", "127.0.0.1"};
+  std::vector<std::string> args = {o.ikopt,  "serve", "--goals", o.goals,
+                                   "--port", "0",     "--host",  "127.0.0.1"};
   if (!o.model.empty()) {
     args.push_back("--model");
     args.push_back(o.model);

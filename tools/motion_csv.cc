@@ -88,7 +88,8 @@ Expected<RobotMotion> ReadRobotMotionCsv(const std::string& path, const Skeleton
     q.normalize();
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = q.toRotationMatrix();
-    X.translation() = Eigen::Vector3d(v[column["root_x"]], v[column["root_y"]], v[column["root_z"]]);
+    X.translation() =
+        Eigen::Vector3d(v[column["root_x"]], v[column["root_y"]], v[column["root_z"]]);
     Eigen::VectorXd config = base;
     for (const auto& [c, dof] : dof_columns) config[dof] = v[c];
     m.times.push_back(v[column["time"]]);

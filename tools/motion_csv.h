@@ -19,9 +19,9 @@
 namespace ikopt::cli {
 
 struct RobotMotion {
-  std::vector<double> times;                // s
-  std::vector<Eigen::Isometry3d> X_WR;      // root pose per frame
-  std::vector<Eigen::VectorXd> qs;          // configuration per frame (size num_dofs)
+  std::vector<double> times;            // s
+  std::vector<Eigen::Isometry3d> X_WR;  // root pose per frame
+  std::vector<Eigen::VectorXd> qs;      // configuration per frame (size num_dofs)
 };
 
 Expected<RobotMotion> ReadRobotMotionCsv(const std::string& path, const Skeleton& skeleton,

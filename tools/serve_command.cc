@@ -88,7 +88,8 @@ std::string GoalName(const json& goal, std::size_t index) {
 
 // The goal file with the request's targets in place of the file's.
 json WithTargets(const ServeState& s, const json& targets) {
-  if (!targets.is_object()) throw RequestError{400, "targets: expected an object {\"goal\": target}"};
+  if (!targets.is_object())
+    throw RequestError{400, "targets: expected an object {\"goal\": target}"};
   json file = s.goal_json;
   json& goals = file["goals"];
   for (auto it = targets.begin(); it != targets.end(); ++it) {
@@ -117,7 +118,8 @@ json WithTargets(const ServeState& s, const json& targets) {
           }
           for (auto f = t.begin(); f != t.end(); ++f) target[f.key()] = f.value();
         } else {
-          throw RequestError{400, "targets." + it.key() + ": expected [x, y, z] or {\"position\": ...}"};
+          throw RequestError{400,
+                             "targets." + it.key() + ": expected [x, y, z] or {\"position\": ...}"};
         }
         goals[i]["target"] = target;
       } else {
@@ -208,7 +210,8 @@ extern "C" void StopServer(int) {
 void RunServe(const ServeCliOptions& opt) {
   if (!ViewerBundleAvailable()) throw CommandError(kViewerMissingMessage);
   if (opt.port < 0 || opt.port > 65535) {
-    throw CommandError("--port " + std::to_string(opt.port) + ": expected 0..65535 (0: any free port)");
+    throw CommandError("--port " + std::to_string(opt.port) +
+                       ": expected 0..65535 (0: any free port)");
   }
   auto state = std::make_shared<ServeState>();
   state->model = LoadModel(opt.model);
@@ -216,7 +219,8 @@ void RunServe(const ServeCliOptions& opt) {
   state->view = LoadViewModel(opt.model, sk, opt.package_paths);
   state->goal_options.collision_model = state->view.collision;
   state->goals_path = opt.goals_path;
-  Eigen::VectorXd q = sk.ZeroConfiguration().cwiseMax(sk.lower_limits()).cwiseMin(sk.upper_limits());
+  Eigen::VectorXd q =
+      sk.ZeroConfiguration().cwiseMax(sk.lower_limits()).cwiseMin(sk.upper_limits());
   json markers = json::array();
   if (!opt.goals_path.empty()) {
     Expected<GoalFile> read = ReadGoalFile(opt.goals_path, state->model, state->goal_options);
@@ -234,8 +238,9 @@ void RunServe(const ServeCliOptions& opt) {
   }
   const std::size_t slash = opt.model.path.find_last_of('/');
   json scene = SceneHeader(
-      "ikopt serve: " + (opt.model.path.empty() ? sk.name() + " (embedded)"
-                                                : opt.model.path.substr(slash == std::string::npos ? 0 : slash + 1)),
+      "ikopt serve: " + (opt.model.path.empty()
+                             ? sk.name() + " (embedded)"
+                             : opt.model.path.substr(slash == std::string::npos ? 0 : slash + 1)),
       "z", 1.0 / 30.0);
   scene["subtitle"] = "drag a target: the robot follows (POST /solve)";
   scene["figures"].push_back(RobotFigure(state->view, {PosesAt(sk, q)}));
@@ -254,7 +259,7 @@ void RunServe(const ServeCliOptions& opt) {
   server.set_read_timeout(5, 0);
   server.set_write_timeout(5, 0);
   server.set_keep_alive_timeout(2);  // an idle connection frees its worker after 2 s
-  server.set_tcp_nodelay(true);       // small answers leave at once (no Nagle delay)
+  server.set_tcp_nodelay(true);      // small answers leave at once (no Nagle delay)
   server.set_keep_alive_max_count(100000);
   server.Get("/", [state](const httplib::Request&, httplib::Response& res) {
     res.set_content(state->page, "text/html; charset=utf-8");
@@ -324,7 +329,8 @@ void AddServeCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "serve", "Serve the 3D page on a local HTTP server: drag a goal target, the robot follows");
   cmd->footer(
-      "GET / (the page), GET /model (the scene JSON), POST /solve ({\"targets\": {goal: [x,y,z]}})\n"
+      "GET / (the page), GET /model (the scene JSON), POST /solve ({\"targets\": {goal: "
+      "[x,y,z]}})\n"
       "-> q, status, errors, time. Binds to 127.0.0.1 unless --host says otherwise. Bodies over\n"
       "1 MiB, bad JSON and unknown goals are answered 400 with one line; each solve has the goal\n"
       "file's budgets and at most 1 s. Stops on SIGINT / SIGTERM.\n"
@@ -340,8 +346,10 @@ void AddServeCommand(CLI::App& app) {
       ->type_name("P");
   cmd->add_option("--host", opt->host, "address to bind (default 127.0.0.1: this machine only)")
       ->type_name("ADDR");
-  cmd->add_option("--threads", opt->threads, "worker threads (default 16; an open keep-alive connection holds one, so more connections "
-                  "than workers wait)")
+  cmd->add_option(
+         "--threads", opt->threads,
+         "worker threads (default 16; an open keep-alive connection holds one, so more connections "
+         "than workers wait)")
       ->type_name("N");
   cmd->callback([opt] { RunServe(*opt); });
 }

@@ -12,6 +12,8 @@
 //                          file (docs/character.md) with --bvh
 // Everything is read and checked before the page is written (atomically): bad input writes
 // nothing.
+#include "tools/view_command.h"
+
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -27,7 +29,6 @@
 #include "tools/commands.h"
 #include "tools/motion_csv.h"
 #include "tools/view_bundle.h"
-#include "tools/view_command.h"
 #include "tools/view_scene.h"
 
 namespace ikopt::cli {
@@ -37,8 +38,7 @@ namespace {
 struct ViewCliOptions {
   ModelOptions model;
   std::vector<std::string> package_paths;
-  std::string bvh_path, bvh_scale, pose_path, motion_path, edited_path, goals_path, out_path,
-      title;
+  std::string bvh_path, bvh_scale, pose_path, motion_path, edited_path, goals_path, out_path, title;
 };
 
 std::string Basename(const std::string& path) {
@@ -82,8 +82,9 @@ nlohmann::json RobotScene(const ViewCliOptions& opt) {
   double frame_time = 1.0 / 30.0;
   if (!opt.motion_path.empty()) {
     if (opt.model.floating_base) {
-      throw CommandError("--motion: the CSV's root columns place the URDF root; do not add "
-                         "--floating-base");
+      throw CommandError(
+          "--motion: the CSV's root columns place the URDF root; do not add "
+          "--floating-base");
     }
     Expected<RobotMotion> motion = ReadRobotMotionCsv(opt.motion_path, sk, base);
     if (!motion.ok()) throw CommandError("--motion " + motion.error());
@@ -105,13 +106,12 @@ nlohmann::json RobotScene(const ViewCliOptions& opt) {
       opt.title.empty() ? "ikopt view: " + (opt.model.path.empty() ? sk.name() + " (embedded)"
                                                                    : Basename(opt.model.path))
                         : opt.title,
-      "z",
-      frame_time);
+      "z", frame_time);
   std::string subtitle = std::to_string(sk.num_dofs()) + " DOF";
   if (!opt.pose_path.empty()) subtitle += ", pose " + Basename(opt.pose_path);
   if (!opt.motion_path.empty()) {
-    subtitle += ", motion " + Basename(opt.motion_path) + " (" + std::to_string(qs.size()) +
-                " frames)";
+    subtitle +=
+        ", motion " + Basename(opt.motion_path) + " (" + std::to_string(qs.size()) + " frames)";
   }
   if (!opt.goals_path.empty()) subtitle += ", goals " + Basename(opt.goals_path);
   scene["subtitle"] = subtitle;
@@ -132,7 +132,8 @@ nlohmann::json ClipScene(const ViewCliOptions& opt) {
   }
   Expected<Motion> clip = ReadBvhFile(opt.bvh_path, read);
   if (!clip.ok()) throw CommandError("--bvh " + clip.error());
-  if (clip->num_frames() == 0) throw CommandError("--bvh " + opt.bvh_path + ": the clip has no frames");
+  if (clip->num_frames() == 0)
+    throw CommandError("--bvh " + opt.bvh_path + ": the clip has no frames");
   const FigureSkeleton fig = MakeFigureSkeleton(clip.value());
   auto configurations = [&fig](const Motion& m) {
     std::vector<Eigen::VectorXd> qs;
@@ -159,7 +160,8 @@ nlohmann::json ClipScene(const ViewCliOptions& opt) {
   if (up.isApprox(Eigen::Vector3d::UnitY())) up_name = "y";
   if (up.isApprox(Eigen::Vector3d::UnitZ())) up_name = "z";
   if (up_name.empty()) {
-    throw CommandError("--goals " + opt.goals_path + ": up: the viewer draws y-up or z-up clips only");
+    throw CommandError("--goals " + opt.goals_path +
+                       ": up: the viewer draws y-up or z-up clips only");
   }
   nlohmann::json scene = SceneHeader(
       opt.title.empty() ? "ikopt view: " + Basename(opt.bvh_path) +
@@ -173,22 +175,23 @@ nlohmann::json ClipScene(const ViewCliOptions& opt) {
   style.bone_radius = 0.025;
   if (edited.empty()) {
     style.name = style.label = "clip";
-    scene["figures"].push_back(FigureJson(*fig.skeleton, nullptr,
-                                          FramePoses(*fig.skeleton, source), style));
+    scene["figures"].push_back(
+        FigureJson(*fig.skeleton, nullptr, FramePoses(*fig.skeleton, source), style));
   } else {
     style.name = "source";
     style.label = "source (grey)";
     style.ghost = true;
-    scene["figures"].push_back(FigureJson(*fig.skeleton, nullptr,
-                                          FramePoses(*fig.skeleton, source), style));
+    scene["figures"].push_back(
+        FigureJson(*fig.skeleton, nullptr, FramePoses(*fig.skeleton, source), style));
     style.name = "edited";
     style.label = "edited";
     style.ghost = false;
     style.color = "#e6550d";
-    scene["figures"].push_back(FigureJson(*fig.skeleton, nullptr,
-                                          FramePoses(*fig.skeleton, edited), style));
+    scene["figures"].push_back(
+        FigureJson(*fig.skeleton, nullptr, FramePoses(*fig.skeleton, edited), style));
   }
-  if (spec) scene["markers"] = AnimationMarkersJson(*spec, *fig.skeleton, edited.empty() ? source : edited);
+  if (spec)
+    scene["markers"] = AnimationMarkersJson(*spec, *fig.skeleton, edited.empty() ? source : edited);
   return scene;
 }
 
@@ -200,7 +203,8 @@ void RunView(const ViewCliOptions& opt) {
     throw CommandError(std::string(opt.pose_path.empty() ? "--motion" : "--pose") +
                        ": a robot input (use --model); a clip takes --edited");
   }
-  if (!clip && !opt.edited_path.empty()) throw CommandError("--edited: needs --bvh (the source clip)");
+  if (!clip && !opt.edited_path.empty())
+    throw CommandError("--edited: needs --bvh (the source clip)");
   if (!clip && !opt.bvh_scale.empty()) throw CommandError("--bvh-scale: needs --bvh");
   if (!opt.pose_path.empty() && !opt.motion_path.empty()) {
     throw CommandError("--motion: give either --pose or --motion");
@@ -217,8 +221,12 @@ void RunView(const ViewCliOptions& opt) {
 }  // namespace
 
 nlohmann::json SceneHeader(const std::string& title, const std::string& up, double frame_time) {
-  return {{"format", "ikopt-scene"}, {"version", 1},         {"title", title},
-          {"up", up},                {"frame_time", frame_time}, {"figures", nlohmann::json::array()},
+  return {{"format", "ikopt-scene"},
+          {"version", 1},
+          {"title", title},
+          {"up", up},
+          {"frame_time", frame_time},
+          {"figures", nlohmann::json::array()},
           {"markers", nlohmann::json::array()}};
 }
 
@@ -243,13 +251,15 @@ nlohmann::json RobotFigure(const ViewModel& view, const std::vector<std::vector<
 
 void AddViewCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
-      "view", "Write a self-contained 3D page (HTML) of a model, a pose, a motion or an edited clip");
+      "view",
+      "Write a self-contained 3D page (HTML) of a model, a pose, a motion or an edited clip");
   cmd->footer(
       "The page needs no network: the viewer (three.js) and the geometry are inside it. Links\n"
       "with URDF collision geometry are drawn with it (meshes as their convex hulls), every\n"
       "joint as a bone. Examples:\n"
       "  ikopt view --goals data/goals/panda_reach.json --pose reach.json --out reach.html\n"
-      "  ikopt view --bvh 131_01.bvh --edited out.bvh --goals examples/character/131_01_whole_figure.json --out edit.html\n"
+      "  ikopt view --bvh 131_01.bvh --edited out.bvh --goals "
+      "examples/character/131_01_whole_figure.json --out edit.html\n"
       "  ikopt view --model h1.urdf --motion h1.csv --out h1.html\n"
       "Exit code: 0 written; 1 bad input (nothing written); 2 bad command line.");
   auto opt = std::make_shared<ViewCliOptions>();

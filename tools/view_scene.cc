@@ -206,28 +206,39 @@ json ProblemMarkersJson(const Problem& problem, const Eigen::VectorXd& q, bool d
   for (const Term& term : problem.terms()) {
     const Objective* o = Unwrapped(term.objective.get());
     if (const auto* g = dynamic_cast<const PositionGoal*>(o)) {
-      markers.push_back({{"type", "target"}, {"name", term.name}, {"goal", "position"},
-                         {"position", Vec(g->target())}, {"draggable", draggable}});
+      markers.push_back({{"type", "target"},
+                         {"name", term.name},
+                         {"goal", "position"},
+                         {"position", Vec(g->target())},
+                         {"draggable", draggable}});
     } else if (const auto* g = dynamic_cast<const PoseGoal*>(o)) {
       const Eigen::Quaterniond r(g->target().rotation());
-      markers.push_back({{"type", "target"}, {"name", term.name}, {"goal", "pose"},
+      markers.push_back({{"type", "target"},
+                         {"name", term.name},
+                         {"goal", "pose"},
                          {"position", Vec(g->target().translation())},
                          {"quaternion", json::array({r.x(), r.y(), r.z(), r.w()})},
                          {"draggable", draggable}});
     } else if (const auto* g = dynamic_cast<const AimGoal*>(o)) {
-      markers.push_back({{"type", "target"}, {"name", term.name}, {"goal", "aim"},
-                         {"position", Vec(g->target())}, {"draggable", draggable},
+      markers.push_back({{"type", "target"},
+                         {"name", term.name},
+                         {"goal", "aim"},
+                         {"position", Vec(g->target())},
+                         {"draggable", draggable},
                          {"color", "#ff7f0e"}});
     } else if (const auto* g = dynamic_cast<const PlaneGoal*>(o)) {
-      markers.push_back({{"type", "plane"}, {"name", term.name}, {"normal", Vec(g->normal())},
-                         {"offset", g->offset()}, {"color", "#2ca02c"}});
+      markers.push_back({{"type", "plane"},
+                         {"name", term.name},
+                         {"normal", Vec(g->normal())},
+                         {"offset", g->offset()},
+                         {"color", "#2ca02c"}});
     } else if (const auto* g = dynamic_cast<const CollisionGoal*>(o)) {
       for (std::size_t k = 0; k < g->options().obstacles.size(); ++k) {
         const CollisionObstacle& ob = g->options().obstacles[k];
         // World obstacles as given; one attached to a link moves with it (drawn at q).
         const Eigen::Isometry3d X_WS = ob.link ? kin.FramePose(*ob.link) * ob.X_PS : ob.X_PS;
-        markers.push_back({{"type", "obstacle"}, {"name", ob.name},
-                           {"shape", ShapeJson(ob.shape, X_WS)}});
+        markers.push_back(
+            {{"type", "obstacle"}, {"name", ob.name}, {"shape", ShapeJson(ob.shape, X_WS)}});
       }
     }
   }
@@ -247,9 +258,12 @@ json AnimationMarkersJson(const AnimationSpec& spec, const Skeleton& skeleton,
     if ((g.kind == AnimationGoal::Kind::kPosition && g.target) ||
         g.kind == AnimationGoal::Kind::kAim) {
       const Eigen::Vector3d target = g.target ? *g.target : Eigen::Vector3d::Zero();
-      markers.push_back({{"type", "target"}, {"name", g.name},
-                         {"goal", AnimationGoalKindName(g.kind)}, {"position", Vec(target)},
-                         {"frames", window(g)}, {"draggable", false},
+      markers.push_back({{"type", "target"},
+                         {"name", g.name},
+                         {"goal", AnimationGoalKindName(g.kind)},
+                         {"position", Vec(target)},
+                         {"frames", window(g)},
+                         {"draggable", false},
                          {"color", g.kind == AnimationGoal::Kind::kAim ? "#ff7f0e" : "#d62728"}});
     } else if (g.kind == AnimationGoal::Kind::kBalance) {
       json per_frame = json::array();
@@ -275,8 +289,10 @@ json AnimationMarkersJson(const AnimationSpec& spec, const Skeleton& skeleton,
         }
         per_frame.push_back(pts.empty() ? json(nullptr) : pts);
       }
-      markers.push_back({{"type", "polygon"}, {"name", g.name + " support polygon"},
-                         {"per_frame", std::move(per_frame)}, {"color", "#9467bd"}});
+      markers.push_back({{"type", "polygon"},
+                         {"name", g.name + " support polygon"},
+                         {"per_frame", std::move(per_frame)},
+                         {"color", "#9467bd"}});
     }
   }
   return markers;
@@ -298,9 +314,12 @@ std::string ViewerPageHtml(const json& scene) {
   std::string title = scene.value("title", std::string("ikopt view"));
   std::string safe_title;
   for (char c : title) {
-    if (c == '<') safe_title += "&lt;";
-    else if (c == '&') safe_title += "&amp;";
-    else safe_title += c;
+    if (c == '<')
+      safe_title += "&lt;";
+    else if (c == '&')
+      safe_title += "&amp;";
+    else
+      safe_title += c;
   }
   std::string page;
   page.reserve(escaped.size() + ViewerBundleSize() + 512);

@@ -42,8 +42,8 @@ struct FigureStyle {
   std::string label = "robot";  ///< shown on the page
   std::string color = "#1f77b4";
   std::string shape_color = "#c7ccd6";
-  bool ghost = false;           ///< translucent grey (the source of an edit)
-  double bone_radius = 0.012;   ///< m
+  bool ghost = false;          ///< translucent grey (the source of an edit)
+  double bone_radius = 0.012;  ///< m
 };
 
 /// The pose of every frame of `skeleton` for each configuration qs[t], premultiplied by
@@ -63,8 +63,7 @@ nlohmann::json FigureJson(const Skeleton& skeleton, const CollisionModel* geomet
 /// The markers of a goal file's problem: position / pose / aim targets (draggable when
 /// `draggable`: `ikopt serve`), the aim line from the effector at `q`, planes, collision
 /// obstacles. Terms of other types draw nothing.
-nlohmann::json ProblemMarkersJson(const Problem& problem, const Eigen::VectorXd& q,
-                                  bool draggable);
+nlohmann::json ProblemMarkersJson(const Problem& problem, const Eigen::VectorXd& q, bool draggable);
 
 /// The markers of an animate goal file on a clip's skeleton: position and aim targets (with their
 /// frame windows) and, for a balance goal, the support polygon per frame (the convex hull of the

@@ -6,14 +6,16 @@
 // panda:  a Panda solve (`ikopt solve --out`) with its goal file;
 // clip:   the 131_01 whole-figure edit (`ikopt animate --out`), source grey and edit coloured;
 // motion: a robot motion CSV on the Unitree H1 that this test writes (root moving and turning,
-//         legs and arms swinging).
+//         legs and arms swinging), or the one given with --csv FILE [--urdf FILE] [--root LINK]
+//         (e.g. an `ikopt retarget --out` result; the scrub check uses frame 3/4 of the clip and
+//         the CSV's own root positions).
 // Each page is opened headless from a file:// URL (so no network) and must load with no console
 // error and a canvas that is not blank (pixel statistics of a screenshot). For a motion, the
 // test scrubs the timeline to frame k with the slider and checks that a highlighted node is
 // drawn where the projection of its position at frame k falls (within 3 px) — for the H1 the
 // expected position is the root position the test itself wrote into the CSV.
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { args, check, fail, highlightOffset, launch, open, pixelStats, settle, skip } from './browser.mjs';
 
@@ -51,6 +53,14 @@ function writeH1Motion(file) {
   return roots;
 }
 
+// The root positions (root_x, root_y, root_z) of every row of a motion CSV.
+function readRoots(file) {
+  const lines = readFileSync(file, 'utf8').trim().split('\n');
+  const h = lines[0].split(',');
+  const c = ['root_x', 'root_y', 'root_z'].map((n) => h.indexOf(n));
+  return lines.slice(1).map((l) => { const v = l.split(','); return c.map((i) => Number(v[i])); });
+}
+
 const models = a.models;
 let page_file, scrub = null;
 switch (a.case) {
@@ -75,12 +85,14 @@ switch (a.case) {
     break;
   }
   case 'motion': {
-    const urdf = need(path.join(models, 'unitree_h1/h1.urdf'));
-    const csv = path.join(work, 'h1_motion.csv');
-    const roots = writeH1Motion(csv);
-    page_file = path.join(work, 'h1_motion.html');
+    // --csv FILE (e.g. `ikopt retarget --out`) instead of the written motion; --urdf, --root.
+    const urdf = need(a.urdf || path.join(models, 'unitree_h1/h1.urdf'));
+    const csv = a.csv || path.join(work, 'h1_motion.csv');
+    const roots = a.csv ? readRoots(need(a.csv)) : writeH1Motion(csv);
+    const k = a.csv ? Math.floor(0.75 * (roots.length - 1)) : 45;
+    page_file = path.join(work, path.basename(csv, '.csv') + '.html');
     ikopt('view', '--model', urdf, '--motion', csv, '--out', page_file);
-    scrub = { figure: 'robot', node: 'pelvis', frame: 45, expected: roots[45], first: roots[0] };
+    scrub = { figure: 'robot', node: a.root || 'pelvis', frame: k, expected: roots[k], first: roots[0] };
     break;
   }
   default:
