@@ -92,6 +92,16 @@ try {
   const again = await (await fetch(base + '/solve', { method: 'POST', body: JSON.stringify(last.request) })).json();
   const dq = Math.max(...Object.keys(again.q).map((k) => Math.abs(again.q[k] - last.answer.q[k])));
   check(again.status === 'converged' && dq < 1e-9, `the server answers the same request alike (|dq| ${dq.toExponential(1)})`);
+  // GET /model: the scene the page draws.
+  const scene = await (await fetch(base + '/model')).json();
+  check(scene.format === 'ikopt-scene' && scene.live.solve === '/solve' &&
+        scene.markers.some((m) => m.name === 'reach' && m.draggable), 'GET /model: the scene with a draggable "reach"');
+  // An unreachable target: answered within the budgets (best effort), not hung.
+  const t1 = Date.now();
+  const far = await fetch(base + '/solve', { method: 'POST', body: JSON.stringify({ targets: { reach: [3, 3, 3] } }) });
+  const farAnswer = await far.json();
+  check(far.status === 200 && farAnswer.status !== 'converged' && Date.now() - t1 < 3000,
+        `an unreachable target: ${farAnswer.status} in ${Date.now() - t1} ms (${farAnswer.message})`);
   if (a.shot) {
     writeFileSync(a.shot, await page.screenshot());
     console.log(`wrote ${a.shot}`);
