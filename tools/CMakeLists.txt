@@ -17,7 +17,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/viewer/dist/viewer.js)
 endif()
 set(IKOPT_VIEWER_BUNDLE_FOUND ${IKOPT_VIEWER_BUNDLE_FOUND} PARENT_SCOPE)
 
-add_executable(ikopt_cli main.cc cli_support.cc view_scene.cc motion_csv.cc
+add_executable(ikopt_cli main.cc cli_support.cc view_scene.cc view_geometry.cc motion_csv.cc
   ${CMAKE_CURRENT_BINARY_DIR}/generated/view_bundle.cc ${IKOPT_COMMAND_SOURCES})
 set_target_properties(ikopt_cli PROPERTIES OUTPUT_NAME ikopt)
 target_link_libraries(ikopt_cli PRIVATE ikopt::ikopt CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -25,6 +25,9 @@ target_compile_options(ikopt_cli PRIVATE ${IKOPT_WARNINGS})
 # A command needing more (e.g. the bench harness) adds its library here:
 #   target_link_libraries(ikopt_cli PRIVATE <library>)
 target_link_libraries(ikopt_cli PRIVATE ikopt_bench)  # `ikopt bench` (bench/harness.h)
+# `ikopt view`: the links' visual / collision geometry (urdfdom) and mesh triangles (assimp).
+target_link_libraries(ikopt_cli PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge
+  assimp::assimp)
 
 # `ikopt serve`: cpp-httplib (Debian libcpp-httplib-dev: a header and a shared library). Without
 # it the command exists and reports that it was built without the HTTP server.

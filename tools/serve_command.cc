@@ -216,8 +216,10 @@ void RunServe(const ServeCliOptions& opt) {
   auto state = std::make_shared<ServeState>();
   state->model = LoadModel(opt.model);
   const Skeleton& sk = *state->model;
-  state->view = LoadViewModel(opt.model, sk, opt.package_paths);
+  state->view = LoadViewModel(opt.model, sk, opt.package_paths,
+                              !opt.goals_path.empty() && GoalFileNeedsCollision(opt.goals_path));
   state->goal_options.collision_model = state->view.collision;
+  state->goal_options.allowed = state->view.allowed;
   state->goals_path = opt.goals_path;
   Eigen::VectorXd q =
       sk.ZeroConfiguration().cwiseMax(sk.lower_limits()).cwiseMin(sk.upper_limits());

@@ -15,8 +15,10 @@
 #include "tools/view_command.h"
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,7 @@
 #include "io/animation_file.h"
 #include "io/atomic_file.h"
 #include "io/bvh.h"
+#include "io/default_model.h"
 #include "io/goal_file.h"
 #include "tools/cli_support.h"
 #include "tools/commands.h"
@@ -66,13 +69,15 @@ Eigen::VectorXd ZeroWithinLimits(const Skeleton& sk) {
 nlohmann::json RobotScene(const ViewCliOptions& opt) {
   const std::shared_ptr<const Skeleton> model = LoadModel(opt.model);
   const Skeleton& sk = *model;
-  ViewModel view = LoadViewModel(opt.model, sk, opt.package_paths);
+  ViewModel view = LoadViewModel(opt.model, sk, opt.package_paths,
+                                 !opt.goals_path.empty() && GoalFileNeedsCollision(opt.goals_path));
 
   Eigen::VectorXd base = ZeroWithinLimits(sk);
   std::unique_ptr<GoalFile> goals;
   if (!opt.goals_path.empty()) {
     GoalFileOptions goal_options;
     goal_options.collision_model = view.collision;
+    goal_options.allowed = view.allowed;
     Expected<GoalFile> read = ReadGoalFile(opt.goals_path, model, goal_options);
     if (!read.ok()) throw CommandError("--goals " + OneLine(read.error()));
     goals = std::make_unique<GoalFile>(std::move(read).value());
@@ -230,23 +235,53 @@ nlohmann::json SceneHeader(const std::string& title, const std::string& up, doub
           {"markers", nlohmann::json::array()}};
 }
 
+bool GoalFileNeedsCollision(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str().find("\"collision\"") != std::string::npos;
+}
+
 ViewModel LoadViewModel(const ModelOptions& model, const Skeleton& skeleton,
-                        const std::vector<std::string>& package_paths) {
-  CollisionCliOptions c;
-  c.package_paths = package_paths;
-  c.ignore_missing_meshes = true;  // a link without its mesh is drawn as bones
+                        const std::vector<std::string>& package_paths, bool with_collision) {
   ViewModel view;
   view.label = ModelLabel(model);
-  // Warnings (missing meshes) are printed by LoadCollision, one line each.
-  CollisionSetup setup = LoadCollision(model, skeleton, c);
-  view.collision = setup.model;
   view.skeleton = &skeleton;
+  std::string xml;
+  std::string base_dir = ".";
+  if (model.path.empty()) {
+    xml = DefaultModelUrdf();
+  } else {
+    std::ifstream in(model.path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    xml = ss.str();
+    const std::size_t slash = model.path.find_last_of('/');
+    base_dir = slash == std::string::npos ? "." : model.path.substr(0, slash);
+  }
+  Expected<LinkGeometryJson> geometry = UrdfLinkGeometry(
+      xml, model.path.empty() ? DefaultModelName() : model.path, base_dir, package_paths);
+  if (!geometry.ok()) throw CommandError("--model " + OneLine(geometry.error()));
+  view.geometry = std::move(geometry).value();
+  if (!view.geometry.missing.empty()) {
+    std::cerr << "ikopt: warning: " << view.geometry.missing.size()
+              << " mesh file(s) not found or unreadable (first: " << view.geometry.missing.front()
+              << "; see --package-path): those links are drawn as bones\n";
+  }
+  if (with_collision) {
+    CollisionCliOptions c;
+    c.package_paths = package_paths;
+    c.ignore_missing_meshes = true;
+    CollisionSetup setup = LoadCollision(model, skeleton, c);
+    view.collision = setup.model;
+    view.allowed = setup.allowed;
+  }
   return view;
 }
 
 nlohmann::json RobotFigure(const ViewModel& view, const std::vector<std::vector<float>>& poses) {
   FigureStyle style;
-  return FigureJson(*view.skeleton, view.collision.get(), poses, style);
+  return FigureJson(*view.skeleton, &view.geometry.shapes, poses, style);
 }
 
 void AddViewCommand(CLI::App& app) {

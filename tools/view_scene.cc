@@ -149,7 +149,7 @@ std::vector<std::vector<float>> FramePoses(const Skeleton& skeleton,
   return rows;
 }
 
-json FigureJson(const Skeleton& skeleton, const CollisionModel* geometry,
+json FigureJson(const Skeleton& skeleton, const std::map<std::string, json>* link_shapes,
                 const std::vector<std::vector<float>>& poses, const FigureStyle& style) {
   json fig;
   fig["name"] = style.name;
@@ -164,13 +164,10 @@ json FigureJson(const Skeleton& skeleton, const CollisionModel* geometry,
     json node;
     node["name"] = skeleton.frame(FrameId{f}).name;
     json shapes = json::array();
-    if (geometry) {
-      if (auto entry = geometry->Find(skeleton.frame(FrameId{f}).name)) {
-        const LinkGeometry& g = geometry->link(*entry);
-        if (g.frame.value == f) {
-          for (const PlacedShape& s : g.shapes) shapes.push_back(ShapeJson(s.shape, s.X_LS));
-        }
-      }
+    const FrameInfo& info = skeleton.frame(FrameId{f});
+    if (link_shapes && info.parent_link.value == f) {
+      auto it = link_shapes->find(info.name);
+      if (it != link_shapes->end()) shapes = it->second;
     }
     node["shapes"] = std::move(shapes);
     nodes.push_back(std::move(node));

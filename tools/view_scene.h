@@ -24,13 +24,13 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "character/motion_edit_spec.h"
-#include "collision/collision_model.h"
 #include "skeleton/skeleton.h"
 #include "solver/problem.h"
 
@@ -55,9 +55,10 @@ std::vector<std::vector<float>> FramePoses(const Skeleton& skeleton,
 
 /// A FIGURE of the scene: the nodes (every frame of the skeleton), bones between a joint's parent
 /// and child frames and from a link to its user frames (none for joints with a translation DOF:
-/// the floating root of a clip), the collision shapes of `geometry` (may be null; convex hulls
-/// as meshes) and the poses.
-nlohmann::json FigureJson(const Skeleton& skeleton, const CollisionModel* geometry,
+/// the floating root of a clip), the SHAPE arrays of `shapes` by link name (may be null;
+/// tools/view_geometry.h) and the poses.
+nlohmann::json FigureJson(const Skeleton& skeleton,
+                          const std::map<std::string, nlohmann::json>* shapes,
                           const std::vector<std::vector<float>>& poses, const FigureStyle& style);
 
 /// The markers of a goal file's problem: position / pose / aim targets (draggable when
