@@ -19,6 +19,12 @@ if(IKOPT_VIEWER_BUNDLE_FOUND)
     STDOUT_REGEX "wrote .*default.html \\([0-9]+ KiB, 1 figure\\(s\\), 1 marker\\(s\\)\\)"
     OUT_FILE ${_view_tmp}/default.html
     OUT_REGEX "^<!doctype html>.*<script id=\"ikopt-scene\" type=\"application/json\">{\"figures\":.*\"name\":\"panda_link8\".*\"format\":\"ikopt-scene\".*\"markers\":..\"draggable\":false,\"goal\":\"pose\",\"name\":\"reach\",.*\"type\":\"target\".*</script>\n<script>\n.*</html>\n$")
+  # The shared Panda: its collision meshes embedded as triangles, the table goal's obstacles.
+  ikopt_cli_test(cli.view_panda_table
+    ARGS view|--model|${IKOPT_MODELS_DIR}/panda/panda.urdf|--package-path|${IKOPT_MODELS_DIR}/panda|--goals|data/goals/panda_table.json|--out|${_view_tmp}/panda_table.html
+    STDOUT_REGEX "wrote .*panda_table.html \\([0-9]+ KiB, 1 figure\\(s\\), 3 marker\\(s\\)\\)"
+    OUT_FILE ${_view_tmp}/panda_table.html
+    OUT_REGEX "\"name\":\"panda_link0\",\"shapes\":..\"indices\":\"[A-Za-z0-9+/=]+\",\"pose\":[^t]+\"type\":\"mesh\".*\"type\":\"obstacle\"")
   ikopt_cli_test(cli.view_missing_pose
     ARGS view|--pose|missing.json|--out|${_view_tmp}/missing_pose.html EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --pose missing.json: cannot open file\n$"
