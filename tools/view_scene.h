@@ -62,8 +62,8 @@ nlohmann::json FigureJson(const Skeleton& skeleton,
                           const std::vector<std::vector<float>>& poses, const FigureStyle& style);
 
 /// The markers of a goal file's problem: position / pose / aim targets (draggable when
-/// `draggable`: `ikopt serve`), the aim line from the effector at `q`, planes, collision
-/// obstacles. Terms of other types draw nothing.
+/// `draggable`: `ikopt serve`), planes, collision obstacles (one attached to a link placed at
+/// configuration `q`). Terms of other types (line, half space, distance, ...) draw nothing yet.
 nlohmann::json ProblemMarkersJson(const Problem& problem, const Eigen::VectorXd& q, bool draggable);
 
 /// The markers of an animate goal file on a clip's skeleton: position and aim targets (with their
