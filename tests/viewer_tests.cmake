@@ -92,6 +92,8 @@ ikopt_browser_test(browser.view_131_01_whole_figure view_test.mjs --case clip
   --shot ${_shots}/view_131_01_whole_figure.png)
 ikopt_browser_test(browser.view_h1_motion view_test.mjs --case motion
   --shot ${_shots}/view_h1_motion.png)
+ikopt_browser_test(browser.view_h1_retarget view_test.mjs --case retarget
+  --shot ${_shots}/view_h1_retarget_131_01.png)
 if(IKOPT_HAVE_HTTPLIB)
   ikopt_browser_test(browser.serve_drag serve_test.mjs --shot ${_shots}/serve_panda_drag.png)
   # ---- load -------------------------------------------------------------------------------

@@ -1,14 +1,15 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
-// Browser test of `ikopt view` pages (CTest browser.view_*; tests/CMakeLists.txt):
-//   node view_test.mjs --case panda|clip|motion --ikopt BIN --models DIR --viewer DIR
+// Browser test of `ikopt view` pages (CTest browser.view_*; tests/viewer_tests.cmake):
+//   node view_test.mjs --case panda|clip|motion|retarget --ikopt BIN --models DIR --viewer DIR
 //                      --work DIR [--shot FILE.png]
 // panda:  a Panda solve (`ikopt solve --out`) with its goal file;
 // clip:   the 131_01 whole-figure edit (`ikopt animate --out`), source grey and edit coloured;
 // motion: a robot motion CSV on the Unitree H1 that this test writes (root moving and turning,
 //         legs and arms swinging), or the one given with --csv FILE [--urdf FILE] [--root LINK]
 //         (e.g. an `ikopt retarget --out` result; the scrub check uses frame 3/4 of the clip and
-//         the CSV's own root positions).
+//         the CSV's own root positions);
+// retarget: `ikopt retarget --out` of 131_01 on the H1 (data/retarget/h1_cmu.json), as motion.
 // Each page is opened headless from a file:// URL (so no network) and must load with no console
 // error and a canvas that is not blank (pixel statistics of a screenshot). For a motion, the
 // test scrubs the timeline to frame k with the slider and checks that a highlighted node is
@@ -84,6 +85,15 @@ switch (a.case) {
     scrub = { figure: 'edited', node: 'RightWrist', frame: 900, expected: null };
     break;
   }
+  case 'retarget': {
+    // `ikopt retarget` of 131_01 onto the H1 (data/retarget/h1_cmu.json), then as a motion.
+    const bvh = need(path.join(models, 'bvh_cmu/131_01.bvh'));
+    a.urdf = need(path.join(models, 'unitree_h1/h1.urdf'));
+    a.csv = path.join(work, 'h1_retarget_131_01.csv');
+    ikopt('retarget', '--bvh', bvh, '--model', a.urdf, '--map', 'data/retarget/h1_cmu.json',
+          '--out', a.csv);
+  }
+  // falls through
   case 'motion': {
     // --csv FILE (e.g. `ikopt retarget --out`) instead of the written motion; --urdf, --root.
     const urdf = need(a.urdf || path.join(models, 'unitree_h1/h1.urdf'));
