@@ -32,12 +32,12 @@ if(IKOPT_VIEWER_BUNDLE_FOUND)
   ikopt_cli_test(cli.view_bad_motion ARGS view|--motion|@INPUT@|--out|${_view_tmp}/bad_motion.html
     EXPECT_RC 1
     INPUT_TEXT "frame,time,root_x,root_y,root_z,root_qx,root_qy,root_qz,root_qw,panda_joint1\n0,0,0,0,0,0,0,0,1,0.1\n1,0.03,0,0,0,0,0,0,1,abc\n"
-    STDERR_ONE_LINE "^ikopt: --motion .*bad_motion.input:3: column 'panda_joint1': 'abc' is not a finite number\n$"
+    STDERR_ONE_LINE "^ikopt: --motion .*bad_motion.input:3: panda_joint1: not a finite number: 'abc'\n$"
     ABSENT ${_view_tmp}/bad_motion.html)
   ikopt_cli_test(cli.view_motion_unknown_joint ARGS view|--motion|@INPUT@|--out|${_view_tmp}/unknown_joint.html
     EXPECT_RC 1
     INPUT_TEXT "frame,time,root_x,root_y,root_z,root_qx,root_qy,root_qz,root_qw,elbow\n0,0,0,0,0,0,0,0,1,0.1\n"
-    STDERR_ONE_LINE "^ikopt: --motion .*:1: column 'elbow' is not a DOF of model panda\n$"
+    STDERR_ONE_LINE "^ikopt: --motion .*unknown_joint.input: column 'elbow' is not a DOF of model panda\n$"
     ABSENT ${_view_tmp}/unknown_joint.html)
   ikopt_cli_test(cli.view_pose_and_bvh
     ARGS view|--bvh|${IKOPT_MODELS_DIR}/bvh_cmu/131_01.bvh|--pose|x.json|--out|${_view_tmp}/both.html

@@ -17,7 +17,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/viewer/dist/viewer.js)
 endif()
 set(IKOPT_VIEWER_BUNDLE_FOUND ${IKOPT_VIEWER_BUNDLE_FOUND} PARENT_SCOPE)
 
-add_executable(ikopt_cli main.cc cli_support.cc view_scene.cc view_geometry.cc motion_csv.cc
+add_executable(ikopt_cli main.cc cli_support.cc view_scene.cc view_geometry.cc
   ${CMAKE_CURRENT_BINARY_DIR}/generated/view_bundle.cc ${IKOPT_COMMAND_SOURCES})
 set_target_properties(ikopt_cli PROPERTIES OUTPUT_NAME ikopt)
 target_link_libraries(ikopt_cli PRIVATE ikopt::ikopt CLI11::CLI11 nlohmann_json::nlohmann_json)

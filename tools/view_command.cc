@@ -28,9 +28,9 @@
 #include "io/bvh.h"
 #include "io/default_model.h"
 #include "io/goal_file.h"
+#include "io/retarget_motion_file.h"
 #include "tools/cli_support.h"
 #include "tools/commands.h"
-#include "tools/motion_csv.h"
 #include "tools/view_bundle.h"
 #include "tools/view_scene.h"
 
@@ -91,12 +91,36 @@ nlohmann::json RobotScene(const ViewCliOptions& opt) {
           "--motion: the CSV's root columns place the URDF root; do not add "
           "--floating-base");
     }
-    Expected<RobotMotion> motion = ReadRobotMotionCsv(opt.motion_path, sk, base);
-    if (!motion.ok()) throw CommandError("--motion " + motion.error());
-    qs = motion->qs;
-    X_WR = motion->X_WR;
-    if (motion->times.size() > 1) {
-      frame_time = (motion->times.back() - motion->times.front()) / (motion->times.size() - 1);
+    // io/retarget_motion_file.h: the format `ikopt retarget --out` writes. The root columns place
+    // the URDF root in the world, so the model is loaded without a floating base here.
+    Expected<RobotMotion> motion = ReadRobotMotionFile(opt.motion_path);
+    if (!motion.ok()) throw CommandError("--motion " + OneLine(motion.error()));
+    std::vector<int> dof_of_column;
+    for (const std::string& name : motion->dof_names) {
+      int dof = -1;
+      for (int i = 0; i < sk.num_dofs(); ++i) {
+        if (sk.dof_name(i) == name) dof = i;
+      }
+      if (dof < 0) {
+        throw CommandError("--motion " + opt.motion_path + ": column '" + name +
+                           "' is not a DOF of model " + sk.name());
+      }
+      dof_of_column.push_back(dof);
+    }
+    for (int t = 0; t < motion->num_frames(); ++t) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = motion->root_q[t].normalized().toRotationMatrix();
+      X.translation() = motion->root_p[t];
+      Eigen::VectorXd q = base;
+      for (std::size_t c = 0; c < dof_of_column.size(); ++c) {
+        q[dof_of_column[c]] = motion->joints(t, static_cast<int>(c));
+      }
+      X_WR.push_back(X);
+      qs.push_back(q);
+    }
+    if (qs.empty()) throw CommandError("--motion " + opt.motion_path + ": no frames");
+    if (motion->num_frames() > 1) {
+      frame_time = (motion->time.back() - motion->time.front()) / (motion->num_frames() - 1);
     }
   } else {
     Eigen::VectorXd q = goals ? goals->problem.seed() : base;
