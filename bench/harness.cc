@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -16,11 +17,10 @@
 #include "bench/kdl_solvers.h"
 #include "io/default_model.h"
 #include "io/urdf_loader.h"
-#include "objectives/pose_goal.h"
-#include "objectives/posture_goal.h"
 #include "render/bar_chart.h"
 #include "render/line_plot.h"
 #include "skeleton/kinematics.h"
+#include "solver/chain_problem.h"
 #include "solver/solver.h"
 
 namespace ikopt::bench {
@@ -113,29 +113,25 @@ Expected<std::string> ReadFile(const std::string& path) {
   return ss.str();
 }
 
-// The chain, its DOF and the frames, shared by every solver of a run.
+// The model and the chain (solver/chain_problem.h: the problem, the errors), shared by every
+// solver of a run.
 struct Chain {
   std::shared_ptr<const Skeleton> skeleton;
   std::string urdf_xml, source;
-  FrameId base, tip;
-  std::vector<int> dofs;   // chain DOF indices in q, ascending (= chain order)
-  Eigen::VectorXd q_mid;   // full mid-limit configuration
-  Eigen::Isometry3d X_WB;  // base pose at q_mid (fixed: everything above is locked)
+  std::optional<ChainProblem> problem;
 };
 
-// Pose errors of the tip at chain values q_chain against X_BT.
+// Pose errors of the tip at chain values q_chain against X_BT, and the limit check.
 void Errors(const Chain& c, Kinematics* kin, const Eigen::VectorXd& q_chain,
             const Eigen::Isometry3d& X_BT, SolveRecord* rec) {
-  Eigen::VectorXd q = c.q_mid;
-  for (size_t k = 0; k < c.dofs.size(); ++k) q[c.dofs[k]] = q_chain[k];
-  kin->Update(q);
-  const Eigen::Isometry3d X_BE = c.X_WB.inverse() * kin->FramePose(c.tip);
-  rec->position_error = (X_BE.translation() - X_BT.translation()).norm();
-  rec->rotation_error = Eigen::AngleAxisd(X_BT.linear().transpose() * X_BE.linear()).angle();
+  const ChainErrors e = c.problem->Errors(q_chain, X_BT, kin);
+  rec->position_error = e.position;
+  rec->rotation_error = e.rotation;
   const Skeleton& sk = *c.skeleton;
+  const std::vector<int>& dofs = c.problem->dofs();
   rec->outside_limits = false;
-  for (size_t k = 0; k < c.dofs.size(); ++k) {
-    const int i = c.dofs[k];
+  for (size_t k = 0; k < dofs.size(); ++k) {
+    const int i = dofs[k];
     if (!(q_chain[k] >= sk.lower_limits()[i] && q_chain[k] <= sk.upper_limits()[i])) {
       rec->outside_limits = true;
     }
@@ -188,25 +184,20 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   const auto fb = sk.FindFrame(base), ft = sk.FindFrame(tip);
   if (!fb) return E::Error("--base: no frame '" + base + "' in the model");
   if (!ft) return E::Error("--tip: no frame '" + tip + "' in the model");
-  c.base = *fb;
-  c.tip = *ft;
   try {
-    c.dofs = sk.DofsBetween(c.base, c.tip);
+    c.problem.emplace(c.skeleton, *fb, *ft, o.posture_weight, "--base/--tip");
   } catch (const std::invalid_argument& e) {
-    return E::Error("--base/--tip: " + std::string(e.what()));
+    return E::Error(e.what());
   }
-  if (c.dofs.empty())
-    return E::Error("--base/--tip: no DOF between '" + base + "' and '" + tip + "'");
-  c.q_mid = sk.MidConfiguration();
+  const ChainProblem& chain = *c.problem;
+  const std::vector<int>& dofs = chain.dofs();
   Kinematics kin(sk);
-  kin.Update(c.q_mid);
-  c.X_WB = kin.FramePose(c.base);
 
   BenchReport report;
   report.model = sk.name();
   report.base = base;
   report.tip = tip;
-  report.dof = static_cast<int>(c.dofs.size());
+  report.dof = chain.num_dofs();
   report.trials = o.trials;
   report.eps = o.eps;
   report.posture_weight = o.posture_weight;
@@ -214,26 +205,25 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   report.timeout_s = o.timeout_s;
   report.max_restarts = o.max_restarts;
   report.seed = o.seed;
-  for (int i : c.dofs) report.joint_names.push_back(sk.dof_name(i));
+  for (int i : dofs) report.joint_names.push_back(sk.dof_name(i));
 
   // Targets.
   std::mt19937_64 rng(o.seed);
-  const int n = static_cast<int>(c.dofs.size());
+  const int n = chain.num_dofs();
   report.targets.reserve(o.trials);
+  Eigen::VectorXd q_target(n);
   for (int t = 0; t < o.trials; ++t) {
-    Eigen::VectorXd q = c.q_mid;
-    for (int i : c.dofs) {
+    for (int k = 0; k < n; ++k) {
+      const int i = dofs[k];
       double lo = sk.lower_limits()[i], hi = sk.upper_limits()[i];
       const double span = sk.dof_is_translation(i) ? 1.0 : M_PI;
       if (!std::isfinite(lo)) lo = -span;
       if (!std::isfinite(hi)) hi = span;
-      q[i] = Uniform(rng, lo, hi);
+      q_target[k] = Uniform(rng, lo, hi);
     }
-    kin.Update(q);
-    report.targets.push_back(c.X_WB.inverse() * kin.FramePose(c.tip));
+    report.targets.push_back(chain.TipPose(q_target, &kin));
   }
-  Eigen::VectorXd seed_chain(n);
-  for (int k = 0; k < n; ++k) seed_chain[k] = c.q_mid[c.dofs[k]];
+  const Eigen::VectorXd seed_chain = chain.ChainValues(chain.q_mid());
 
   // The KDL chain, built on first use.
   std::unique_ptr<KdlChainModel> kdl_model;
@@ -281,43 +271,20 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
     } else {
       std::unique_ptr<Solver> solver = MakeSolver(name);
       if (!solver) return E::Error("--solvers: unknown solver '" + name + "'");
-      Problem problem(c.skeleton);
-      for (int i = 0; i < sk.num_dofs(); ++i) {
-        if (std::find(c.dofs.begin(), c.dofs.end(), i) == c.dofs.end()) {
-          problem.bounds().Lock(sk, sk.dof_name(i), c.q_mid[i]);
-        }
-      }
-      problem.AddGoal(std::make_shared<PoseGoal>(sk, c.tip, c.X_WB * report.targets[0]), 1.0,
-                      "tip");
-      problem.set_seed(c.q_mid);
-      if (o.posture_weight > 0.0) {
-        Eigen::VectorXd k = Eigen::VectorXd::Zero(sk.num_dofs());
-        for (int d : c.dofs) k[d] = o.posture_weight;
-        problem.AddGoal(std::make_shared<PostureGoal>(sk, c.q_mid, k), 1.0, "posture");
-      }
-      SolverOptions so;
+      Problem problem = chain.MakeProblem(report.targets[0]);
+      SolverOptions so = ChainSolverOptions(o.eps, o.timeout_s, o.max_restarts, o.seed);
       so.priorities = o.priorities;
-      so.position_tolerance = o.eps;
-      so.rotation_tolerance = o.eps;
-      if (budgeted) {
-        so.max_iterations = kBudgetIterationsPerAttempt;
-        so.max_restarts = o.max_restarts;
-      } else {
-        so.time_limit_s = o.timeout_s;
-        so.max_restarts = 1000000;  // the time cap is the limit, as in TRAC-IK's protocol
-      }
       Eigen::VectorXd q_chain(n);
       for (int t = 0; t < o.trials; ++t) {
         SolveRecord& rec = rep.records[t];
         rec.trial = t;
-        problem.mutable_terms()[0].objective =
-            std::make_shared<PoseGoal>(sk, c.tip, c.X_WB * report.targets[t]);
+        chain.SetTarget(report.targets[t], &problem);
         so.seed = o.seed + static_cast<std::uint64_t>(t);
         const auto t0 = Clock::now();
         const SolveResult res = solver->Solve(problem, so);
         const auto t1 = Clock::now();
         rec.time_us = ElapsedUs(t0, t1);
-        for (int k = 0; k < n; ++k) q_chain[k] = res.q[c.dofs[k]];
+        for (int k = 0; k < n; ++k) q_chain[k] = res.q[dofs[k]];
         Errors(c, &kin, q_chain, report.targets[t], &rec);
         rec.success = rec.position_error < o.eps && rec.rotation_error < o.eps;
         if (o.keep_answers) rec.q = q_chain;

@@ -16,7 +16,8 @@
 // For ikopt's solvers the problem is one PoseGoal on the tip frame (length scale 1) with the
 // target in the world frame, every DOF not between base and tip locked at its mid-limit value
 // (JointBounds::Lock), tolerances = eps, options.time_limit_s = timeout_s and restarts until
-// the time cap (max_restarts large). The KDL solvers (bench/kdl_solvers.h) get the same target
+// the time cap (max_restarts large): ChainProblem and ChainSolverOptions
+// (solver/chain_problem.h) build it, as they do for ikopt.ChainIK in Python. The KDL solvers (bench/kdl_solvers.h) get the same target
 // in the base frame, the same seed and the same cap.
 //
 // Per solver: solved, solve rate, mean / median / p99 time (µs, over every solve), the largest
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "common/expected.h"
+#include "solver/chain_problem.h"
 #include "solver/solver_options.h"
 
 namespace ikopt::bench {
@@ -67,7 +69,7 @@ struct BenchOptions {
 };
 
 /// Iterations of one attempt under a deterministic budget (BenchOptions::max_restarts >= 0).
-constexpr int kBudgetIterationsPerAttempt = 100;
+constexpr int kBudgetIterationsPerAttempt = kChainBudgetIterationsPerAttempt;
 
 /// Every solver `--solvers all` runs: SolverNames() then KdlSolverNames().
 std::vector<std::string> AllSolverNames();
