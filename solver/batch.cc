@@ -11,6 +11,32 @@
 
 namespace ikopt {
 
+int BatchThreads(int n, int threads) {
+  if (n <= 0) return 0;
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::min(threads, n);
+}
+
+void RunBatch(int n, int threads, const std::function<void(int worker, int i)>& work) {
+  const int workers = BatchThreads(n, threads);
+  if (workers == 0) return;
+  std::atomic<int> next{0};
+  auto loop = [&](int worker) {
+    for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) work(worker, i);
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (int w = 1; w < workers; ++w) {
+    try {
+      pool.emplace_back(loop, w);
+    } catch (const std::system_error&) {
+      break;  // could not start more threads: the others and this one share the work
+    }
+  }
+  loop(0);
+  for (std::thread& t : pool) t.join();
+}
+
 std::vector<SolveResult> SolveBatch(const std::vector<const Problem*>& problems,
                                     const SolverOptions& options, const std::string& solver_name,
                                     int threads) {
@@ -25,35 +51,27 @@ std::vector<SolveResult> SolveBatch(const std::vector<const Problem*>& problems,
     }
     return results;
   }
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, n);
-
-  std::atomic<int> next{0};
-  // Each worker owns its solver; problem i always gets options.seed + i.
-  auto work = [&] {
-    std::unique_ptr<Solver> solver = MakeSolver(solver_name);
-    SolverOptions local = options;
-    for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
-      if (!problems[i]) {
-        results[i].status = SolveStatus::kInvalidInput;
-        results[i].message = "problems[" + std::to_string(i) + "]: null";
-        continue;
-      }
-      local.seed = options.seed + static_cast<std::uint64_t>(i);
-      results[i] = solver->Solve(*problems[i], local);
-    }
+  // Each worker owns its solver (made on its first problem); problem i always gets
+  // options.seed + i.
+  struct alignas(64) Worker {  // a cache line of its own: written by one thread only
+    std::unique_ptr<Solver> solver;
+    SolverOptions options;
   };
-  std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
-  for (int t = 1; t < threads; ++t) {
-    try {
-      pool.emplace_back(work);
-    } catch (const std::system_error&) {
-      break;  // could not start more threads: the others and this one share the work
+  std::vector<Worker> workers(BatchThreads(n, threads));
+  RunBatch(n, threads, [&](int w, int i) {
+    if (!problems[i]) {
+      results[i].status = SolveStatus::kInvalidInput;
+      results[i].message = "problems[" + std::to_string(i) + "]: null";
+      return;
     }
-  }
-  work();
-  for (std::thread& t : pool) t.join();
+    Worker& worker = workers[w];
+    if (!worker.solver) {
+      worker.solver = MakeSolver(solver_name);
+      worker.options = options;
+    }
+    worker.options.seed = options.seed + static_cast<std::uint64_t>(i);
+    results[i] = worker.solver->Solve(*problems[i], worker.options);
+  });
   return results;
 }
 

@@ -16,6 +16,7 @@
 // solved on the calling thread.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,20 @@ namespace ikopt {
                                                   const SolverOptions& options,
                                                   const std::string& solver_name = "default",
                                                   int threads = 0);
+/// The number of worker threads a batch of n items runs on with `threads` requested (≤ 0:
+/// std::thread::hardware_concurrency()); between 1 and n (0 when n is 0).
+int BatchThreads(int n, int threads);
+
+/// The thread pool behind SolveBatch, for callers whose per-item work is more than a Solve
+/// (e.g. building problem i from a target and checking its answer on the worker threads, so
+/// that no serial pass precedes or follows the parallel one): calls work(worker, i) exactly
+/// once for every i in [0, n), on BatchThreads(n, threads) threads, the calling thread being
+/// worker 0; `worker` (in [0, BatchThreads(n, threads))) names the calling thread, for
+/// scratch private to it (a Solver, a Problem, a Kinematics). Items are handed out one at a
+/// time in increasing order (a single atomic counter), so a slow item never holds up others.
+/// If threads cannot be started, the started ones share the work. `work` must not throw.
+void RunBatch(int n, int threads, const std::function<void(int worker, int i)>& work);
+
 /// Same, over problems held by value.
 [[nodiscard]] std::vector<SolveResult> SolveBatch(const std::vector<Problem>& problems,
                                                   const SolverOptions& options,

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <random>
+#include <vector>
 
 #include "objectives/pose_goal.h"
 #include "solver/solver.h"
@@ -107,6 +109,34 @@ TEST(SolveBatch, UnknownSolverNameIsInvalidInputForEveryProblem) {
     EXPECT_NE(r.message.find("solver_name"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("nope"), std::string::npos) << r.message;
   }
+}
+
+TEST(RunBatch, CallsEveryItemOnceWithAWorkerIndexInRange) {
+  EXPECT_EQ(BatchThreads(0, 4), 0);
+  EXPECT_EQ(BatchThreads(3, 8), 3);
+  EXPECT_EQ(BatchThreads(100, 2), 2);
+  EXPECT_GE(BatchThreads(100, 0), 1);
+  for (int threads : {1, 2, 3}) {
+    const int n = 1000;
+    const int workers = BatchThreads(n, threads);
+    std::vector<std::atomic<int>> calls(n);
+    std::vector<std::atomic<int>> per_worker(workers);
+    std::atomic<bool> bad_worker{false};
+    RunBatch(n, threads, [&](int w, int i) {
+      if (w < 0 || w >= workers) {
+        bad_worker = true;
+        return;
+      }
+      calls[i].fetch_add(1);
+      per_worker[w].fetch_add(1);
+    });
+    EXPECT_FALSE(bad_worker);
+    for (int i = 0; i < n; ++i) ASSERT_EQ(calls[i].load(), 1) << "item " << i;
+    int total = 0;
+    for (auto& c : per_worker) total += c.load();
+    EXPECT_EQ(total, n);
+  }
+  RunBatch(0, 2, [](int, int) { ADD_FAILURE() << "no item to run"; });
 }
 
 }  // namespace
