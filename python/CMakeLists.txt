@@ -28,7 +28,8 @@ endforeach()
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/python/ikopt_build_info.json CONTENT
 "{\"source_dir\": \"${PROJECT_SOURCE_DIR}\", \"models_dir\": \"${IKOPT_MODELS_DIR}\",
  \"cli\": \"$<$<TARGET_EXISTS:ikopt_cli>:$<TARGET_FILE:ikopt_cli>>\",
- \"bench_reference\": \"$<$<TARGET_EXISTS:ikopt_py_bench_reference>:$<TARGET_FILE:ikopt_py_bench_reference>>\"}
+ \"bench_reference\": \"$<$<TARGET_EXISTS:ikopt_py_bench_reference>:$<TARGET_FILE:ikopt_py_bench_reference>>\",
+ \"batch_reference\": \"$<$<TARGET_EXISTS:ikopt_py_batch_reference>:$<TARGET_FILE:ikopt_py_batch_reference>>\"}
 ")
 
 # A test helper: runs bench/harness.h's RunBench and prints its targets and answers exactly
@@ -38,6 +39,16 @@ if(TARGET ikopt_bench)
   target_link_libraries(ikopt_py_bench_reference PRIVATE ikopt_bench ikopt::ikopt)
   target_compile_options(ikopt_py_bench_reference PRIVATE ${IKOPT_WARNINGS})
   set_target_properties(ikopt_py_bench_reference PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+endif()
+
+# The C++ side of python/bench/overhead.py: ChainIk::Solve in a loop, SolveBatch and
+# ChainIk::SolveMany on the same targets, without Python.
+if(IKOPT_BUILD_BENCH OR IKOPT_BUILD_TESTS)
+  add_executable(ikopt_py_batch_reference bench/batch_reference.cc src/chain_ik.cc)
+  target_link_libraries(ikopt_py_batch_reference PRIVATE ikopt::ikopt)
+  target_compile_options(ikopt_py_batch_reference PRIVATE ${IKOPT_WARNINGS})
+  set_target_properties(ikopt_py_batch_reference PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 endif()
 

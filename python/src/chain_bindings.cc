@@ -25,7 +25,7 @@ struct ChainBatch {
   py::array_t<double> q, position_error, rotation_error, time_s;
   py::array_t<bool> converged;
   py::array_t<int> iterations, restarts;
-  std::vector<std::string> status;
+  std::vector<SolveStatus> status;  // names made when asked for
   double wall_time_s = 0.0;
 };
 
@@ -89,7 +89,14 @@ status (list of N strings) and wall_time_s (the whole batch, C++ side).)doc")
       .def_readonly("iterations", &ChainBatch::iterations)
       .def_readonly("restarts", &ChainBatch::restarts)
       .def_readonly("time_s", &ChainBatch::time_s)
-      .def_readonly("status", &ChainBatch::status)
+      .def_property_readonly("status",
+                             [](const ChainBatch& b) {
+                               py::list names(b.status.size());
+                               for (size_t i = 0; i < b.status.size(); ++i) {
+                                 names[i] = py::str(SolveStatusName(b.status[i]));
+                               }
+                               return names;
+                             })
       .def_readonly("wall_time_s", &ChainBatch::wall_time_s)
       .def("__len__", [](const ChainBatch& b) { return b.status.size(); });
 
@@ -158,11 +165,9 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
              std::optional<std::uint64_t> random_seed) {
             const Eigen::Isometry3d X_BT = ToPose(T, "T");
             const std::optional<Eigen::VectorXd> s = SeedOf(ik, seed, "seed");
-            const Problem problem = ik.MakeProblem(X_BT, s);  // throws before the GIL goes
             const std::uint64_t rs = random_seed ? *random_seed : ik.options().random_seed;
             py::gil_scoped_release release;
-            std::unique_ptr<Solver> solver = MakeSolver(ik.options().solver);
-            return ik.Measure(solver->Solve(problem, ik.MakeSolverOptions(rs)), X_BT);
+            return ik.Solve(X_BT, s ? &*s : nullptr, rs);
           },
           py::arg("T"), py::arg("seed") = py::none(), py::arg("random_seed") = py::none(),
           "Solves for the tip pose T (4x4, in the base frame); seed: chain values to start "
@@ -174,8 +179,8 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
             const std::vector<Eigen::Isometry3d> targets = ToPoses(Ts, "Ts");
             const int N = static_cast<int>(targets.size());
             const int n = static_cast<int>(ik.dofs().size());
-            Eigen::MatrixXd seed_rows;
-            bool per_row = false;
+            using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+            RowMajor seed_rows;
             std::optional<Eigen::VectorXd> common;
             if (!seeds.is_none()) {
               const py::array a = ToDoubleArray(seeds, "seeds");
@@ -183,24 +188,7 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
                 common = ToVector(a, "seeds", n);
               } else {
                 seed_rows = ToMatrix(a, "seeds", N, n);
-                per_row = true;
               }
-            }
-            std::vector<Problem> problems;
-            problems.reserve(N);
-            for (int i = 0; i < N; ++i) {
-              std::optional<Eigen::VectorXd> s = common;
-              if (per_row) s = Eigen::VectorXd(seed_rows.row(i).transpose());
-              problems.push_back(ik.MakeProblem(targets[i], s));
-            }
-            std::vector<ChainSolve> solves;
-            double wall = 0.0;
-            {
-              py::gil_scoped_release release;
-              const auto t0 = std::chrono::steady_clock::now();
-              solves = ik.SolveMany(problems, targets, threads,
-                                    random_seed ? *random_seed : ik.options().random_seed);
-              wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             }
             ChainBatch b;
             b.q = py::array_t<double>({N, n});
@@ -210,17 +198,24 @@ random_seed + i (solve_many, problem i), as the bench's trial i.)doc")
             b.converged = py::array_t<bool>(N);
             b.iterations = py::array_t<int>(N);
             b.restarts = py::array_t<int>(N);
-            b.wall_time_s = wall;
-            for (int i = 0; i < N; ++i) {
-              const ChainSolve& s = solves[i];
-              for (int k = 0; k < n; ++k) b.q.mutable_data()[i * n + k] = s.q_chain[k];
-              b.position_error.mutable_data()[i] = s.position_error;
-              b.rotation_error.mutable_data()[i] = s.rotation_error;
-              b.time_s.mutable_data()[i] = s.result.time_s;
-              b.converged.mutable_data()[i] = s.result.converged();
-              b.iterations.mutable_data()[i] = s.result.iterations;
-              b.restarts.mutable_data()[i] = s.result.restarts;
-              b.status.push_back(SolveStatusName(s.result.status));
+            b.status.resize(N);
+            ChainBatchOut out;
+            out.q = b.q.mutable_data();
+            out.position_error = b.position_error.mutable_data();
+            out.rotation_error = b.rotation_error.mutable_data();
+            out.time_s = b.time_s.mutable_data();
+            out.converged = b.converged.mutable_data();
+            out.iterations = b.iterations.mutable_data();
+            out.restarts = b.restarts.mutable_data();
+            out.status = b.status.data();
+            const std::uint64_t rs = random_seed ? *random_seed : ik.options().random_seed;
+            {
+              py::gil_scoped_release release;
+              const auto t0 = std::chrono::steady_clock::now();
+              ik.SolveMany(targets, seed_rows.size() ? seed_rows.data() : nullptr,
+                           common ? &*common : nullptr, threads, rs, out);
+              b.wall_time_s =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             }
             return b;
           },

@@ -5,18 +5,14 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "objectives/pose_goal.h"
-#include "skeleton/kinematics.h"
 #include "solver/batch.h"
-#include "solver/solver.h"
 #include "solver/solver_names.h"
 
 namespace ikopt::python {
 
-ChainIk::ChainIk(std::shared_ptr<const Skeleton> skeleton, const std::string& base,
-                 const std::string& tip, const ChainIkOptions& options)
-    : skeleton_(std::move(skeleton)), options_(options), locked_(skeleton_) {
-  const Skeleton& sk = *skeleton_;
+namespace {
+
+const ChainIkOptions& Checked(const ChainIkOptions& options) {
   if (!std::isfinite(options.eps) || !(options.eps > 0.0)) {
     throw std::invalid_argument("eps: must be > 0");
   }
@@ -31,123 +27,116 @@ ChainIk::ChainIk(std::shared_ptr<const Skeleton> skeleton, const std::string& ba
     throw std::invalid_argument("solver: unknown solver '" + options.solver + "' (known: " + list +
                                 ")");
   }
-  base_ = sk.GetFrame(base, "base");
-  tip_ = sk.GetFrame(tip, "tip");
-  try {
-    dofs_ = sk.DofsBetween(base_, tip_);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("base/tip: " + std::string(e.what()));
-  }
-  if (dofs_.empty()) {
-    throw std::invalid_argument("base/tip: no DOF between '" + base + "' and '" + tip + "'");
-  }
-  q_mid_ = sk.MidConfiguration();
-  Kinematics kin(sk);
-  kin.Update(q_mid_);
-  X_WB_ = kin.FramePose(base_);
-  for (int i = 0; i < sk.num_dofs(); ++i) {
-    if (std::find(dofs_.begin(), dofs_.end(), i) == dofs_.end()) {
-      locked_.bounds().Lock(sk, sk.dof_name(i), q_mid_[i]);
+  return options;
+}
+
+}  // namespace
+
+ChainIk::ChainIk(std::shared_ptr<const Skeleton> skeleton, const std::string& base,
+                 const std::string& tip, const ChainIkOptions& options)
+    : options_(Checked(options)),
+      chain_(skeleton, skeleton->GetFrame(base, "base"), skeleton->GetFrame(tip, "tip")) {}
+
+ChainIk::Workspace::Workspace(const ChainIk& ik)
+    : solver(MakeSolver(ik.options_.solver)),
+      problem(ik.chain_.MakeProblem(Eigen::Isometry3d::Identity())),
+      kin(ik.chain_.skeleton()),
+      q_seed(ik.chain_.q_mid()),
+      q_chain(ik.chain_.num_dofs()) {
+  // The error check reads the tip only: FK of its ancestors alone (the same arithmetic).
+  kin.SetActiveFrames({ik.chain_.tip()});
+}
+
+std::unique_ptr<ChainIk::Workspace> ChainIk::Acquire() const {
+  {
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    if (!pool_.empty()) {
+      std::unique_ptr<Workspace> ws = std::move(pool_.back());
+      pool_.pop_back();
+      return ws;
     }
   }
-  locked_.set_seed(q_mid_);
+  return std::make_unique<Workspace>(*this);
+}
+
+void ChainIk::Release(std::unique_ptr<Workspace> ws) const {
+  std::lock_guard<std::mutex> lock(pool_mutex_);
+  pool_.push_back(std::move(ws));
 }
 
 std::vector<std::string> ChainIk::joint_names() const {
   std::vector<std::string> names;
-  for (int i : dofs_) names.push_back(skeleton_->dof_name(i));
+  for (int i : dofs()) names.push_back(skeleton().dof_name(i));
   return names;
 }
 
-Eigen::VectorXd ChainIk::lower() const {
-  Eigen::VectorXd v(dofs_.size());
-  for (size_t k = 0; k < dofs_.size(); ++k) v[k] = skeleton_->lower_limits()[dofs_[k]];
-  return v;
-}
-
-Eigen::VectorXd ChainIk::upper() const {
-  Eigen::VectorXd v(dofs_.size());
-  for (size_t k = 0; k < dofs_.size(); ++k) v[k] = skeleton_->upper_limits()[dofs_[k]];
-  return v;
-}
-
-Eigen::VectorXd ChainIk::mid_seed() const {
-  Eigen::VectorXd v(dofs_.size());
-  for (size_t k = 0; k < dofs_.size(); ++k) v[k] = q_mid_[dofs_[k]];
-  return v;
-}
+Eigen::VectorXd ChainIk::lower() const { return chain_.ChainValues(skeleton().lower_limits()); }
+Eigen::VectorXd ChainIk::upper() const { return chain_.ChainValues(skeleton().upper_limits()); }
+Eigen::VectorXd ChainIk::mid_seed() const { return chain_.ChainValues(chain_.q_mid()); }
 
 SolverOptions ChainIk::MakeSolverOptions(std::uint64_t random_seed) const {
-  SolverOptions so;
-  so.position_tolerance = options_.eps;
-  so.rotation_tolerance = options_.eps;
-  if (options_.max_restarts >= 0) {
-    so.max_iterations = kChainBudgetIterationsPerAttempt;
-    so.max_restarts = options_.max_restarts;
-  } else {
-    so.time_limit_s = options_.timeout_s;
-    so.max_restarts = 1000000;  // the time cap is the limit, as in TRAC-IK's protocol
-  }
-  so.seed = random_seed;
-  return so;
-}
-
-Problem ChainIk::MakeProblem(const Eigen::Isometry3d& X_BT,
-                             const std::optional<Eigen::VectorXd>& seed_chain) const {
-  Problem problem = locked_;
-  problem.AddGoal(std::make_shared<PoseGoal>(*skeleton_, tip_, X_WB_ * X_BT), 1.0, "tip");
-  if (seed_chain) {
-    if (seed_chain->size() != static_cast<Eigen::Index>(dofs_.size())) {
-      throw std::invalid_argument("seed: expected " + std::to_string(dofs_.size()) +
-                                  " chain values, got " + std::to_string(seed_chain->size()));
-    }
-    Eigen::VectorXd q = q_mid_;
-    for (size_t k = 0; k < dofs_.size(); ++k) q[dofs_[k]] = (*seed_chain)[k];
-    problem.set_seed(q);
-  }
-  return problem;
+  return ChainSolverOptions(options_.eps, options_.timeout_s, options_.max_restarts, random_seed);
 }
 
 Eigen::Isometry3d ChainIk::TipPose(const Eigen::VectorXd& q_chain) const {
-  Eigen::VectorXd q = q_mid_;
-  for (size_t k = 0; k < dofs_.size(); ++k) q[dofs_[k]] = q_chain[k];
-  Kinematics kin(*skeleton_);
-  kin.Update(q);
-  return X_WB_.inverse() * kin.FramePose(tip_);
+  Kinematics kin(skeleton());
+  return chain_.TipPose(q_chain, &kin);
 }
 
-ChainSolve ChainIk::Measure(SolveResult result, const Eigen::Isometry3d& X_BT) const {
-  ChainSolve out;
-  const int n = static_cast<int>(dofs_.size());
-  out.q_chain.resize(n);
-  for (int k = 0; k < n; ++k) out.q_chain[k] = result.q[dofs_[k]];
-  // As bench/harness.cc's Errors().
-  const Eigen::Isometry3d X_BE = TipPose(out.q_chain);
-  out.position_error = (X_BE.translation() - X_BT.translation()).norm();
-  out.rotation_error = Eigen::AngleAxisd(X_BT.linear().transpose() * X_BE.linear()).angle();
-  out.result = std::move(result);
-  return out;
-}
-
-ChainSolve ChainIk::Solve(const Eigen::Isometry3d& X_BT,
-                          const std::optional<Eigen::VectorXd>& seed_chain,
-                          std::uint64_t random_seed) const {
-  const Problem problem = MakeProblem(X_BT, seed_chain);
-  std::unique_ptr<Solver> solver = MakeSolver(options_.solver);
-  return Measure(solver->Solve(problem, MakeSolverOptions(random_seed)), X_BT);
-}
-
-std::vector<ChainSolve> ChainIk::SolveMany(const std::vector<Problem>& problems,
-                                           const std::vector<Eigen::Isometry3d>& targets,
-                                           int threads, std::uint64_t random_seed) const {
-  std::vector<SolveResult> results =
-      SolveBatch(problems, MakeSolverOptions(random_seed), options_.solver, threads);
-  std::vector<ChainSolve> out;
-  out.reserve(results.size());
-  for (size_t i = 0; i < results.size(); ++i) {
-    out.push_back(Measure(std::move(results[i]), targets[i]));
+SolveResult ChainIk::SolveIn(Workspace* ws, const Eigen::Isometry3d& X_BT,
+                             const double* seed_chain, std::uint64_t random_seed,
+                             double* position_error, double* rotation_error) const {
+  chain_.SetTarget(X_BT, &ws->problem);
+  const std::vector<int>& d = dofs();
+  if (seed_chain) {
+    for (size_t k = 0; k < d.size(); ++k) ws->q_seed[d[k]] = seed_chain[k];
+  } else {
+    for (int i : d) ws->q_seed[i] = chain_.q_mid()[i];
   }
+  ws->problem.set_seed(ws->q_seed);
+  SolveResult result = ws->solver->Solve(ws->problem, MakeSolverOptions(random_seed));
+  for (size_t k = 0; k < d.size(); ++k) ws->q_chain[k] = result.q[d[k]];
+  const ChainErrors e = chain_.Errors(ws->q_chain, X_BT, &ws->kin);
+  *position_error = e.position;
+  *rotation_error = e.rotation;
+  return result;
+}
+
+ChainSolve ChainIk::Solve(const Eigen::Isometry3d& X_BT, const Eigen::VectorXd* seed_chain,
+                          std::uint64_t random_seed) const {
+  std::unique_ptr<Workspace> ws = Acquire();
+  ChainSolve out;
+  out.result = SolveIn(ws.get(), X_BT, seed_chain ? seed_chain->data() : nullptr, random_seed,
+                       &out.position_error, &out.rotation_error);
+  out.q_chain = ws->q_chain;
+  Release(std::move(ws));
   return out;
+}
+
+void ChainIk::SolveMany(const std::vector<Eigen::Isometry3d>& targets, const double* seeds,
+                        const Eigen::VectorXd* seed, int threads, std::uint64_t random_seed,
+                        const ChainBatchOut& out) const {
+  const int N = static_cast<int>(targets.size());
+  const int n = num_dofs();
+  std::vector<std::unique_ptr<Workspace>> workspaces(BatchThreads(N, threads));
+  RunBatch(N, threads, [&](int w, int i) {
+    if (!workspaces[w]) workspaces[w] = Acquire();
+    Workspace* ws = workspaces[w].get();
+    const double* s = seeds ? seeds + static_cast<std::ptrdiff_t>(i) * n
+                            : (seed ? seed->data() : nullptr);
+    const SolveResult r =
+        SolveIn(ws, targets[i], s, random_seed + static_cast<std::uint64_t>(i),
+                &out.position_error[i], &out.rotation_error[i]);
+    std::copy(ws->q_chain.data(), ws->q_chain.data() + n, out.q + static_cast<std::ptrdiff_t>(i) * n);
+    out.time_s[i] = r.time_s;
+    out.converged[i] = r.converged();
+    out.iterations[i] = r.iterations;
+    out.restarts[i] = r.restarts;
+    out.status[i] = r.status;
+  });
+  for (std::unique_ptr<Workspace>& ws : workspaces) {
+    if (ws) Release(std::move(ws));
+  }
 }
 
 }  // namespace ikopt::python

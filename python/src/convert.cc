@@ -44,6 +44,11 @@ std::string ShapeString(const py::array& a) {
 }
 
 py::array_t<double> ToDoubleArray(const py::handle& obj, const std::string& field) {
+  // The common case first, without a conversion or a dtype object: a C-contiguous float64
+  // ndarray is used as it is.
+  if (py::array_t<double, py::array::c_style>::check_(obj)) {
+    return py::reinterpret_borrow<py::array_t<double>>(obj);
+  }
   if (obj.is_none()) Fail(field + ": expected an array of numbers, got None");
   py::array a;
   if (py::isinstance<py::array>(obj)) {

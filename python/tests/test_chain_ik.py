@@ -106,6 +106,21 @@ def test_batch_equals_one_by_one_for_any_thread_count(panda, rng, threads):
     assert not batch.converged[3]
 
 
+def test_one_chain_ik_shared_by_python_threads(panda, rng):
+    # solve() releases the GIL and takes a solver workspace from the ChainIK's pool: threads
+    # calling it at once get the answers of serial calls.
+    import concurrent.futures
+    ik = ikopt.ChainIK(panda, "panda_link0", "panda_link8", max_restarts=5)
+    Ts = targets(ik, rng, 24)
+    Ts[5, :3, 3] += [2.0, 0, 0]  # unreachable: uses every restart
+    serial = [ik.solve(T, random_seed=i).q for i, T in enumerate(Ts)]
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        for _ in range(3):
+            futures = [pool.submit(ik.solve, T, None, i) for i, T in enumerate(Ts)]
+            for i, f in enumerate(futures):
+                assert np.array_equal(f.result().q, serial[i]), i
+
+
 def test_solve_is_deterministic(panda, rng):
     ik = ikopt.ChainIK(panda, "panda_link0", "panda_link8", max_restarts=5)
     Ts = targets(ik, rng, 5)
