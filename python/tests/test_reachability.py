@@ -1,6 +1,6 @@
 # Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
-"""examples/python/reachability.py: the same map serially, on a 2-process LocalCluster and on
-an existing cluster (--scheduler)."""
+"""examples/python/reachability.py: the same map serially, on 1- and 2-process LocalClusters and
+on an existing cluster (--scheduler)."""
 import json
 import os
 import subprocess
@@ -31,9 +31,10 @@ def run(out, *extra):
 
 def test_map_is_identical_for_any_worker_count(tmp_path):
     serial = run(tmp_path / "w0.npz", "--workers", "0")
-    local = run(tmp_path / "w2.npz", "--workers", "2")
-    for key in ("reachability", "attempts", "reached", "origin", "voxel"):
-        assert np.array_equal(serial[key], local[key], equal_nan=True), key
+    for workers in ("1", "2"):
+        local = run(tmp_path / f"w{workers}.npz", "--workers", workers)
+        for key in ("reachability", "attempts", "reached", "origin", "voxel"):
+            assert np.array_equal(serial[key], local[key], equal_nan=True), (workers, key)
     attempts, reached = serial["attempts"], serial["reached"]
     assert attempts.sum() == 120 * 3
     assert 0 < reached.sum() < attempts.sum()  # some poses reachable, some not
