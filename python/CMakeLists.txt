@@ -9,7 +9,8 @@ set(IKOPT_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/ikopt)
 
 pybind11_add_module(_ikopt MODULE NO_EXTRAS
   src/module.cc src/convert.cc src/skeleton_bindings.cc src/goal_bindings.cc
-  src/solver_bindings.cc src/chain_ik.cc src/chain_bindings.cc src/python_goal.cc src/bvh_bindings.cc)
+  src/solver_bindings.cc src/chain_ik.cc src/chain_bindings.cc src/python_goal.cc src/bvh_bindings.cc
+  src/collision_bindings.cc)
 target_link_libraries(_ikopt PRIVATE ikopt::ikopt)
 target_compile_options(_ikopt PRIVATE ${IKOPT_WARNINGS})
 target_compile_definitions(_ikopt PRIVATE IKOPT_VERSION="${PROJECT_VERSION}")

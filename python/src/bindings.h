@@ -29,6 +29,7 @@ void BindGoals(pybind11::module_& m);     // goal_bindings.cc
 void BindSolver(pybind11::module_& m);    // solver_bindings.cc
 void BindChainIk(pybind11::module_& m);   // chain_bindings.cc
 void BindBvh(pybind11::module_& m);       // bvh_bindings.cc
+void BindCollision(pybind11::module_& m);  // collision_bindings.cc
 
 /// Throws std::invalid_argument naming `field` unless `name` is a solver MakeSolver knows.
 void CheckSolverName(const std::string& name, const std::string& field);

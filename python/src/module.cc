@@ -17,6 +17,7 @@ PYBIND11_MODULE(_ikopt, m) {
   m.attr("__version__") = IKOPT_VERSION;
   ikopt::python::BindSkeleton(m);
   ikopt::python::BindGoals(m);
+  ikopt::python::BindCollision(m);
   ikopt::python::BindSolver(m);
   ikopt::python::BindChainIk(m);
   ikopt::python::BindBvh(m);

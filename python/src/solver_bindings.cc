@@ -17,6 +17,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "io/collision_loader.h"
 #include "io/goal_file.h"
 #include "python_goal.h"
 #include "solver/batch.h"
@@ -454,14 +455,25 @@ problems[0]'s. threads <= 0: every core.)doc");
   };
   m.def(
       "load_goal_file",
-      [from_goal_file](const py::handle& path, std::shared_ptr<Skeleton> sk) {
+      [from_goal_file](const py::handle& path, std::shared_ptr<Skeleton> sk,
+                       const py::handle& collision) {
         if (!sk) throw std::invalid_argument("skeleton: None");
-        return from_goal_file(ReadGoalFile(ToPath(path, "path"), sk));
+        GoalFileOptions o;
+        if (!collision.is_none()) {
+          if (!py::isinstance<CollisionSetup>(collision)) {
+            throw std::invalid_argument("collision: expected an ikopt.CollisionSetup (load_collision)");
+          }
+          const auto setup = collision.cast<std::shared_ptr<CollisionSetup>>();
+          o.collision_model = setup->model;
+          o.allowed = setup->allowed;
+        }
+        return from_goal_file(ReadGoalFile(ToPath(path, "path"), sk, o));
       },
-      py::arg("path"), py::arg("skeleton"),
+      py::arg("path"), py::arg("skeleton"), py::arg("collision") = py::none(),
       R"doc(Reads a goal file (docs/goals.md; the files `ikopt solve --goals` reads) into a Problem
-whose options and solver are the file's. Raises ValueError with the reader's one-line message
-(file, line, JSON path of the field).)doc");
+whose options and solver are the file's. collision: the CollisionSetup (load_collision) that
+"collision" goals check, as `ikopt solve --model URDF` loads it. Raises ValueError with the
+reader's one-line message (file, line, JSON path of the field).)doc");
   m.def(
       "parse_goal_file",
       [from_goal_file](const std::string& text, std::shared_ptr<Skeleton> sk,
