@@ -17,8 +17,8 @@
 // target in the world frame, every DOF not between base and tip locked at its mid-limit value
 // (JointBounds::Lock), tolerances = eps, options.time_limit_s = timeout_s and restarts until
 // the time cap (max_restarts large): ChainProblem and ChainSolverOptions
-// (solver/chain_problem.h) build it, as they do for ikopt.ChainIK in Python. The KDL solvers (bench/kdl_solvers.h) get the same target
-// in the base frame, the same seed and the same cap.
+// (solver/chain_problem.h) build it, as they do for ikopt.ChainIK in Python. The KDL solvers
+// (bench/kdl_solvers.h) get the same target in the base frame, the same seed and the same cap.
 //
 // Per solver: solved, solve rate, mean / median / p99 time (µs, over every solve), the largest
 // position and rotation errors among the successes, and the number of answers outside the

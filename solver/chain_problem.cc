@@ -47,7 +47,8 @@ Problem ChainProblem::MakeProblem(const Eigen::Isometry3d& X_BT) const {
 }
 
 void ChainProblem::SetTarget(const Eigen::Isometry3d& X_BT, Problem* problem) const {
-  problem->mutable_terms()[0].objective = std::make_shared<PoseGoal>(*skeleton_, tip_, X_WB_ * X_BT);
+  problem->mutable_terms()[0].objective =
+      std::make_shared<PoseGoal>(*skeleton_, tip_, X_WB_ * X_BT);
 }
 
 void ChainProblem::Full(const Eigen::VectorXd& q_chain, Eigen::VectorXd* q) const {

@@ -30,7 +30,8 @@ class ChainProblemTest : public ::testing::Test {
 TEST_F(ChainProblemTest, ChainDofsMidConfigurationAndBasePose) {
   const ChainProblem chain(sk_, base_, tip_);
   EXPECT_EQ(chain.num_dofs(), 7);
-  for (int k = 0; k < 7; ++k) EXPECT_EQ(sk_->dof_name(chain.dofs()[k]), "panda_joint" + std::to_string(k + 1));
+  for (int k = 0; k < 7; ++k)
+    EXPECT_EQ(sk_->dof_name(chain.dofs()[k]), "panda_joint" + std::to_string(k + 1));
   EXPECT_EQ(chain.q_mid(), sk_->MidConfiguration());
   Kinematics kin(*sk_);
   kin.Update(sk_->MidConfiguration());
@@ -83,7 +84,8 @@ TEST_F(ChainProblemTest, ErrorsAreZeroAtTheFkOfTheChainValuesAndMeasureTheMiss) 
   Eigen::VectorXd q_chain(7);
   for (int k = 0; k < 7; ++k) {
     const int i = chain.dofs()[k];
-    q_chain[k] = sk_->lower_limits()[i] + u(rng) * (sk_->upper_limits()[i] - sk_->lower_limits()[i]);
+    q_chain[k] =
+        sk_->lower_limits()[i] + u(rng) * (sk_->upper_limits()[i] - sk_->lower_limits()[i]);
   }
   const Eigen::Isometry3d X_BT = chain.TipPose(q_chain, &kin);
   ChainErrors e = chain.Errors(q_chain, X_BT, &kin);
@@ -107,8 +109,8 @@ TEST_F(ChainProblemTest, SolvesAReachableTarget) {
   Eigen::VectorXd q_chain = chain.ChainValues(chain.q_mid());
   q_chain.array() += 0.3;
   const Eigen::Isometry3d X_BT = chain.TipPose(q_chain, &kin);
-  const SolveResult r = MakeSolver("default")->Solve(chain.MakeProblem(X_BT),
-                                                     ChainSolverOptions(1e-5, 0.0, 20, 1));
+  const SolveResult r =
+      MakeSolver("default")->Solve(chain.MakeProblem(X_BT), ChainSolverOptions(1e-5, 0.0, 20, 1));
   ASSERT_TRUE(r.converged()) << r.message;
   const ChainErrors e = chain.Errors(chain.ChainValues(r.q), X_BT, &kin);
   EXPECT_LT(e.position, 1e-5);

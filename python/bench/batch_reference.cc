@@ -93,8 +93,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<bool[]> conv(new bool[N]);
   std::vector<int> it(N), rs(N);
   std::vector<ikopt::SolveStatus> st(N);
-  ikopt::python::ChainBatchOut out{q.data(), pe.data(), re.data(), ts.data(),
-                                   conv.get(), it.data(),  rs.data(), st.data()};
+  ikopt::python::ChainBatchOut out{q.data(),   pe.data(), re.data(), ts.data(),
+                                   conv.get(), it.data(), rs.data(), st.data()};
   std::printf("{\"per_call_us\": [");
   for (int t = 0; t < N; ++t) std::printf("%s%.4f", t ? ", " : "", call_us[t]);
   std::printf("],\n \"per_call_solve_us\": [");

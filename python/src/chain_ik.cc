@@ -83,9 +83,9 @@ Eigen::Isometry3d ChainIk::TipPose(const Eigen::VectorXd& q_chain) const {
   return chain_.TipPose(q_chain, &kin);
 }
 
-SolveResult ChainIk::SolveIn(Workspace* ws, const Eigen::Isometry3d& X_BT,
-                             const double* seed_chain, std::uint64_t random_seed,
-                             double* position_error, double* rotation_error) const {
+SolveResult ChainIk::SolveIn(Workspace* ws, const Eigen::Isometry3d& X_BT, const double* seed_chain,
+                             std::uint64_t random_seed, double* position_error,
+                             double* rotation_error) const {
   chain_.SetTarget(X_BT, &ws->problem);
   const std::vector<int>& d = dofs();
   if (seed_chain) {
@@ -122,12 +122,12 @@ void ChainIk::SolveMany(const std::vector<Eigen::Isometry3d>& targets, const dou
   RunBatch(N, threads, [&](int w, int i) {
     if (!workspaces[w]) workspaces[w] = Acquire();
     Workspace* ws = workspaces[w].get();
-    const double* s = seeds ? seeds + static_cast<std::ptrdiff_t>(i) * n
-                            : (seed ? seed->data() : nullptr);
-    const SolveResult r =
-        SolveIn(ws, targets[i], s, random_seed + static_cast<std::uint64_t>(i),
-                &out.position_error[i], &out.rotation_error[i]);
-    std::copy(ws->q_chain.data(), ws->q_chain.data() + n, out.q + static_cast<std::ptrdiff_t>(i) * n);
+    const double* s =
+        seeds ? seeds + static_cast<std::ptrdiff_t>(i) * n : (seed ? seed->data() : nullptr);
+    const SolveResult r = SolveIn(ws, targets[i], s, random_seed + static_cast<std::uint64_t>(i),
+                                  &out.position_error[i], &out.rotation_error[i]);
+    std::copy(ws->q_chain.data(), ws->q_chain.data() + n,
+              out.q + static_cast<std::ptrdiff_t>(i) * n);
     out.time_s[i] = r.time_s;
     out.converged[i] = r.converged();
     out.iterations[i] = r.iterations;

@@ -73,13 +73,13 @@ load_collision reads them. Immutable; shared by the goals made from it.)doc")
             return names;
           },
           "links with geometry, in the model's order")
-      .def_property_readonly(
-          "num_shapes",
-          [](const CollisionSetup& s) {
-            int n = 0;
-            for (const LinkGeometry& l : s.model->links()) n += static_cast<int>(l.shapes.size());
-            return n;
-          })
+      .def_property_readonly("num_shapes",
+                             [](const CollisionSetup& s) {
+                               int n = 0;
+                               for (const LinkGeometry& l : s.model->links())
+                                 n += static_cast<int>(l.shapes.size());
+                               return n;
+                             })
       .def_property_readonly(
           "disabled_pairs",
           [](const CollisionSetup& s) {
@@ -136,10 +136,11 @@ mesh, which take the goal file's keys (docs/goals.md#collision).)doc")
       .def_property_readonly(
           "pose", [](const ObstacleSpec& o) { return FromPose(o.obstacle.X_PS); },
           "X_PS: the shape frame in the world, or in the link's frame")
-      .def_property_readonly("link", [](const ObstacleSpec& o) -> std::optional<std::string> {
-        if (o.link.empty()) return std::nullopt;
-        return o.link;
-      })
+      .def_property_readonly("link",
+                             [](const ObstacleSpec& o) -> std::optional<std::string> {
+                               if (o.link.empty()) return std::nullopt;
+                               return o.link;
+                             })
       .def_static(
           "sphere",
           [](double radius, const py::handle& position, const py::handle& pose,
@@ -153,8 +154,8 @@ mesh, which take the goal file's keys (docs/goals.md#collision).)doc")
           "box",
           [](const py::handle& size, const py::handle& position, const py::handle& pose,
              const std::string& name, std::optional<std::string> link) {
-            return Placed(name, Shape::Box(ToVector3(size, "obstacle.size")), pose, position,
-                          link, "obstacle");
+            return Placed(name, Shape::Box(ToVector3(size, "obstacle.size")), pose, position, link,
+                          "obstacle");
           },
           py::arg("size"), py::arg("position") = py::none(), py::arg("pose") = py::none(),
           py::arg("name") = "obstacle", py::arg("link") = py::none(),
@@ -172,8 +173,7 @@ mesh, which take the goal file's keys (docs/goals.md#collision).)doc")
           "cylinder",
           [](double radius, double length, const py::handle& position, const py::handle& pose,
              const std::string& name, std::optional<std::string> link) {
-            return Placed(name, Shape::Cylinder(radius, length), pose, position, link,
-                          "obstacle");
+            return Placed(name, Shape::Cylinder(radius, length), pose, position, link, "obstacle");
           },
           py::arg("radius"), py::arg("length"), py::arg("position") = py::none(),
           py::arg("pose") = py::none(), py::arg("name") = "obstacle", py::arg("link") = py::none(),
@@ -221,8 +221,7 @@ CollisionGoal(skeleton, collision, margin=0.01, smoothing=0.005, self=True, obst
 ignore_pairs: [(name, name)] of links or obstacles not to check.)doc")
       .def(py::init([](const Skeleton& sk, const std::shared_ptr<CollisionSetup>& setup,
                        double margin, double smoothing, bool self,
-                       const std::vector<ObstacleSpec>& obstacles,
-                       const NamePairs& ignore_pairs) {
+                       const std::vector<ObstacleSpec>& obstacles, const NamePairs& ignore_pairs) {
              if (!setup) throw std::invalid_argument("collision: None");
              CollisionGoalOptions o;
              o.margin = margin;
@@ -232,13 +231,12 @@ ignore_pairs: [(name, name)] of links or obstacles not to check.)doc")
              for (size_t k = 0; k < obstacles.size(); ++k) {
                CollisionObstacle ob = obstacles[k].obstacle;
                if (!obstacles[k].link.empty()) {
-                 ob.link = sk.GetFrame(obstacles[k].link,
-                                       "obstacles[" + std::to_string(k) + "].link");
+                 ob.link =
+                     sk.GetFrame(obstacles[k].link, "obstacles[" + std::to_string(k) + "].link");
                }
                o.obstacles.push_back(std::move(ob));
              }
-             return std::make_shared<CollisionGoal>(sk, setup->model, setup->allowed,
-                                                    std::move(o));
+             return std::make_shared<CollisionGoal>(sk, setup->model, setup->allowed, std::move(o));
            }),
            py::arg("skeleton"), py::arg("collision"), py::arg("margin") = 0.01,
            py::arg("smoothing") = 0.005, py::arg("self") = true,

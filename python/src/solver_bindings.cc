@@ -461,7 +461,8 @@ problems[0]'s. threads <= 0: every core.)doc");
         GoalFileOptions o;
         if (!collision.is_none()) {
           if (!py::isinstance<CollisionSetup>(collision)) {
-            throw std::invalid_argument("collision: expected an ikopt.CollisionSetup (load_collision)");
+            throw std::invalid_argument(
+                "collision: expected an ikopt.CollisionSetup (load_collision)");
           }
           const auto setup = collision.cast<std::shared_ptr<CollisionSetup>>();
           o.collision_model = setup->model;
