@@ -9,7 +9,8 @@
 // The embedded Panda, panda_link0 -> panda_link8, ChainIK's defaults (5 ms cap, eps 1e-5) or a
 // restart budget; restart seed SEED + i for target i.
 //
-// Usage: ikopt_py_batch_reference TARGETS.f64 SEED MAX_RESTARTS REPEATS [THREADS...]
+// Usage: ikopt_py_batch_reference TARGETS.f64 SEED MAX_RESTARTS REPEATS PER_CALL [THREADS...]
+//   PER_CALL: 1 to time the per-call loop, 0 to skip it (per_call_us is then empty).
 //   TARGETS.f64: N row-major 4x4 poses X_BT as raw float64 (numpy's ndarray.tofile).
 // Prints one JSON object: {"per_call_us": [N], "per_call_solve_us": [N], "batch": [{"threads",
 // "solve_batch_s", "solve_many_s"}]}.
@@ -38,8 +39,9 @@ double Seconds(Clock::time_point t0, Clock::time_point t1) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 5) {
-    std::fprintf(stderr, "usage: %s TARGETS.f64 SEED MAX_RESTARTS REPEATS [THREADS...]\n", argv[0]);
+  if (argc < 6) {
+    std::fprintf(stderr, "usage: %s TARGETS.f64 SEED MAX_RESTARTS REPEATS PER_CALL [THREADS...]\n",
+                 argv[0]);
     return 2;
   }
   std::ifstream g(argv[1], std::ios::binary | std::ios::ate);
@@ -55,7 +57,8 @@ int main(int argc, char** argv) {
   const int max_restarts = std::atoi(argv[3]);
   const int repeats = std::max(1, std::atoi(argv[4]));
   std::vector<int> thread_counts;
-  for (int k = 5; k < argc; ++k) thread_counts.push_back(std::atoi(argv[k]));
+  const bool per_call = std::atoi(argv[5]) != 0;
+  for (int k = 6; k < argc; ++k) thread_counts.push_back(std::atoi(argv[k]));
 
   std::vector<Eigen::Isometry3d> targets(data.size() / 16);
   for (size_t t = 0; t < targets.size(); ++t) {
@@ -75,9 +78,9 @@ int main(int argc, char** argv) {
   const int n = ik.num_dofs();
 
   // Per call.
-  std::vector<double> call_us(N), solve_us(N);
+  std::vector<double> call_us(per_call ? N : 0), solve_us(per_call ? N : 0);
   ik.Solve(targets[0], nullptr, seed);  // warm-up: the workspace is made
-  for (int t = 0; t < N; ++t) {
+  for (int t = 0; t < static_cast<int>(call_us.size()); ++t) {
     const auto t0 = Clock::now();
     const ikopt::python::ChainSolve s = ik.Solve(targets[t], nullptr, seed + t);
     const auto t1 = Clock::now();
@@ -96,9 +99,9 @@ int main(int argc, char** argv) {
   ikopt::python::ChainBatchOut out{q.data(),   pe.data(), re.data(), ts.data(),
                                    conv.get(), it.data(), rs.data(), st.data()};
   std::printf("{\"per_call_us\": [");
-  for (int t = 0; t < N; ++t) std::printf("%s%.4f", t ? ", " : "", call_us[t]);
+  for (size_t t = 0; t < call_us.size(); ++t) std::printf("%s%.4f", t ? ", " : "", call_us[t]);
   std::printf("],\n \"per_call_solve_us\": [");
-  for (int t = 0; t < N; ++t) std::printf("%s%.4f", t ? ", " : "", solve_us[t]);
+  for (size_t t = 0; t < solve_us.size(); ++t) std::printf("%s%.4f", t ? ", " : "", solve_us[t]);
   std::printf("],\n \"batch\": [");
   for (size_t k = 0; k < thread_counts.size(); ++k) {
     const int threads = thread_counts[k];

@@ -68,8 +68,9 @@ def cli_bench(trials, seed):
     return {"mean_us": row["mean_us"], "median_us": row["median_us"], "solve_rate": row["solve_rate"]}
 
 
-def cpp_reference(Ts, seed, repeats, threads):
-    """ikopt_py_batch_reference on the targets Ts: per-call times and batch times, C++ only."""
+def cpp_reference(Ts, seed, repeats, threads, per_call):
+    """ikopt_py_batch_reference on the targets Ts: per-call times (per_call) and batch times
+    (best of repeats for each thread count), C++ only."""
     exe = tool("batch_reference")
     if not exe:
         return None
@@ -77,7 +78,7 @@ def cpp_reference(Ts, seed, repeats, threads):
         path = pathlib.Path(d) / "targets.f64"
         np.ascontiguousarray(Ts, dtype=np.float64).tofile(path)
         out = subprocess.run([exe, str(path), str(seed), "-1", str(repeats),
-                              *[str(t) for t in threads]],
+                              "1" if per_call else "0", *[str(t) for t in threads]],
                              check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -106,7 +107,7 @@ def per_call(ik, Ts, seed, repeats):
                "overhead_vs_solve_median_us": statistics.median(
                    [w - c for w, c in zip(wall, inner)]),
                "solve_rate": rate}
-        cpp = cpp_reference(Ts, seed, 1, [])
+        cpp = cpp_reference(Ts, seed, 1, [], True)
         if cpp:
             row["cpp_call_median_us"] = statistics.median(cpp["per_call_us"])
             row["cpp_call_solve_median_us"] = statistics.median(cpp["per_call_solve_us"])
@@ -117,22 +118,32 @@ def per_call(ik, Ts, seed, repeats):
 
 
 def throughput(ik, Ts, repeats):
+    """Best of `repeats` rounds; each round times solve_many on 1 and 2 threads, then the C++
+    SolveBatch and SolveMany on 1 and 2 threads, so that both sides see the same machine."""
     best = {1: float("inf"), 2: float("inf")}
     best_inner = dict(best)
+    cpp_best = {t: {"solve_batch_s": float("inf"), "solve_many_s": float("inf")} for t in (1, 2)}
+    have_cpp = False
     for _ in range(repeats):
         for threads in (1, 2):
             t0 = time.perf_counter()
             b = ik.solve_many(Ts, threads=threads)
             best[threads] = min(best[threads], time.perf_counter() - t0)
             best_inner[threads] = min(best_inner[threads], b.wall_time_s)
-    cpp = cpp_reference(Ts, 0, repeats, [1, 2])
+            del b
+        cpp = cpp_reference(Ts, 0, 1, [1, 2], False)
+        if cpp:
+            have_cpp = True
+            for x in cpp["batch"]:
+                for key in ("solve_batch_s", "solve_many_s"):
+                    cpp_best[x["threads"]][key] = min(cpp_best[x["threads"]][key], x[key])
     rows = []
     for threads in (1, 2):
         row = {"threads": threads, "solve_many_python_s": best[threads],
                "solve_many_inner_s": best_inner[threads],
                "solve_many_solves_per_s": len(Ts) / best[threads]}
-        if cpp:
-            c = [x for x in cpp["batch"] if x["threads"] == threads][0]
+        if have_cpp:
+            c = cpp_best[threads]
             row["cpp_solve_batch_s"] = c["solve_batch_s"]
             row["cpp_solve_many_s"] = c["solve_many_s"]
             row["cpp_solve_batch_solves_per_s"] = len(Ts) / c["solve_batch_s"]
