@@ -216,14 +216,16 @@ def main():
         line = f"  solve_many, {r['threads']} thread(s), {len(Tb)} targets  " \
                f"{r['solve_many_solves_per_s']:10.0f}"
         if "cpp_solve_batch_s" in r:
-            line += (f"   C++ SolveBatch {r['cpp_solve_batch_solves_per_s']:10.0f}"
-                     f"   ({100 * r['fraction_of_solve_batch']:.1f} %)")
+            line += (f"   C++ SolveBatch {r['cpp_solve_batch_solves_per_s']:8.0f}"
+                     f" ({100 * r['fraction_of_solve_batch']:.1f} %)"
+                     f"   C++ SolveMany {len(Tb) / r['cpp_solve_many_s']:8.0f}"
+                     f" ({100 * r['cpp_solve_many_s'] / r['solve_many_python_s']:.1f} %)")
         print(line)
     speedup = rows[0]["solve_many_python_s"] / rows[1]["solve_many_python_s"]
     print(f"  solve_many 2 threads / 1 thread: {speedup:.2f}x")
     if "cpp_solve_batch_s" in rows[0]:
-        cpp_speedup = rows[0]["cpp_solve_batch_s"] / rows[1]["cpp_solve_batch_s"]
-        print(f"  C++ SolveBatch 2 threads / 1 thread: {cpp_speedup:.2f}x")
+        for key, name in (("cpp_solve_batch_s", "SolveBatch"), ("cpp_solve_many_s", "SolveMany")):
+            print(f"  C++ {name} 2 threads / 1 thread: {rows[0][key] / rows[1][key]:.2f}x")
     if a.json:
         pathlib.Path(a.json).write_text(json.dumps(
             {"model": "panda (embedded)", "trials": a.trials, "batch_trials": a.batch_trials,

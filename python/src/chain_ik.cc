@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <limits>
 #include <stdexcept>
 
 #include "solver/batch.h"
@@ -86,7 +88,6 @@ Eigen::Isometry3d ChainIk::TipPose(const Eigen::VectorXd& q_chain) const {
 SolveResult ChainIk::SolveIn(Workspace* ws, const Eigen::Isometry3d& X_BT, const double* seed_chain,
                              std::uint64_t random_seed, double* position_error,
                              double* rotation_error) const {
-  chain_.SetTarget(X_BT, &ws->problem);
   const std::vector<int>& d = dofs();
   if (seed_chain) {
     for (size_t k = 0; k < d.size(); ++k) ws->q_seed[d[k]] = seed_chain[k];
@@ -94,6 +95,7 @@ SolveResult ChainIk::SolveIn(Workspace* ws, const Eigen::Isometry3d& X_BT, const
     for (int i : d) ws->q_seed[i] = chain_.q_mid()[i];
   }
   ws->problem.set_seed(ws->q_seed);
+  chain_.SetTarget(X_BT, &ws->problem);
   SolveResult result = ws->solver->Solve(ws->problem, MakeSolverOptions(random_seed));
   for (size_t k = 0; k < d.size(); ++k) ws->q_chain[k] = result.q[d[k]];
   const ChainErrors e = chain_.Errors(ws->q_chain, X_BT, &ws->kin);
@@ -124,8 +126,17 @@ void ChainIk::SolveMany(const std::vector<Eigen::Isometry3d>& targets, const dou
     Workspace* ws = workspaces[w].get();
     const double* s =
         seeds ? seeds + static_cast<std::ptrdiff_t>(i) * n : (seed ? seed->data() : nullptr);
-    const SolveResult r = SolveIn(ws, targets[i], s, random_seed + static_cast<std::uint64_t>(i),
-                                  &out.position_error[i], &out.rotation_error[i]);
+    SolveResult r;
+    try {
+      r = SolveIn(ws, targets[i], s, random_seed + static_cast<std::uint64_t>(i),
+                  &out.position_error[i], &out.rotation_error[i]);
+    } catch (const std::exception&) {
+      // Only the tip goal's own checks can throw (a target the caller's checks let through
+      // within rounding); nothing may leave a worker thread: report the item as invalid.
+      r.status = SolveStatus::kInvalidInput;
+      ws->q_chain = chain_.ChainValues(ws->q_seed);
+      out.position_error[i] = out.rotation_error[i] = std::numeric_limits<double>::quiet_NaN();
+    }
     std::copy(ws->q_chain.data(), ws->q_chain.data() + n,
               out.q + static_cast<std::ptrdiff_t>(i) * n);
     out.time_s[i] = r.time_s;
