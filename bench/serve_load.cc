@@ -111,9 +111,9 @@ Server Start(const Options& o) {
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   Server s;
-  if (posix_spawn(&s.pid, o.ikopt.c_str(), &fa, nullptr, argv.data(), environ) != 0) {
-    Usage("cannot start " + o.ikopt);
-  }
+  const int spawned = posix_spawn(&s.pid, o.ikopt.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);  // its storage is ours (LeakSanitizer found it)
+  if (spawned != 0) Usage("cannot start " + o.ikopt);
   close(out[1]);
   std::string text;
   char buf[256];
