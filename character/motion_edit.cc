@@ -49,8 +49,7 @@ struct Compiled {
   // foot_lock: the detected contacts, per frame the contact containing it (or −1), and per frame
   // after a contact the contact being released (or −1) with the blend weight s.
   std::vector<ContactInterval> contacts;
-  std::vector<int> contact_at, release_of;
-  std::vector<double> release_s;
+  ContactTimeline timeline;
   std::vector<Eigen::Vector3d> lock;  // per contact: where it is locked (set online)
   // This frame's target of a foot_lock (set by SolveFrame before the terms are built) and
   // whether it is a lock (judged, full weight) or tracking/release (weight × track_weight).
@@ -382,10 +381,7 @@ class Animator {
       ContactDetectionOptions opt = g.contacts.value_or(spec_.contacts);
       const std::vector<Eigen::Vector3d>& p = trajectories_[c.trajectory].p_W;
       c.contacts = DetectContacts(p, clip_.frame_time, opt);
-      ContactTimeline tl = MakeContactTimeline(c.contacts, n, g.release_frames);
-      c.contact_at = std::move(tl.contact_at);
-      c.release_of = std::move(tl.release_of);
-      c.release_s = std::move(tl.release_s);
+      c.timeline = MakeContactTimeline(c.contacts, n, g.release_frames);
       c.lock.assign(c.contacts.size(), Eigen::Vector3d::Zero());
     } else if (g.kind == Kind::kBalance) {
       for (size_t k = 0; k < c.feet.size(); ++k) {
@@ -490,7 +486,7 @@ class Animator {
       const std::vector<Eigen::Vector3d>& p = trajectories_[c.trajectory].p_W;
       c.target_now.reset();
       c.locked_now = false;
-      const int k = c.contact_at[t];
+      const int k = c.timeline.contact_at[t];
       if (k >= 0) {
         if (t == first_) {
           c.lock[k] = p[t];
@@ -503,9 +499,9 @@ class Animator {
         }
         c.target_now = c.lock[k];
         c.locked_now = true;
-      } else if (c.release_of[t] >= 0 && t > first_) {
-        const double s = c.release_s[t];
-        c.target_now = (1.0 - s) * c.lock[c.release_of[t]] + s * p[t];
+      } else if (c.timeline.release_of[t] >= 0 && t > first_) {
+        const double s = c.timeline.release_s[t];
+        c.target_now = (1.0 - s) * c.lock[c.timeline.release_of[t]] + s * p[t];
       } else if (c.spec->track) {
         c.target_now = p[t];
       }

@@ -128,12 +128,12 @@ class Retargeter {
     const RetargetLink* spec = nullptr;
     FrameId robot_frame, bone_frame;
     Eigen::Matrix3d offset = Eigen::Matrix3d::Identity();  // O_i
+    Eigen::Vector3d p_B_rest = Eigen::Vector3d::Zero();    // bone position, clip rest pose
     std::vector<Eigen::Vector3d> p_B;                      // bone position per clip frame
     std::vector<Eigen::Matrix3d> R_B;                      // bone rotation per clip frame
     // contact links
     std::vector<ContactInterval> contacts;
-    std::vector<int> contact_at, release_of;
-    std::vector<double> release_s;
+    ContactTimeline timeline;           // per frame: contact, release and its blend
     std::vector<Eigen::Vector3d> lock;  // per contact, set online
   };
 
@@ -273,6 +273,8 @@ class Retargeter {
       l.robot_frame = *rf;
       l.bone_frame = *bf;
       l.offset = (R_WB_ * fk.FrameRotation(*bf)).transpose() * rk.FrameRotation(*rf);
+      l.p_B_rest = fk.FramePosition(*bf);
+      if (*rf == root_frame_ && root_link_ < 0) root_link_ = static_cast<int>(links_.size());
       links_.push_back(std::move(l));
     }
 
@@ -308,10 +310,7 @@ class Retargeter {
     for (Link& l : links_) {
       if (!l.spec->contact) continue;
       l.contacts = DetectContacts(l.p_B, clip_.frame_time, copt);
-      ContactTimeline tl = MakeContactTimeline(l.contacts, n, map_.release_frames);
-      l.contact_at = std::move(tl.contact_at);
-      l.release_of = std::move(tl.release_of);
-      l.release_s = std::move(tl.release_s);
+      l.timeline = MakeContactTimeline(l.contacts, n, map_.release_frames);
       l.lock.assign(l.contacts.size(), Eigen::Vector3d::Zero());
     }
     if (map_.scale) {
@@ -321,25 +320,20 @@ class Retargeter {
       if (!any_contact) {
         return src + ": scale: \"auto\" needs at least one contact link (or give a number)";
       }
-      const auto hips = std::find_if(links_.begin(), links_.end(), [&](const Link& l) {
-        return l.robot_frame.value == root_frame_.value;
-      });
-      if (hips == links_.end()) {
+      if (root_link_ < 0) {
         return src + ": scale: \"auto\" needs the robot_root '" + map_.robot_root +
                "' among the links (or give a number)";
       }
-      Kinematics fk0(fs);
-      fk0.Update(Eigen::VectorXd::Zero(fs.num_dofs()));
       double robot_feet = 0.0, clip_feet = 0.0;
       int m = 0;
       for (const Link& l : links_) {
         if (!l.spec->contact) continue;
         robot_feet += rk.PointPosition(l.robot_frame, l.spec->point).z();
-        clip_feet += up_.dot(fk0.FramePosition(l.bone_frame));
+        clip_feet += up_.dot(l.p_B_rest);
         ++m;
       }
       const double robot_leg = rk.FramePosition(root_frame_).z() - robot_feet / m;
-      const double clip_leg = up_.dot(fk0.FramePosition(hips->bone_frame)) - clip_feet / m;
+      const double clip_leg = up_.dot(links_[root_link_].p_B_rest) - clip_feet / m;
       if (!(robot_leg > 1e-3 && clip_leg > 1e-3)) {
         return src +
                ": scale: \"auto\" found no leg (the root is not above the contact links "
@@ -349,8 +343,6 @@ class Retargeter {
     }
 
     // Bounds and speed limits.
-    limits_lo_ = sk.lower_limits();
-    limits_hi_ = sk.upper_limits();
     speed_ = sk.speed_limits();
     if (map_.max_joint_speed) {
       if (!(std::isfinite(*map_.max_joint_speed) && *map_.max_joint_speed > 0.0)) {
@@ -414,24 +406,23 @@ class Retargeter {
     Problem problem(robot_);
     JointBounds& b = problem.bounds();
     for (int d = 0; d < sk.num_dofs(); ++d) {
-      double lo = limits_lo_[d], hi = limits_hi_[d];
+      const double lo0 = sk.lower_limits()[d], hi0 = sk.upper_limits()[d];
+      double lo = lo0, hi = hi0;
       if (have_prev && std::isfinite(speed_[d])) {
         lo = std::max(lo, q_prev[d] - speed_[d] * dt);
         hi = std::min(hi, q_prev[d] + speed_[d] * dt);
       }
-      if (lo != limits_lo_[d] || hi != limits_hi_[d]) b.Set(sk, sk.dof_name(d), lo, hi);
+      if (lo != lo0 || hi != hi0) b.Set(sk, sk.dof_name(d), lo, hi);
     }
     Eigen::VectorXd seed;
     if (have_prev) {
       seed = q_prev;
     } else {
       seed = q_rest_;
-      const auto root = std::find_if(links_.begin(), links_.end(), [&](const Link& l) {
-        return l.robot_frame.value == root_frame_.value;
-      });
-      if (root != links_.end()) {
+      if (root_link_ >= 0) {
         // Root link on its target: position of the link origin from the bone's, turned by O.
-        SetBase(TargetPosition(*root, t), TargetRotation(*root, t), &seed);
+        const Link& root = links_[root_link_];
+        SetBase(TargetPosition(root, t), TargetRotation(root, t), &seed);
       } else {
         SetBase(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), &seed);
       }
@@ -443,8 +434,7 @@ class Retargeter {
       kin_prev.emplace(sk);
       kin_prev->Update(q_prev);
     }
-    std::vector<int> lock_terms, floor_terms;  // level-0 terms judged below
-    std::vector<int> lock_link;                // link of each lock term
+    std::vector<int> lock_link;  // the links locked this frame (judged below)
     st->position_error.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
     st->rotation_error.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
     st->contact_slide.assign(links_.size(), std::numeric_limits<double>::quiet_NaN());
@@ -458,7 +448,7 @@ class Retargeter {
         Eigen::Vector3d target = TargetPosition(l, t);
         bool locked = false;
         if (ls.contact) {
-          const int k = l.contact_at[t];
+          const int k = l.timeline.contact_at[t];
           if (k >= 0) {
             const ContactInterval& ci = l.contacts[k];
             if (t == first_ || !have_prev) {
@@ -475,9 +465,9 @@ class Retargeter {
             target.z() *=
                 1.0 - Smoothstep(static_cast<double>(since + 1) / (map_.touchdown_frames + 1));
             locked = true;
-          } else if (l.release_of[t] >= 0 && t > first_) {
-            const double s = l.release_s[t];
-            target = (1.0 - s) * l.lock[l.release_of[t]] + s * target;
+          } else if (l.timeline.release_of[t] >= 0 && t > first_) {
+            const double s = l.timeline.release_s[t];
+            target = (1.0 - s) * l.lock[l.timeline.release_of[t]] + s * target;
           }
           // The floor, for the contact point and the floor points: z ≥ 0.
           for (int p = -1; p < static_cast<int>(ls.floor_points.size()); ++p) {
@@ -487,7 +477,6 @@ class Retargeter {
                                     sk, l.robot_frame, -Eigen::Vector3d::UnitZ(), 0.0, p_L),
                                 1.0, "floor");
             term.priority = 0;
-            floor_terms.push_back(static_cast<int>(problem.terms().size()) - 1);
           }
         }
         target_now[i] = target;
@@ -496,7 +485,6 @@ class Retargeter {
           Term& term = problem.AddGoal(
               std::make_shared<PositionGoal>(sk, l.robot_frame, target, ls.point), 1.0, "lock");
           term.priority = 0;
-          lock_terms.push_back(static_cast<int>(problem.terms().size()) - 1);
           lock_link.push_back(static_cast<int>(i));
           st->locks.push_back(target);
         } else if (ls.position_weight > 0.0) {
@@ -579,8 +567,8 @@ class Retargeter {
         st->rotation_error[i] = Eigen::AngleAxisd(E).angle();
       }
       if (ls.contact) {
-        if (l.contact_at[t] >= 0) {
-          const Eigen::Vector3d d = p - l.lock[l.contact_at[t]];
+        if (l.timeline.contact_at[t] >= 0) {
+          const Eigen::Vector3d d = p - l.lock[l.timeline.contact_at[t]];
           st->contact_slide[i] = std::hypot(d.x(), d.y());
           st->lock_error[i] = (p - target_now[i]).norm();
         }
@@ -612,13 +600,12 @@ class Retargeter {
     if (st->status == "numerical-failure") return "";
     double worst = 0.0;
     std::string reason;
-    for (size_t k = 0; k < lock_terms.size(); ++k) {
-      const double off = st->lock_error[lock_link[k]];
+    for (const int i : lock_link) {
+      const double off = st->lock_error[i];
       if (off > map_.position_tolerance && off > worst) {
         worst = off;
-        reason = "contact lock of " + links_[lock_link[k]].spec->robot + " off by " +
-                 Num(off * 1000.0) + " mm (tolerance " + Num(map_.position_tolerance * 1000.0) +
-                 " mm)";
+        reason = "contact lock of " + links_[i].spec->robot + " off by " + Num(off * 1000.0) +
+                 " mm (tolerance " + Num(map_.position_tolerance * 1000.0) + " mm)";
       }
     }
     if (any_floor && -st->lowest_floor_point > map_.position_tolerance &&
@@ -627,7 +614,6 @@ class Retargeter {
       reason = "a floor point is " + Num(worst * 1000.0) + " mm below the floor (tolerance " +
                Num(map_.position_tolerance * 1000.0) + " mm)";
     }
-    (void)floor_terms;
     if (collision_ &&
         st->min_self_distance < *map_.self_collision_margin - map_.position_tolerance) {
       const double depth = *map_.self_collision_margin - st->min_self_distance;
@@ -660,9 +646,10 @@ class Retargeter {
   int base_first_ = 0;
   std::vector<bool> is_base_;
   FrameId root_frame_;
-  Eigen::VectorXd q_rest_, limits_lo_, limits_hi_, speed_;
+  Eigen::VectorXd q_rest_, speed_;
   double scale_ = 1.0, ground_ = 0.0;
   std::vector<Link> links_;
+  int root_link_ = -1;  // the map link on the robot_root, or -1
   std::shared_ptr<const CollisionGoal> collision_;
 };
 

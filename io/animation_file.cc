@@ -40,11 +40,6 @@ class Reader {
  public:
   explicit Reader(const JsonDocument& doc) : doc_(doc) {}
 
-  ContactDetectionOptions Contacts(const json& v, const std::string& path,
-                                   ContactDetectionOptions c, const Eigen::Vector3d& up) {
-    return option_fields::ContactsField(v, path, c, up);
-  }
-
   void Window(const json& g, const std::string& path, AnimationGoal* out) {
     if (g.contains("frames")) {
       const json& f = g["frames"];
@@ -127,7 +122,8 @@ class Reader {
     switch (out.kind) {
       case AnimationGoal::Kind::kFootLock:
         if (g.contains("contacts")) {
-          out.contacts = Contacts(g["contacts"], Sub(path, "contacts"), spec.contacts, spec.up);
+          out.contacts = option_fields::ContactsField(g["contacts"], Sub(path, "contacts"),
+                                                      spec.contacts, spec.up);
         }
         if (g.contains("release_frames")) {
           out.release_frames = Integer(g["release_frames"], Sub(path, "release_frames"));
@@ -171,8 +167,8 @@ class Reader {
             foot.half_width = Positive(feet[k]["half_width"], Sub(p, "half_width"));
           }
           if (feet[k].contains("contacts")) {
-            foot.contacts =
-                Contacts(feet[k]["contacts"], Sub(p, "contacts"), spec.contacts, spec.up);
+            foot.contacts = option_fields::ContactsField(feet[k]["contacts"], Sub(p, "contacts"),
+                                                         spec.contacts, spec.up);
           }
           out.feet.push_back(std::move(foot));
         }
@@ -220,7 +216,8 @@ class Reader {
       if (spec.first_frame && *spec.first_frame < 0) Fail("range[0]", "must be >= 0");
     }
     if (doc.contains("contacts")) {
-      spec.contacts = Contacts(doc["contacts"], "contacts", spec.contacts, spec.up);
+      spec.contacts =
+          option_fields::ContactsField(doc["contacts"], "contacts", spec.contacts, spec.up);
     }
     if (doc.contains("locked_joints")) {
       spec.locked_joints = Names(doc["locked_joints"], "locked_joints");

@@ -278,14 +278,15 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     // Rows of M that are zero (a one-sided goal away from its bound) constrain nothing: they
     // are left out (their h is 0 too, or the correction could not reach them anyway).
     std::vector<int> rows;
-    for (int i = 0; i < p; ++i) {
-      if (M.row(i).squaredNorm() > 0.0) rows.push_back(i);
-    }
-    const int q = static_cast<int>(rows.size());
     bool zero_rows_hold = true;
     for (int i = 0; i < p; ++i) {
-      if (M.row(i).squaredNorm() == 0.0 && h[i] != 0.0) zero_rows_hold = false;
+      if (M.row(i).squaredNorm() > 0.0) {
+        rows.push_back(i);
+      } else if (h[i] != 0.0) {
+        zero_rows_hold = false;
+      }
     }
+    const int q = static_cast<int>(rows.size());
     if (llt.info() == Eigen::Success && zero_rows_hold && q > 0) {
       Eigen::MatrixXd Mq(q, nf);
       Eigen::VectorXd hq(q);

@@ -13,7 +13,6 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -41,23 +40,7 @@ struct AnimateCliOptions {
 };
 
 std::vector<int> ParseFrames(const std::string& text) {
-  std::vector<int> frames;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) {
-      throw CommandError("--frames " + text + ": '" + item +
-                         "' is not a frame number (expected e.g. 0,120,240)");
-    }
-    frames.push_back(v);
-  }
+  std::vector<int> frames = ParseFrameList(text, "--frames", " (expected e.g. 0,120,240)");
   if (frames.empty()) throw CommandError("--frames: empty list");
   return frames;
 }

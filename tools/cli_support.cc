@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <sstream>
 
 #include "io/atomic_file.h"
 #include "io/default_model.h"
@@ -38,6 +39,30 @@ void ThrowIfFramesFailed(int failed, int n) {
                          " frames failed numerically (they keep their warm start); outputs "
                          "written",
                      kExitNotConverged);
+}
+
+int ParseFrameNumber(const std::string& item, const std::string& option, const std::string& text,
+                     const std::string& hint) {
+  std::size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(item, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != item.size()) {
+    throw CommandError(option + " " + text + ": '" + item + "' is not a frame number" + hint);
+  }
+  return v;
+}
+
+std::vector<int> ParseFrameList(const std::string& text, const std::string& option,
+                                const std::string& hint) {
+  std::vector<int> frames;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) frames.push_back(ParseFrameNumber(item, option, text, hint));
+  return frames;
 }
 
 double Percentile(std::vector<double> v, double p) {

@@ -107,6 +107,14 @@ void PrintNotConverged(const Frames& frames, std::ostream& out) {
 /// failed > 0 (the outputs are written before).
 void ThrowIfFramesFailed(int failed, int n);
 
+/// A frame number given on the command line: `item`, a part of `option`'s value `text`.
+/// Throws CommandError("<option> <text>: '<item>' is not a frame number<hint>").
+int ParseFrameNumber(const std::string& item, const std::string& option, const std::string& text,
+                     const std::string& hint = "");
+/// A comma-separated list of frame numbers (ParseFrameNumber on each item); empty for "".
+std::vector<int> ParseFrameList(const std::string& text, const std::string& option,
+                                const std::string& hint = "");
+
 /// The p-th percentile (0 < p ≤ 100, nearest rank) of v; 0 for an empty v.
 double Percentile(std::vector<double> v, double p);
 

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,20 +35,6 @@ struct RetargetCliOptions {
       solver;
   CollisionCliOptions collision;  // --package-path, --srdf, ... (used when the map asks)
 };
-
-int ParseInt(const std::string& text, const std::string& option, const std::string& whole) {
-  std::size_t used = 0;
-  int v = 0;
-  try {
-    v = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw CommandError(option + " " + whole + ": '" + text + "' is not a frame number");
-  }
-  return v;
-}
 
 void RunRetarget(const RetargetCliOptions& opt) {
   Expected<RetargetMap> map = ReadRetargetMapFile(opt.map_path);
@@ -83,8 +68,8 @@ void RunRetarget(const RetargetCliOptions& opt) {
       throw CommandError("--frames " + opt.frames + ": expected a:b (first and last frame)");
     }
     const std::string a = opt.frames.substr(0, colon), b = opt.frames.substr(colon + 1);
-    if (!a.empty()) ro.first_frame = ParseInt(a, "--frames", opt.frames);
-    if (!b.empty()) ro.last_frame = ParseInt(b, "--frames", opt.frames);
+    if (!a.empty()) ro.first_frame = ParseFrameNumber(a, "--frames", opt.frames);
+    if (!b.empty()) ro.last_frame = ParseFrameNumber(b, "--frames", opt.frames);
   }
   const int first = ro.first_frame.value_or(0);
   const int last = ro.last_frame.value_or(clip->num_frames() - 1);
@@ -96,10 +81,7 @@ void RunRetarget(const RetargetCliOptions& opt) {
   std::vector<int> svg_frames;
   if (!opt.svg_frames.empty()) {
     if (opt.svg_path.empty()) throw CommandError("--svg-frames: only used with --svg");
-    std::stringstream ss(opt.svg_frames);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      const int t = ParseInt(item, "--svg-frames", opt.svg_frames);
+    for (const int t : ParseFrameList(opt.svg_frames, "--svg-frames")) {
       if (t < first || t > last) {
         throw CommandError("--svg-frames: " + std::to_string(t) +
                            " is outside the retargeted range [" + std::to_string(first) + ", " +
