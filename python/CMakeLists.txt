@@ -15,6 +15,15 @@ pybind11_add_module(_ikopt MODULE NO_EXTRAS
 target_link_libraries(_ikopt PRIVATE ikopt::ikopt)
 target_compile_options(_ikopt PRIVATE ${IKOPT_WARNINGS})
 target_compile_definitions(_ikopt PRIVATE IKOPT_VERSION="${PROJECT_VERSION}")
+# libikopt.a is compiled with default visibility (it is also installed for C++ users): without
+# this, every call between its functions inside the module goes through the PLT and every
+# global through the GOT, as the dynamic linker may interpose them. The module exports only
+# PyInit__ikopt, so the symbols it takes from the static libraries are made local and bound at
+# link time (measured in docs/python.md: the batch loop ran 5-13 % slower than the same C++
+# call in an executable without it).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  target_link_options(_ikopt PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:-Bsymbolic")
+endif()
 set_target_properties(_ikopt PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${IKOPT_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

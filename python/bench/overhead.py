@@ -19,7 +19,7 @@ tree has it, else FK of seeded random configurations. Prints a table and writes 
 average is printed before and after: the scaling numbers mean something only on an idle machine.
 
     PYTHONPATH=build/release/python /usr/bin/python3 python/bench/overhead.py \
-        [--trials 5000] [--batch-trials 100000] [--repeats 3] [--seed 0] [--json overhead.json]
+        [--trials 5000] [--batch-trials 100000] [--repeats 7] [--seed 0] [--json overhead.json]
 """
 import argparse
 import json
@@ -166,7 +166,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--trials", type=int, default=5000, help="targets of the per-call part")
     ap.add_argument("--batch-trials", type=int, default=100000, help="targets of the batches")
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default="", help="write the numbers as JSON")
     a = ap.parse_args()
