@@ -15,6 +15,12 @@
 namespace ikopt {
 namespace {
 
+// Initial trust region: LM's μ₀ = kLmInitialDamping · max diag(JᵀJ) (radius = 1/μ₀, as the
+// lean LM's μ₀); dogleg's first step at most kDoglegInitialRadius (rad or m). Measured against
+// Ceres's default 1e4 on the scaling study (docs/benchmarks.md).
+constexpr double kLmInitialDamping = 0.1;
+constexpr double kDoglegInitialRadius = 1.0;
+
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Linear equalities A x = b over the free variables x, solved for one dependent variable per
@@ -383,6 +389,21 @@ void CeresSolver::Prepare(ProblemEvaluator& ev) {
   // from the mid-limit seed it tripled the evaluations per iteration (6.6 → 21 µs/iteration)
   // and solved fewer first attempts (119 vs 125 of 200).
   o.max_num_line_search_step_size_iterations = 0;
+  // Levenberg damping (μ I), not Ceres's default Marquardt scaling D = diag(JᵀJ) (clamped to
+  // [1e-6, 1e32], after Jacobi column scaling): every DOF is an angle or a length of the same
+  // scale, and a DOF whose Jacobian column is nearly zero (a singular start such as a straight
+  // chain) got almost no damping, hence huge rotations of that joint, rejected steps and the
+  // crawl measured on the Y trees (docs/benchmarks.md, "Scaling study"). With D = I the LM
+  // system is (JᵀJ + I/radius) δ = −g, and dogleg's trust region is |δ| ≤ radius (rad or m).
+  o.jacobi_scaling = false;
+  o.min_lm_diagonal = 1.0;
+  o.max_lm_diagonal = 1.0;
+  // Non-monotonic steps (Ceres's reference-cost test): a step that raises the cost a little
+  // above the current one but stays below the recent reference is accepted. Measured on Atlas
+  // with 5 pose goals: 63 -> 91 % solved (LM), 73 -> 89 % (dogleg), 20 ms cap.
+  o.use_nonmonotonic_steps = true;
+  // Dogleg: a first step of at most 1 rad (LM: set per attempt from the start's Jacobian).
+  o.initial_trust_region_radius = kDoglegInitialRadius;
 }
 
 LocalOutcome CeresSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
@@ -408,6 +429,15 @@ LocalOutcome CeresSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& 
           std::chrono::duration<double>(*budget.deadline - std::chrono::steady_clock::now())
               .count();
       s.options.max_solver_time_in_seconds = std::max(0.0, left);
+    }
+    if (s.options.trust_region_strategy_type == ceres::LEVENBERG_MARQUARDT) {
+      // μ₀ = τ max diag(JᵀJ) at the start point, as the lean LM: invariant to goal weights and
+      // lengths. The evaluation is cached, so Ceres's own first evaluation costs nothing more.
+      double max_diag = 0.0;
+      if (s.cache.At(s.x.data()) && s.cache.J().size() > 0) {
+        max_diag = s.cache.J().colwise().squaredNorm().maxCoeff();
+      }
+      s.options.initial_trust_region_radius = 1.0 / (kLmInitialDamping * std::max(max_diag, 1e-12));
     }
     ceres::Solver::Summary summary;
     ceres::Solve(s.options, s.problem.get(), &summary);
