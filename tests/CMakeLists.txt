@@ -47,6 +47,11 @@ if(TARGET bench_harness_test)
   target_link_libraries(bench_harness_test PRIVATE ikopt_bench)
 endif()
 
+# The Ceres test solves the scaling study's Y trees (bench/scaling.h).
+if(TARGET ceres_solver_test)
+  target_link_libraries(ceres_solver_test PRIVATE ikopt_bench)
+endif()
+
 # The goal registry (one factory per goal type): the conformance test and the goal benchmark.
 target_sources(ikopt_test_support PRIVATE support/goal_registry.cc)
 # The custom-goal adapter test includes objectives/autodiff_goal.h, which needs Ceres.

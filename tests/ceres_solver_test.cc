@@ -2,7 +2,9 @@
 //
 // CeresSolver specifics: the equality manifold (held exactly, bounds kept on the independent
 // joints, clear refusal when the eliminated joints would need bounds), unsupported
-// constraints, the Huber loss, dogleg, and the iteration/evaluation budgets.
+// constraints, the Huber loss, dogleg, the iteration/evaluation budgets, and the convergence
+// of one attempt from a singular start on Buss & Kim's Y trees (the damping of docs/benchmarks.md,
+// "Scaling study").
 #include "solver/ceres_solver.h"
 
 #include <gtest/gtest.h>
@@ -11,8 +13,10 @@
 #include <limits>
 #include <random>
 
+#include "bench/scaling.h"
 #include "objectives/pose_goal.h"
 #include "objectives/position_goal.h"
+#include "skeleton/kinematics.h"
 #include "solver/solver.h"
 #include "tests/support/test_support.h"
 
@@ -199,6 +203,50 @@ TEST(CeresSolver, StartPointThatMeetsTheGoalsReturnsAtOnce) {
   EXPECT_EQ(res.q, p.seed());
   EXPECT_EQ(res.iterations, 0);
   EXPECT_EQ(res.restarts, 0);
+}
+
+// One attempt (no restarts, no stall test) from the straight, singular start of the Y tree
+// (12 DOF, 2 leaves) and the double-Y tree (28 DOF, 4 leaves) reaches every leaf target to
+// 1e-6 m within 20 iterations, as lm does in 8–9. Before the Levenberg damping, Ceres's default
+// Marquardt scaling left LM at 0.3 m after 150 iterations and dogleg needed 102.
+TEST(CeresSolver, OneAttemptFromTheStraightYTreeConvergesLikeLm) {
+  for (int levels : {1, 2}) {
+    auto sk = bench::MakeYTree(levels, 4);
+    Kinematics kin(*sk);
+    std::mt19937_64 rng(7 + levels);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd q(sk->num_dofs());
+      for (int i = 0; i < q.size(); ++i) q[i] = u(rng);
+      kin.Update(q);
+      Problem p(sk);
+      for (int l = 0; l < (levels == 1 ? 2 : 4); ++l) {
+        const FrameId f = sk->GetFrame("leaf" + std::to_string(l));
+        p.AddGoal(std::make_shared<PositionGoal>(*sk, f, kin.FramePosition(f)));
+      }
+      SolverOptions opt;
+      opt.max_restarts = 0;
+      opt.max_iterations = 20;
+      opt.stall_steps = 0;
+      opt.position_tolerance = 1e-6;
+      for (const char* name : {"ceres", "ceres-dogleg", "lm"}) {
+        SCOPED_TRACE(std::string(name) + " levels " + std::to_string(levels) + " trial " +
+                     std::to_string(trial));
+        const SolveResult res = MakeSolver(name)->Solve(p, opt);
+        ASSERT_TRUE(res.converged()) << res.message;
+        EXPECT_EQ(res.restarts, 0);
+        EXPECT_LE(res.iterations, 20);
+        kin.Update(res.q);
+        for (int l = 0; l < (levels == 1 ? 2 : 4); ++l) {
+          const FrameId f = sk->GetFrame("leaf" + std::to_string(l));
+          kin.Update(q);
+          const Eigen::Vector3d target = kin.FramePosition(f);
+          kin.Update(res.q);
+          EXPECT_LE((kin.FramePosition(f) - target).norm(), 1e-6);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
