@@ -45,6 +45,12 @@ target_link_libraries(scaling_study PRIVATE ikopt_bench CLI11::CLI11)
 target_compile_definitions(scaling_study PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(scaling_study PRIVATE ${IKOPT_WARNINGS})
 
+# One model-size measurement (load, workspace, one solve) of a URDF; scripts/bench-model-size
+# runs it on generated chains of 10^2..2·10^5 joints.
+add_executable(model_size model_size_main.cc)
+target_link_libraries(model_size PRIVATE ikopt::ikopt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_options(model_size PRIVATE ${IKOPT_WARNINGS})
+
 # Goals: residual and residual + Jacobian of every goal type on Panda, instances from the same
 # registry as the conformance test (tests/support/goal_registry.cc, compiled in: it needs only
 # ikopt).
