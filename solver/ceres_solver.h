@@ -31,6 +31,12 @@
 // driver restarts; kStationary), max_iterations (kIterations), max_evaluations (kIterations;
 // may overshoot by the one evaluation of the iteration in progress), the deadline (kTime),
 // failure (kNumerical).
+// Trust region: Levenberg damping (Ceres's jacobi_scaling off, min_lm_diagonal =
+// max_lm_diagonal = 1, so the LM system is (JᵀJ + I/radius) δ = −g and dogleg's region is
+// |δ| ≤ radius in rad or m), LM's initial radius 1/(0.1 max diag(JᵀJ)) at the start point (the
+// lean LM's μ₀), dogleg's 1, non-monotonic steps. Ceres's default Marquardt scaling
+// diag(JᵀJ) left nearly undamped the joints whose Jacobian columns vanish at a singular start
+// and crawled (docs/benchmarks.md, "Ceres: damping and initial trust region").
 // Options read: max_iterations, gradient_tolerance (Ceres's projected-gradient max-norm test),
 // step_tolerance (Ceres's parameter_tolerance), stall_ratio, stall_steps, dogleg ("ceres"
 // only), huber_loss.
