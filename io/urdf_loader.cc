@@ -177,10 +177,24 @@ Expected<Skeleton> LoadUrdfString(const std::string& xml, const std::string& sou
 Expected<Skeleton> LoadUrdfFile(const std::string& path, const UrdfOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Expected<Skeleton>::Error(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (ss.str().empty()) return Expected<Skeleton>::Error(path + ": empty file");
-  return LoadUrdfString(ss.str(), path, options);
+  // One copy of the text (a stringstream and its str() copies held it up to three times: 40 MB
+  // each for a 200 000-joint chain).
+  std::string xml;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size >= 0) {
+    in.seekg(0, std::ios::beg);
+    xml.resize(static_cast<size_t>(size));
+    in.read(&xml[0], size);
+    xml.resize(static_cast<size_t>(in.gcount()));
+  } else {  // not seekable (a pipe): read it as a stream
+    in.clear();
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    xml = ss.str();
+  }
+  if (xml.empty()) return Expected<Skeleton>::Error(path + ": empty file");
+  return LoadUrdfString(xml, path, options);
 }
 
 Skeleton LoadDefaultModel(const UrdfOptions& options) {
