@@ -400,7 +400,7 @@ void CeresSolver::Prepare(ProblemEvaluator& ev) {
   o.max_lm_diagonal = 1.0;
   // Non-monotonic steps (Ceres's reference-cost test): a step that raises the cost a little
   // above the current one but stays below the recent reference is accepted. Measured on Atlas
-  // with 5 pose goals: 63 -> 91 % solved (LM), 73 -> 89 % (dogleg), 20 ms cap.
+  // with 5 pose goals (D = I, radius 1, 20 ms cap): 55 -> 93 % solved (LM), 73 -> 89 % (dogleg).
   o.use_nonmonotonic_steps = true;
   // Dogleg: a first step of at most 1 rad (LM: set per attempt from the start's Jacobian).
   o.initial_trust_region_radius = kDoglegInitialRadius;
