@@ -8,6 +8,16 @@ target_link_libraries(ikopt_bench PUBLIC ikopt::ikopt nlohmann_json::nlohmann_js
   PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model console_bridge::console_bridge)
 target_compile_options(ikopt_bench PRIVATE ${IKOPT_WARNINGS})
 
+# ---- the collision protocol (`ikopt bench --collision`, bench/collision_protocol.h) ------------
+# Judged by FCL on the original meshes: FCL is a dependency of this library and of the program
+# only, never of the core library. Without FCL (libfcl-dev) `--collision` says so in one line.
+find_package(fcl QUIET)
+if(fcl_FOUND)
+  add_library(ikopt_bench_collision STATIC collision_protocol.cc fcl_collision_check.cc)
+  target_link_libraries(ikopt_bench_collision PUBLIC ikopt_bench PRIVATE fcl assimp::assimp)
+  target_compile_options(ikopt_bench_collision PRIVATE ${IKOPT_WARNINGS})
+endif()
+
 # ---- the load test of `ikopt serve` (bench/serve_load.cc; CTest serve.load) -----------------
 # Built with the program when cpp-httplib was found (tools/CMakeLists.txt).
 if(IKOPT_HAVE_HTTPLIB)

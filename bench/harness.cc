@@ -66,6 +66,7 @@ void Summarize(const std::vector<SolveRecord>& records, SolverReport* rep) {
   const int n = static_cast<int>(records.size());
   rep->solved = 0;
   rep->limit_violations = 0;
+  rep->rejected_answers = 0;
   rep->max_pos_err = rep->max_rot_err = 0.0;
   rep->mean_us = rep->median_us = rep->p99_us = 0.0;
   rep->solve_rate = 0.0;
@@ -77,6 +78,7 @@ void Summarize(const std::vector<SolveRecord>& records, SolverReport* rep) {
     t.push_back(r.time_us);
     sum += r.time_us;
     if (r.outside_limits) ++rep->limit_violations;
+    if (r.rejected) ++rep->rejected_answers;
     if (r.success) {
       ++rep->solved;
       rep->max_pos_err = std::max(rep->max_pos_err, r.position_error);
@@ -212,16 +214,29 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   const int n = chain.num_dofs();
   report.targets.reserve(o.trials);
   Eigen::VectorXd q_target(n);
+  Eigen::VectorXd q_full;
+  if (o.max_target_draws <= 0) return E::Error("max_target_draws: must be > 0");
   for (int t = 0; t < o.trials; ++t) {
-    for (int k = 0; k < n; ++k) {
-      const int i = dofs[k];
-      double lo = sk.lower_limits()[i], hi = sk.upper_limits()[i];
-      const double span = sk.dof_is_translation(i) ? 1.0 : M_PI;
-      if (!std::isfinite(lo)) lo = -span;
-      if (!std::isfinite(hi)) hi = span;
-      q_target[k] = Uniform(rng, lo, hi);
+    for (int draw = 0;; ++draw) {
+      if (draw == o.max_target_draws) {
+        return E::Error("target " + std::to_string(t) + ": no acceptable configuration in " +
+                        std::to_string(o.max_target_draws) + " draws");
+      }
+      for (int k = 0; k < n; ++k) {
+        const int i = dofs[k];
+        double lo = sk.lower_limits()[i], hi = sk.upper_limits()[i];
+        const double span = sk.dof_is_translation(i) ? 1.0 : M_PI;
+        if (!std::isfinite(lo)) lo = -span;
+        if (!std::isfinite(hi)) hi = span;
+        q_target[k] = Uniform(rng, lo, hi);
+      }
+      ++report.target_draws;
+      if (!o.accept_target) break;
+      chain.Full(q_target, &q_full);
+      if (o.accept_target(q_full)) break;
     }
     report.targets.push_back(chain.TipPose(q_target, &kin));
+    report.target_q.push_back(q_target);
   }
   const Eigen::VectorXd seed_chain = chain.ChainValues(chain.q_mid());
 
@@ -266,12 +281,18 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
         for (int j = 0; j < n; ++j) q_chain[kdl_to_chain[j]] = q_kdl[j];
         Errors(c, &kin, q_chain, report.targets[t], &rec);
         rec.success = rec.position_error < o.eps && rec.rotation_error < o.eps;
+        if (o.accept_answer) {
+          chain.Full(q_chain, &q_full);
+          rec.rejected = !o.accept_answer(q_full);
+          rec.success = rec.success && !rec.rejected;
+        }
         if (o.keep_answers) rec.q = q_chain;
       }
     } else {
       std::unique_ptr<Solver> solver = MakeSolver(name);
       if (!solver) return E::Error("--solvers: unknown solver '" + name + "'");
       Problem problem = chain.MakeProblem(report.targets[0]);
+      if (o.extend_problem) o.extend_problem(&problem);
       SolverOptions so = ChainSolverOptions(o.eps, o.timeout_s, o.max_restarts, o.seed);
       so.priorities = o.priorities;
       Eigen::VectorXd q_chain(n);
@@ -287,6 +308,11 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
         for (int k = 0; k < n; ++k) q_chain[k] = res.q[dofs[k]];
         Errors(c, &kin, q_chain, report.targets[t], &rec);
         rec.success = rec.position_error < o.eps && rec.rotation_error < o.eps;
+        if (o.accept_answer) {
+          chain.Full(q_chain, &q_full);
+          rec.rejected = !o.accept_answer(q_full);
+          rec.success = rec.success && !rec.rejected;
+        }
         if (o.keep_answers) rec.q = q_chain;
       }
     }

@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -66,6 +67,19 @@ struct BenchOptions {
   /// priorities, so the pose goal decides success and the posture picks among the solutions.
   double posture_weight = 0.0;
   Priorities priorities = Priorities::kLexicographic;  ///< ikopt's solvers' SolverOptions
+
+  // Hooks of the collision protocol (bench/collision_protocol.h); all unset: the plain protocol.
+  /// Set: each target configuration (the full q, the DOF outside the chain at mid-limit) is
+  /// redrawn from the same generator until accept_target(q) is true, at most
+  /// max_target_draws times per trial (then RunBench returns an error).
+  std::function<bool(const Eigen::VectorXd& q)> accept_target;
+  int max_target_draws = 10000;
+  /// Set: called once on the problem of ikopt's solvers after ChainProblem::MakeProblem (adds
+  /// terms; term 0 stays the pose goal). KDL's solvers are not affected.
+  std::function<void(Problem* problem)> extend_problem;
+  /// Set: a solve counts as a success only if also accept_answer(q) (full q) is true; answers
+  /// failing it are counted in SolverReport::rejected_answers, whatever their pose error.
+  std::function<bool(const Eigen::VectorXd& q)> accept_answer;
 };
 
 /// Iterations of one attempt under a deterministic budget (BenchOptions::max_restarts >= 0).
@@ -87,6 +101,7 @@ struct SolveRecord {
   double position_error = 0.0;  ///< m
   double rotation_error = 0.0;  ///< rad
   bool outside_limits = false;  ///< some joint value outside the model's limits
+  bool rejected = false;        ///< BenchOptions::accept_answer said no
   Eigen::VectorXd q;            ///< returned chain joint values (chain DOF order), if kept
 };
 
@@ -100,6 +115,7 @@ struct SolverReport {
   double max_pos_err = 0.0;  ///< m, over successes (0 if none)
   double max_rot_err = 0.0;  ///< rad, over successes
   int limit_violations = 0;  ///< answers outside the joint limits
+  int rejected_answers = 0;  ///< answers BenchOptions::accept_answer rejected (0 if unset)
   std::vector<SolveRecord> records;
 };
 
@@ -115,6 +131,8 @@ struct BenchReport {
   std::uint64_t seed = 0;
   std::vector<std::string> joint_names;    ///< chain DOF names, in chain order
   std::vector<Eigen::Isometry3d> targets;  ///< X_BT per trial
+  std::vector<Eigen::VectorXd> target_q;   ///< the chain values each target is the FK of
+  long target_draws = 0;                   ///< configurations drawn (> trials: some rejected)
   std::vector<SolverReport> results;
 };
 

@@ -799,6 +799,43 @@ Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const S
   return ParseGoalFile(*text, path, std::move(skeleton), with_dir);
 }
 
+Expected<std::vector<CollisionObstacle>> ParseObstacleFile(const std::string& json_text,
+                                                           const std::string& source_name,
+                                                           std::shared_ptr<const Skeleton> skeleton,
+                                                           const std::string& base_dir) {
+  using R = std::vector<CollisionObstacle>;
+  if (!skeleton) return Expected<R>::Error(source_name + ": no skeleton given");
+  return ReadJson<R>(json_text, source_name, [&](const JsonDocument& doc) {
+    const json& root = doc.root();
+    RequireObject(root, "");
+    CheckKeys(root, "", {"obstacles", "comment"});
+    const Problem p(skeleton);
+    GoalFileOptions options;
+    options.base_dir = base_dir;
+    const Context cx{*skeleton, p, &options};
+    const json& obs = Required(root, "", "obstacles");
+    if (!obs.is_array()) Fail("obstacles", "expected an array of obstacles");
+    R out;
+    for (size_t k = 0; k < obs.size(); ++k) {
+      out.push_back(ParseObstacle(cx, obs[k], Index("obstacles", k), static_cast<int>(k)));
+      for (size_t e = 0; e + 1 < out.size(); ++e) {
+        if (out[e].name == out.back().name) {
+          Fail(Sub(Index("obstacles", k), "name"), "duplicate obstacle name " + Quote(out[e].name));
+        }
+      }
+    }
+    return out;
+  });
+}
+
+Expected<std::vector<CollisionObstacle>> ReadObstacleFile(const std::string& path,
+                                                          std::shared_ptr<const Skeleton> skeleton) {
+  Expected<std::string> text = ReadJsonText(path);
+  if (!text.ok()) return Expected<std::vector<CollisionObstacle>>::Error(text.error());
+  return ParseObstacleFile(*text, path, std::move(skeleton),
+                           std::filesystem::path(path).parent_path().string());
+}
+
 std::vector<std::string> GoalFileGoalTypes() {
   std::vector<std::string> names;
   for (const GoalTypeEntry& e : kGoalTypes) names.push_back(e.name);

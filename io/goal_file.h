@@ -24,6 +24,7 @@
 #include "collision/allowed_pairs.h"
 #include "collision/collision_model.h"
 #include "common/expected.h"
+#include "objectives/collision_goal.h"
 #include "solver/problem.h"
 #include "solver/solve_result.h"
 #include "solver/solver_options.h"
@@ -58,6 +59,18 @@ Expected<GoalFile> ReadGoalFile(const std::string& path, std::shared_ptr<const S
 Expected<GoalFile> ParseGoalFile(const std::string& json_text, const std::string& source_name,
                                  std::shared_ptr<const Skeleton> skeleton,
                                  const GoalFileOptions& options);
+
+/// An obstacle file (`ikopt bench --collision --obstacles FILE.json`):
+///   {"obstacles": [<obstacle>, ...], "comment": ...}
+/// each <obstacle> exactly as in a "collision" goal's "obstacles" (docs/goals.md#collision);
+/// relative mesh files resolve against the file's folder. Errors name the file, line and field
+/// ("obst.json:3: obstacles[0].radius: ...").
+Expected<std::vector<CollisionObstacle>> ReadObstacleFile(const std::string& path,
+                                                          std::shared_ptr<const Skeleton> skeleton);
+Expected<std::vector<CollisionObstacle>> ParseObstacleFile(const std::string& json_text,
+                                                           const std::string& source_name,
+                                                           std::shared_ptr<const Skeleton> skeleton,
+                                                           const std::string& base_dir);
 
 /// The "type" names the goal-file reader knows, sorted (one per goal class of objectives/).
 std::vector<std::string> GoalFileGoalTypes();

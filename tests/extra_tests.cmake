@@ -137,12 +137,29 @@ if(TARGET ikopt_cli)
   ikopt_cli_test(cli.check_package_path_missing ARGS check|--model|@INPUT@ EXPECT_RC 1
     INPUT_TEXT "${_pkg_urdf}"
     STDERR_ONE_LINE "^ikopt: --model .*: link 'a': mesh 'package://panda/meshes/collision/link0.stl' not found.*\n$")
-  ikopt_cli_test(cli.bench_collision ARGS bench|--collision|--model|${_panda}|--trials|50|--json|${_cli_tmp}/bench_collision.json
+  ikopt_cli_test(cli.bench_collision_query ARGS bench|--collision-query|--model|${_panda}|--trials|50|--json|${_cli_tmp}/bench_collision.json
     STDOUT_REGEX "all pairs, narrow phase +42 +[0-9.]+ .*margin 0.01 m +42 +[0-9.]+"
     OUT_FILE ${_cli_tmp}/bench_collision.json
     OUT_REGEX "\"pairs\": 42.*\"per_pair_us\": [0-9.e+-]+")
-  ikopt_cli_test(cli.bench_collision_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
+  ikopt_cli_test(cli.bench_collision_query_default_model ARGS bench|--collision-query|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --model panda .*: no self pair to check.*\n$")
+  # The protocol on collision-free targets (bench/collision_protocol.h), judged by FCL: with the
+  # goal no answer collides; the JSON has both runs and the time ratio. Deterministic budget
+  # would hide the time cap; 50 targets keep it short.
+  set(_iiwa_prim ${IKOPT_MODELS_DIR}/iiwa14/iiwa14_primitive_collision.urdf)
+  ikopt_cli_test(cli.bench_collision_protocol_iiwa
+    ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|50|--quiet|--json|${_cli_tmp}/bench_collision_protocol.json
+    STDOUT_REGEX "collision protocol: .*N=50 collision-free targets.*judged by FCL.*default +collision goal +[0-9]+ +[0-9]+ +[0-9.]+ +0 .*default +without .*mean time ratio"
+    OUT_FILE ${_cli_tmp}/bench_collision_protocol.json
+    OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.01,.*\"with_goal\": \\[[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": 0,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": \\[[^}]*\"in_collision\": [0-9]+,.*\"mean_time_ratio\": [0-9.e+-]+")
+  ikopt_cli_test(cli.bench_collision_protocol_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --collision: needs --model FILE with <collision> elements.*\n$")
+  ikopt_cli_test(cli.bench_collision_protocol_bad_obstacle
+    ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|5|--obstacles|@INPUT@
+    EXPECT_RC 1 INPUT_TEXT [=[{"obstacles": [{"shape": "sphere", "radius": -0.1}]}]=]
+    STDERR_ONE_LINE "^ikopt: --obstacles .*bench_collision_protocol_bad_obstacle.input:1: obstacles\\[0\\].radius: .*\n$")
+  ikopt_cli_test(cli.bench_collision_both ARGS bench|--collision|--collision-query|--trials|5 EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --collision: give --collision or --collision-query, not both\n$")
   ikopt_cli_test(cli.check_default_model ARGS check STDOUT_REGEX "has no <collision> elements")
   ikopt_cli_test(cli.check_help ARGS check|--help
     STDOUT_REGEX "--package-path DIR.*--srdf FILE.*--pose FILE")

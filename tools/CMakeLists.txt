@@ -25,6 +25,14 @@ target_compile_options(ikopt_cli PRIVATE ${IKOPT_WARNINGS})
 # A command needing more (e.g. the bench harness) adds its library here:
 #   target_link_libraries(ikopt_cli PRIVATE <library>)
 target_link_libraries(ikopt_cli PRIVATE ikopt_bench)  # `ikopt bench` (bench/harness.h)
+# `ikopt bench --collision` (bench/collision_protocol.h): FCL judges the answers; optional.
+find_package(fcl QUIET)
+if(fcl_FOUND)
+  target_link_libraries(ikopt_cli PRIVATE ikopt_bench_collision)
+  target_compile_definitions(ikopt_cli PRIVATE IKOPT_HAVE_FCL=1)
+else()
+  message(STATUS "ikopt bench --collision: FCL not found (libfcl-dev): the protocol is disabled")
+endif()
 # `ikopt view`: the links' visual / collision geometry (urdfdom) and mesh triangles (assimp).
 target_link_libraries(ikopt_cli PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge
   assimp::assimp)

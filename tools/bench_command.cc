@@ -5,7 +5,11 @@
 //              [--csv FILE] [--svg FILE] [--dump FILE.csv] [--exclude a,b,...]
 //              [--markdown FILE] [--quiet]`
 // The TRAC-IK protocol, ikopt's solvers and KDL's side by side (bench/harness.h).
-// `ikopt bench --collision [--model FILE] [--trials N] [--seed S] [--json FILE]
+// `ikopt bench --collision --model FILE [--obstacles FILE.json] [--margin M] [--collision-level L]
+//              [--collision-weight W] [the protocol's options] [--package-path DIR]...`:
+//              the protocol on collision-free targets with the collision goal, judged by FCL
+//              (bench/collision_protocol.h), and the same targets without the goal.
+// `ikopt bench --collision-query [--model FILE] [--trials N] [--seed S] [--json FILE]
 //              [--package-path DIR]...`: instead, the time of the all-pairs self-distance query
 //              with gradients (objectives/collision_goal.h) over N random configurations.
 #include <algorithm>
@@ -19,6 +23,10 @@
 #include <vector>
 
 #include "bench/harness.h"
+#ifdef IKOPT_HAVE_FCL
+#include "bench/collision_protocol.h"
+#endif
+#include "io/goal_file.h"
 #include "objectives/collision_goal.h"
 #include "skeleton/kinematics.h"
 #include "tools/cli_support.h"
@@ -40,7 +48,13 @@ struct BenchArgs {
   std::string exclude;
   std::string json, csv, svg, dump, markdown;
   bool quiet = false;
-  bool collision = false;  // --collision: time the self-distance query instead
+  bool solvers_given = false;
+  bool collision = false;        // --collision: the protocol on collision-free targets
+  bool collision_query = false;  // --collision-query: time the self-distance query instead
+  std::string obstacles;         // --obstacles FILE.json
+  double margin = 0.01;          // --margin (m)
+  double collision_weight = 1.0;
+  int collision_level = 0;
   CollisionCliOptions collision_options;
 };
 
@@ -133,11 +147,70 @@ void RunCollisionBench(const BenchArgs& a) {
   }
 }
 
+bench::BenchOptions ToBenchOptions(const BenchArgs& a);
+
+// ---- --collision ----------------------------------------------------------------------------
+void RunCollisionProtocolCommand(const BenchArgs& a) {
+#ifndef IKOPT_HAVE_FCL
+  (void)a;
+  throw CommandError(
+      "--collision: this ikopt was built without FCL (libfcl-dev), which judges the answers; "
+      "--collision-query times the distance query without it");
+#else
+  if (a.model.path.empty()) {
+    throw CommandError("--collision: needs --model FILE with <collision> elements (the embedded "
+                       "model has none)");
+  }
+  const std::shared_ptr<const Skeleton> model = LoadModel(a.model);
+  const CollisionSetup setup = LoadCollision(a.model, *model, a.collision_options);
+  bench::CollisionBenchOptions o;
+  o.bench = ToBenchOptions(a);
+  if (!a.solvers_given) o.bench.solvers = {"default"};
+  o.bench.keep_answers = !a.dump.empty();
+  o.model = setup.model;
+  o.allowed = setup.allowed;
+  if (!a.obstacles.empty()) {
+    auto obs = ReadObstacleFile(a.obstacles, model);
+    if (!obs.ok()) throw CommandError("--obstacles " + OneLine(obs.error()));
+    o.obstacles = std::move(obs).value();
+  }
+  if (!std::isfinite(a.margin) || a.margin < 0.0) throw CommandError("--margin: must be >= 0");
+  o.margin = a.margin;
+  o.weight = a.collision_weight;
+  o.level = a.collision_level;
+  auto report = bench::RunCollisionProtocol(o, model, a.quiet ? nullptr : &std::cerr);
+  if (!report.ok()) throw CommandError(OneLine(report.error()));
+  std::cout << bench::ToTable(*report);
+  if (!a.json.empty()) WriteText(a.json, "--json", bench::ToJson(*report).dump(2) + "\n");
+  if (!a.dump.empty()) WriteText(a.dump, "--dump", bench::ToDumpCsv(report->with_goal));
+#endif
+}
+
 void RunBenchCommand(const BenchArgs& a) {
-  if (a.collision) {
+  if (a.collision && a.collision_query) {
+    throw CommandError("--collision: give --collision or --collision-query, not both");
+  }
+  if (a.collision_query) {
     RunCollisionBench(a);
     return;
   }
+  if (a.collision) {
+    RunCollisionProtocolCommand(a);
+    return;
+  }
+  bench::BenchOptions o = ToBenchOptions(a);
+  o.keep_answers = !a.dump.empty();
+  auto report = bench::RunBench(o, a.quiet ? nullptr : &std::cerr);
+  if (!report.ok()) throw CommandError(OneLine(report.error()));
+  std::cout << bench::ToTable(*report);
+  if (!a.json.empty()) WriteText(a.json, "--json", bench::ToJson(*report).dump(2) + "\n");
+  if (!a.csv.empty()) WriteText(a.csv, "--csv", bench::ToSummaryCsv(*report));
+  if (!a.svg.empty()) WriteText(a.svg, "--svg", bench::ToSvg(*report));
+  if (!a.dump.empty()) WriteText(a.dump, "--dump", bench::ToDumpCsv(*report));
+  if (!a.markdown.empty()) WriteText(a.markdown, "--markdown", bench::ToMarkdown(*report));
+}
+
+bench::BenchOptions ToBenchOptions(const BenchArgs& a) {
   bench::BenchOptions o;
   o.model_path = a.model.path;
   o.floating_base = a.model.floating_base;
@@ -159,15 +232,7 @@ void RunBenchCommand(const BenchArgs& a) {
   o.posture_weight = a.posture;
   if (!a.priorities.empty()) ParsePriorities(a.priorities, &o.priorities);
   o.seed = a.seed;
-  o.keep_answers = !a.dump.empty();
-  auto report = bench::RunBench(o, a.quiet ? nullptr : &std::cerr);
-  if (!report.ok()) throw CommandError(OneLine(report.error()));
-  std::cout << bench::ToTable(*report);
-  if (!a.json.empty()) WriteText(a.json, "--json", bench::ToJson(*report).dump(2) + "\n");
-  if (!a.csv.empty()) WriteText(a.csv, "--csv", bench::ToSummaryCsv(*report));
-  if (!a.svg.empty()) WriteText(a.svg, "--svg", bench::ToSvg(*report));
-  if (!a.dump.empty()) WriteText(a.dump, "--dump", bench::ToDumpCsv(*report));
-  if (!a.markdown.empty()) WriteText(a.markdown, "--markdown", bench::ToMarkdown(*report));
+  return o;
 }
 
 }  // namespace
@@ -210,10 +275,27 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--markdown", args->markdown, "write the summary as a Markdown table");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   cmd->add_flag("--collision", args->collision,
+                "the protocol on collision-free targets (FCL on the original meshes judges the "
+                "targets and the answers) with a collision goal in the problem; success = strict "
+                "AND collision-free; then the same targets without the goal (needs FCL)");
+  cmd->add_option("--obstacles", args->obstacles,
+                  "with --collision: obstacles, {\"obstacles\": [...]} as in a collision goal");
+  cmd->add_option("--margin", args->margin, "with --collision: the goal's margin, m")
+      ->capture_default_str();
+  cmd->add_option("--collision-level", args->collision_level,
+                  "with --collision: priority level of the collision goal (0: with the pose)")
+      ->capture_default_str();
+  cmd->add_option("--collision-weight", args->collision_weight,
+                  "with --collision: weight of the collision goal")
+      ->capture_default_str();
+  cmd->add_flag("--collision-query", args->collision_query,
                 "instead of solving: time the all-pairs self-distance query with gradients (the "
                 "collision goal) at --trials random configurations; --json writes the numbers");
   AddCollisionOptions(*cmd, &args->collision_options);
-  cmd->callback([args] { RunBenchCommand(*args); });
+  cmd->callback([args, cmd] {
+    args->solvers_given = cmd->count("--solvers") > 0;
+    RunBenchCommand(*args);
+  });
 }
 
 }  // namespace ikopt::cli
