@@ -927,6 +927,18 @@ std::string SolvedPoseJson(const Skeleton& skeleton, const SolveResult& result,
                            {"iterations", l.iterations}});
   }
   out["levels"] = levels;
+  if (result.collision) {
+    const CollisionReport& c = *result.collision;
+    auto vec = [&](const Eigen::Vector3d& v) { return ojson::array({num(v.x()), num(v.y()), num(v.z())}); };
+    out["collision"] = ojson{{"term", c.term},
+                             {"a", c.a},
+                             {"b", c.b},
+                             {"distance", num(c.distance)},
+                             {"margin", num(c.margin)},
+                             {"p_WA", vec(c.p_WA)},
+                             {"p_WB", vec(c.p_WB)},
+                             {"pairs", c.num_pairs}};
+  }
   if (result.solutions.size() > 1) {
     ojson sols = ojson::array();
     for (const Eigen::VectorXd& q : result.solutions) sols.push_back(joints(q));

@@ -92,6 +92,9 @@ Expected<Eigen::VectorXd> ReadJointValuesFile(const std::string& path, const Ske
 ///    "joints": {"<dof name>": value, ...}            (DOF order; rad or m)
 ///    "terms": [{"name", "type", "weight", "hard", "preference", "satisfied", "cost",
 ///               "position_error", "rotation_error", "other_error", "residual": [...]}, ...],
+///    "collision": {"term", "a", "b", "distance", "margin", "p_WA": [x, y, z],
+///                  "p_WB": [x, y, z], "pairs"}   (only with a collision goal: the closest pair,
+///                                                 SolveResult::collision; m, world frame)
 ///    "solutions": [{"<dof name>": value, ...}, ...]}   (only with several solutions)
 /// Non-finite numbers are written as null.
 std::string SolvedPoseJson(const Skeleton& skeleton, const SolveResult& result,

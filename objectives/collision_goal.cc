@@ -104,6 +104,26 @@ DistanceResult CollisionGoal::PairDistance(const Kinematics& kin, int i) const {
                            ObstaclePose(kin, p.obstacle));
 }
 
+double CollisionGoal::LowerBound(const Kinematics& kin, int i) const {
+  const CollisionPair& p = pairs_[i];
+  const LinkGeometry& ga = model_->link(p.a);
+  const Eigen::Vector3d c_a = kin.PointPosition(ga.frame, ga.p_LC);
+  if (p.b >= 0) {
+    const LinkGeometry& gb = model_->link(p.b);
+    return (kin.PointPosition(gb.frame, gb.p_LC) - c_a).norm() - ga.bounding_radius -
+           gb.bounding_radius;
+  }
+  const auto& o = options_.obstacles[p.obstacle];
+  if (o.shape.is_bounded()) {
+    const Eigen::Vector3d c_o =
+        o.link ? Eigen::Vector3d(kin.FramePose(*o.link) * obstacle_p_PC_[p.obstacle])
+               : obstacle_p_PC_[p.obstacle];
+    return (c_o - c_a).norm() - ga.bounding_radius - obstacle_radius_[p.obstacle];
+  }
+  const Eigen::Isometry3d X_WO = ObstaclePose(kin, p.obstacle);
+  return X_WO.linear().col(2).dot(c_a - X_WO.translation()) - ga.bounding_radius;
+}
+
 void CollisionGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                              Eigen::Ref<Eigen::MatrixXd>* J) const {
   const double m = options_.margin, b = options_.smoothing;
@@ -111,26 +131,8 @@ void CollisionGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> 
   for (int i = 0; i < num_residuals(); ++i) {
     const CollisionPair& p = pairs_[i];
     const LinkGeometry& ga = model_->link(p.a);
-    const Eigen::Vector3d c_a = kin.PointPosition(ga.frame, ga.p_LC);
     // Broad phase: bounding spheres (or sphere height over a half space) beyond m + b.
-    double lower_bound;
-    if (p.b >= 0) {
-      const LinkGeometry& gb = model_->link(p.b);
-      lower_bound = (kin.PointPosition(gb.frame, gb.p_LC) - c_a).norm() - ga.bounding_radius -
-                    gb.bounding_radius;
-    } else {
-      const auto& o = options_.obstacles[p.obstacle];
-      const Eigen::Isometry3d X_WO = ObstaclePose(kin, p.obstacle);
-      if (o.shape.is_bounded()) {
-        const Eigen::Vector3d c_o = o.link ? Eigen::Vector3d(kin.FramePose(*o.link) *
-                                                             obstacle_p_PC_[p.obstacle])
-                                           : obstacle_p_PC_[p.obstacle];
-        lower_bound = (c_o - c_a).norm() - ga.bounding_radius - obstacle_radius_[p.obstacle];
-      } else {
-        lower_bound = X_WO.linear().col(2).dot(c_a - X_WO.translation()) - ga.bounding_radius;
-      }
-    }
-    if (lower_bound >= reach) {
+    if (LowerBound(kin, i) >= reach) {
       r[i] = 0.0;
       continue;
     }
@@ -186,9 +188,13 @@ CollisionSummary CollisionGoal::Closest(const Kinematics& kin) const {
   CollisionSummary s;
   s.num_pairs = num_residuals();
   for (int i = 0; i < num_residuals(); ++i) {
-    const double d = PairDistance(kin, i).distance;
-    if (d < s.distance) {
-      s.distance = d;
+    if (s.pair >= 0 && LowerBound(kin, i) >= s.distance) continue;
+    const DistanceResult d = PairDistance(kin, i);
+    if (d.distance < s.distance || s.pair < 0) {
+      s.distance = d.distance;
+      s.p_WA = d.p_WA;
+      s.p_WB = d.p_WB;
+      s.pair = i;
       const CollisionPair& p = pairs_[i];
       s.a = model_->link(p.a).link;
       s.b = p.b >= 0 ? model_->link(p.b).link : options_.obstacles[p.obstacle].name;

@@ -70,6 +70,9 @@ struct CollisionPair {
 struct CollisionSummary {
   std::string a, b;  ///< names (link or obstacle)
   double distance = std::numeric_limits<double>::infinity();  ///< m, signed
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< witness on a, world, m
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< witness on b, world, m
+  int pair = -1;  ///< index of the pair (-1: no pair)
   int num_pairs = 0;
 };
 
@@ -95,7 +98,9 @@ class CollisionGoal final : public Objective {
   std::string PairName(int i) const;
   /// Signed distance of pair i at kin (narrow phase always; witnesses and normal).
   DistanceResult PairDistance(const Kinematics& kin, int i) const;
-  /// The closest checked pair at kin (all pairs, no broad-phase cut).
+  /// The closest checked pair at kin, exact: a pair whose bounding-sphere lower bound is not
+  /// below the best distance so far cannot be closer and skips the narrow phase (ties keep the
+  /// first pair in pair order, as a full scan would).
   CollisionSummary Closest(const Kinematics& kin) const;
 
   /// The hinge h and its derivative (exposed for tests).
@@ -103,6 +108,8 @@ class CollisionGoal final : public Objective {
 
  private:
   Eigen::Isometry3d ObstaclePose(const Kinematics& kin, int obstacle) const;
+  // A lower bound of pair i's signed distance from the bounding spheres (m).
+  double LowerBound(const Kinematics& kin, int i) const;
   std::shared_ptr<const CollisionModel> model_;
   CollisionGoalOptions options_;
   std::vector<CollisionPair> pairs_;

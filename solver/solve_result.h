@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,19 @@ struct LevelReport {
   int iterations = 0;     ///< refinement iterations spent on this level (level 0: the attempts')
 };
 
+/// The closest checked pair of the problem's collision goals (objectives/collision_goal.h) at
+/// the returned θ: the minimum signed distance over every pair of every collision term, found by
+/// the narrow phase (no broad-phase cut), with its witness points (p_WB − p_WA = distance · n).
+struct CollisionReport {
+  std::string term;   ///< the collision term's name
+  std::string a, b;   ///< link names, or link and obstacle name
+  double distance = 0.0;  ///< signed, m (negative: penetration depth)
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< witness on a, world frame, m
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< witness on b, world frame, m
+  double margin = 0.0;  ///< the term's margin, m
+  int num_pairs = 0;    ///< pairs checked by all collision terms together
+};
+
 struct [[nodiscard]] SolveResult {
   Eigen::VectorXd q;  ///< full configuration (num_dofs), within the bounds
   SolveStatus status = SolveStatus::kInvalidInput;
@@ -63,6 +77,9 @@ struct [[nodiscard]] SolveResult {
   double time_s = 0.0;
   /// With SolverOptions::num_solutions > 1: distinct converged solutions (q is the first).
   std::vector<Eigen::VectorXd> solutions;
+  /// Set when the problem has a collision goal and q is a full configuration; filled by the
+  /// solver driver (solver/solver.h) after the solve.
+  std::optional<CollisionReport> collision;
 
   bool converged() const { return status == SolveStatus::kConverged; }
 };

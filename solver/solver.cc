@@ -7,8 +7,11 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <random>
 
+#include "objectives/collision_goal.h"
+#include "skeleton/kinematics.h"
 #include "solver/backends.h"
 #include "solver/level_refinement.h"
 
@@ -72,6 +75,34 @@ Eigen::VectorXd RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x
   return x;
 }
 
+// SolveResult::collision: the closest pair over the problem's collision goals at r.q.
+void ReportCollision(const Problem& problem, SolveResult* r) {
+  std::optional<Kinematics> kin;
+  for (const Term& t : problem.terms()) {
+    const auto* goal = dynamic_cast<const CollisionGoal*>(t.objective.get());
+    if (!goal) continue;
+    if (!kin) {
+      if (r->q.size() != problem.skeleton().num_dofs() || !r->q.allFinite()) return;
+      kin.emplace(problem.skeleton());
+      kin->Update(r->q);
+    }
+    const CollisionSummary s = goal->Closest(*kin);
+    const int before = r->collision ? r->collision->num_pairs : 0;
+    if (s.pair >= 0 && (!r->collision || s.distance < r->collision->distance)) {
+      CollisionReport c;
+      c.term = t.name;
+      c.a = s.a;
+      c.b = s.b;
+      c.distance = s.distance;
+      c.p_WA = s.p_WA;
+      c.p_WB = s.p_WB;
+      c.margin = goal->options().margin;
+      r->collision = c;
+    }
+    if (r->collision) r->collision->num_pairs = before + s.num_pairs;
+  }
+}
+
 bool Constrained(const Problem& p) {
   if (!p.linear_constraints().empty()) return true;
   for (const Term& t : p.terms()) {
@@ -91,6 +122,7 @@ SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) 
   const auto t0 = Clock::now();
   SolveResult result;
   auto finish = [&](SolveResult&& r) {
+    if (r.status != SolveStatus::kInvalidInput) ReportCollision(problem, &r);
     r.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return std::move(r);
   };

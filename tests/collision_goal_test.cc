@@ -373,6 +373,28 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
   kin.Update(with.q);
   EXPECT_LT((kin.FramePosition(sk.GetFrame("panda_link8")) - target).norm(), 1e-5);
   RecordProperty("mesh_distance_with_goal_m", std::to_string(d_with));
+  // SolveResult::collision: the goal's closest pair at the answer, with consistent witnesses;
+  // the pose file carries it; a problem without a collision goal has none.
+  EXPECT_FALSE(without.collision.has_value());
+  ASSERT_TRUE(with.collision.has_value());
+  const CollisionReport& c = *with.collision;
+  EXPECT_EQ(c.term, "clear");
+  EXPECT_EQ(c.margin, margin);
+  EXPECT_EQ(c.num_pairs, 63);
+  EXPECT_GE(c.distance, margin - 1e-5);
+  EXPECT_NEAR((c.p_WB - c.p_WA).norm(), c.distance, 1e-9);
+  if (c.b == "table") {
+    EXPECT_LT(c.distance, d_with + 1e-9) << "hull distance exceeds the mesh distance";
+    EXPECT_NEAR(c.p_WB.z(), 0.2, 1e-9) << "witness on the table top";
+  }
+  std::printf("table demo: SolveResult::collision %s / %s at %.5f m\n", c.a.c_str(), c.b.c_str(),
+              c.distance);
+  const std::string pose = SolvedPoseJson(sk, with, "default");
+  EXPECT_NE(pose.find("\"collision\": {\n    \"term\": \"clear\",\n    \"a\": \"" + c.a +
+                      "\",\n    \"b\": \"" + c.b + "\""),
+            std::string::npos)
+      << pose;
+  EXPECT_EQ(SolvedPoseJson(sk, without, "default").find("\"collision\""), std::string::npos);
   std::printf("table demo: without the goal %s penetrates; with it the closest link (%s) is "
               "%.4f m from the table (FCL, original meshes); %d vs %d iterations\n",
               "a link", link.c_str(), d_with, without.iterations, with.iterations);
@@ -380,3 +402,47 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
 
 }  // namespace
 }  // namespace ikopt
+
+namespace {
+
+// Closest() skips pairs by their bounding spheres: it must equal the full scan exactly.
+TEST(CollisionGoal, ClosestEqualsTheFullScan) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "panda/meshes/collision/link0.stl");
+  const Loaded l = Load("panda/panda.urdf");
+  const Skeleton& sk = *l.skeleton;
+  CollisionGoalOptions o;
+  CollisionObstacle ball;
+  ball.name = "ball";
+  ball.shape = Shape::Sphere(0.1);
+  ball.X_PS.translation() = Eigen::Vector3d(0.4, 0.2, 0.5);
+  o.obstacles = {ball};
+  const CollisionGoal goal(sk, l.setup.model, l.setup.allowed, o);
+  std::mt19937_64 rng(7);
+  Kinematics kin(sk);
+  for (int t = 0; t < 50; ++t) {
+    Eigen::VectorXd q(sk.num_dofs());
+    for (int i = 0; i < q.size(); ++i) {
+      const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+      q[i] = sk.lower_limits()[i] + u * (sk.upper_limits()[i] - sk.lower_limits()[i]);
+    }
+    kin.Update(q);
+    int best = -1;
+    double d_best = 0.0;
+    for (int i = 0; i < goal.num_residuals(); ++i) {
+      const double d = goal.PairDistance(kin, i).distance;
+      if (best < 0 || d < d_best) {
+        best = i;
+        d_best = d;
+      }
+    }
+    const CollisionSummary s = goal.Closest(kin);
+    ASSERT_EQ(s.pair, best) << "trial " << t;
+    EXPECT_EQ(s.distance, d_best);
+    const DistanceResult d = goal.PairDistance(kin, best);
+    EXPECT_EQ(s.p_WA, d.p_WA);
+    EXPECT_EQ(s.p_WB, d.p_WB);
+    EXPECT_EQ(goal.PairName(best), s.a + " / " + s.b);
+  }
+}
+
+}  // namespace

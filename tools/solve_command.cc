@@ -116,19 +116,18 @@ bool GoalFileMentionsCollision(const std::string& path) {
   return ss.str().find("\"collision\"") != std::string::npos;
 }
 
-// The closest pair of every collision goal at the returned pose.
-void PrintCollisionSummaries(const Problem& problem, const SolveResult& result) {
-  if (result.q.size() != problem.skeleton().num_dofs()) return;
-  Kinematics kin(problem.skeleton());
-  kin.Update(result.q);
-  for (const auto& term : problem.terms()) {
-    const auto* goal = dynamic_cast<const CollisionGoal*>(term.objective.get());
-    if (!goal) continue;
-    const CollisionSummary s = goal->Closest(kin);
-    std::cout << "\ncollision '" << term.name << "': closest pair " << s.a << " / " << s.b << " at "
-              << FormatFixed(s.distance, 5) << " m (margin " << FormatNumber(goal->options().margin)
-              << " m, " << s.num_pairs << " pairs checked)\n";
-  }
+// The closest pair of the collision goals at the returned pose (SolveResult::collision).
+void PrintCollisionSummary(const SolveResult& result) {
+  if (!result.collision) return;
+  const CollisionReport& c = *result.collision;
+  auto point = [](const Eigen::Vector3d& p) {
+    return "(" + FormatFixed(p.x(), 4) + ", " + FormatFixed(p.y(), 4) + ", " +
+           FormatFixed(p.z(), 4) + ")";
+  };
+  std::cout << "\ncollision '" << c.term << "': closest pair " << c.a << " / " << c.b << " at "
+            << FormatFixed(c.distance, 5) << " m (margin " << FormatNumber(c.margin) << " m, "
+            << c.num_pairs << " pairs checked); witnesses " << point(c.p_WA) << " / "
+            << point(c.p_WB) << " m, world\n";
 }
 
 void RunSolve(const SolveOptions& opt) {
@@ -187,7 +186,7 @@ void RunSolve(const SolveOptions& opt) {
             << (opt.priorities.empty() ? "" : " (--priorities)") << '\n';
   const SolveResult result = solver->Solve(file.problem, file.options);
   PrintResult(sk, result);
-  PrintCollisionSummaries(file.problem, result);
+  PrintCollisionSummary(result);
 
   if (!opt.out_path.empty()) {
     Expected<bool> written = WriteSolvedPoseFile(opt.out_path, sk, result, solver_name);
