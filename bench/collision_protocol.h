@@ -41,10 +41,10 @@ struct CollisionBenchOptions {
   std::shared_ptr<const CollisionModel> model;  ///< bound to the skeleton of bench.model_path
   AllowedCollisionMatrix allowed;
   std::vector<CollisionObstacle> obstacles;
-  double margin = 0.01;      ///< m, of the goal
+  double margin = 0.0;       ///< m, of the goal (0 and level 1: the best measured)
   double smoothing = 0.005;  ///< m, band b of the goal's hinge
   double weight = 1.0;       ///< of the collision term
-  int level = 0;             ///< priority level of the collision term
+  int level = 1;             ///< priority level of the collision term
 };
 
 /// The collision-free, strict numbers of one solver of one run.

@@ -380,7 +380,10 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
   const CollisionReport& c = *with.collision;
   EXPECT_EQ(c.term, "clear");
   EXPECT_EQ(c.margin, margin);
-  EXPECT_EQ(c.num_pairs, 63);
+  CollisionGoalOptions co;
+  co.margin = margin;
+  co.obstacles = {table};
+  EXPECT_EQ(c.num_pairs, CollisionGoal(sk, l.setup.model, l.setup.allowed, co).num_residuals());
   EXPECT_GE(c.distance, margin - 1e-5);
   EXPECT_NEAR((c.p_WB - c.p_WA).norm(), c.distance, 1e-9);
   if (c.b == "table") {
@@ -403,6 +406,7 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
 }  // namespace
 }  // namespace ikopt
 
+namespace ikopt {
 namespace {
 
 // Closest() skips pairs by their bounding spheres: it must equal the full scan exactly.
@@ -446,3 +450,4 @@ TEST(CollisionGoal, ClosestEqualsTheFullScan) {
 }
 
 }  // namespace
+}  // namespace ikopt

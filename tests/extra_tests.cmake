@@ -143,15 +143,15 @@ if(TARGET ikopt_cli)
     OUT_REGEX "\"pairs\": 42.*\"per_pair_us\": [0-9.e+-]+")
   ikopt_cli_test(cli.bench_collision_query_default_model ARGS bench|--collision-query|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --model panda .*: no self pair to check.*\n$")
-  # The protocol on collision-free targets (bench/collision_protocol.h), judged by FCL: with the
-  # goal no answer collides; the JSON has both runs and the time ratio. Deterministic budget
-  # would hide the time cap; 50 targets keep it short.
+  # The protocol on collision-free targets (bench/collision_protocol.h), judged by FCL: the table
+  # and the JSON have both runs, the FCL counts and the time ratio. Not asserted: that no answer
+  # collides (failed solves can still collide, docs/benchmarks.md), nor rates (wall-clock cap).
   set(_iiwa_prim ${IKOPT_MODELS_DIR}/iiwa14/iiwa14_primitive_collision.urdf)
   ikopt_cli_test(cli.bench_collision_protocol_iiwa
     ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|50|--quiet|--json|${_cli_tmp}/bench_collision_protocol.json
-    STDOUT_REGEX "collision protocol: .*N=50 collision-free targets.*judged by FCL.*default +collision goal +[0-9]+ +[0-9]+ +[0-9.]+ +0 .*default +without .*mean time ratio"
+    STDOUT_REGEX "collision protocol: .*N=50 collision-free targets.*judged by FCL.*default +collision goal +[0-9]+ +[0-9]+ +[0-9.]+ +[0-9]+ .*default +without .*mean time ratio"
     OUT_FILE ${_cli_tmp}/bench_collision_protocol.json
-    OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.01,.*\"with_goal\": \\[[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": 0,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": \\[[^}]*\"in_collision\": [0-9]+,.*\"mean_time_ratio\": [0-9.e+-]+")
+    OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.0,.*\"level\": 1,.*\"with_goal\": .[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": [0-9]+,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": .[^}]*\"in_collision\": [1-9][0-9]*,.*\"mean_time_ratio\": [0-9.e+-]+")
   ikopt_cli_test(cli.bench_collision_protocol_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --collision: needs --model FILE with <collision> elements.*\n$")
   ikopt_cli_test(cli.bench_collision_protocol_bad_obstacle

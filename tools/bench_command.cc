@@ -52,9 +52,10 @@ struct BenchArgs {
   bool collision = false;        // --collision: the protocol on collision-free targets
   bool collision_query = false;  // --collision-query: time the self-distance query instead
   std::string obstacles;         // --obstacles FILE.json
-  double margin = 0.01;          // --margin (m)
+  // Defaults: the best of the measured settings (docs/benchmarks.md, collision-free targets).
+  double margin = 0.0;           // --margin (m)
   double collision_weight = 1.0;
-  int collision_level = 0;
+  int collision_level = 1;
   CollisionCliOptions collision_options;
 };
 
@@ -283,7 +284,8 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--margin", args->margin, "with --collision: the goal's margin, m")
       ->capture_default_str();
   cmd->add_option("--collision-level", args->collision_level,
-                  "with --collision: priority level of the collision goal (0: with the pose)")
+                  "with --collision: priority level of the collision goal (0: with the pose; 1: "
+                  "refined in the pose's null space)")
       ->capture_default_str();
   cmd->add_option("--collision-weight", args->collision_weight,
                   "with --collision: weight of the collision goal")
