@@ -137,17 +137,40 @@ if(TARGET ikopt_cli)
   ikopt_cli_test(cli.check_package_path_missing ARGS check|--model|@INPUT@ EXPECT_RC 1
     INPUT_TEXT "${_pkg_urdf}"
     STDERR_ONE_LINE "^ikopt: --model .*: link 'a': mesh 'package://panda/meshes/collision/link0.stl' not found.*\n$")
-  ikopt_cli_test(cli.bench_collision ARGS bench|--collision|--model|${_panda}|--trials|50|--json|${_cli_tmp}/bench_collision.json
+  ikopt_cli_test(cli.bench_collision_query ARGS bench|--collision-query|--model|${_panda}|--trials|50|--json|${_cli_tmp}/bench_collision.json
     STDOUT_REGEX "all pairs, narrow phase +42 +[0-9.]+ .*margin 0.01 m +42 +[0-9.]+"
     OUT_FILE ${_cli_tmp}/bench_collision.json
     OUT_REGEX "\"pairs\": 42.*\"per_pair_us\": [0-9.e+-]+")
-  ikopt_cli_test(cli.bench_collision_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
+  ikopt_cli_test(cli.bench_collision_query_default_model ARGS bench|--collision-query|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --model panda .*: no self pair to check.*\n$")
+  # The protocol on collision-free targets (bench/collision_protocol.h), judged by FCL: the table
+  # and the JSON have both runs, the FCL counts and the time ratio. Not asserted: that no answer
+  # collides (failed solves can still collide, docs/benchmarks.md), nor rates (wall-clock cap).
+  set(_iiwa_prim ${IKOPT_MODELS_DIR}/iiwa14/iiwa14_primitive_collision.urdf)
+  ikopt_cli_test(cli.bench_collision_protocol_iiwa
+    ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|50|--quiet|--json|${_cli_tmp}/bench_collision_protocol.json
+    STDOUT_REGEX "collision protocol: .*N=50 collision-free targets.*judged by FCL.*default +collision goal +[0-9]+ +[0-9]+ +[0-9.]+ +[0-9]+ .*default +without .*mean time ratio"
+    OUT_FILE ${_cli_tmp}/bench_collision_protocol.json
+    OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.0,.*\"level\": 1,.*\"with_goal\": .[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": [0-9]+,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": .[^}]*\"in_collision\": [1-9][0-9]*,.*\"mean_time_ratio\": [0-9.e+-]+")
+  ikopt_cli_test(cli.bench_collision_protocol_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --collision: needs --model FILE with <collision> elements.*\n$")
+  ikopt_cli_test(cli.bench_collision_protocol_bad_obstacle
+    ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|5|--obstacles|@INPUT@
+    EXPECT_RC 1 INPUT_TEXT [=[{"obstacles": [{"shape": "sphere", "radius": -0.1}]}]=]
+    STDERR_ONE_LINE "^ikopt: --obstacles .*bench_collision_protocol_bad_obstacle.input:1: obstacles\\[0\\].radius: .*\n$")
+  ikopt_cli_test(cli.bench_collision_both ARGS bench|--collision|--collision-query|--trials|5 EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --collision: give --collision or --collision-query, not both\n$")
   ikopt_cli_test(cli.check_default_model ARGS check STDOUT_REGEX "has no <collision> elements")
   ikopt_cli_test(cli.check_help ARGS check|--help
     STDOUT_REGEX "--package-path DIR.*--srdf FILE.*--pose FILE")
   ikopt_cli_test(cli.solve_panda_table ARGS solve|--model|${_panda}|--goals|data/goals/panda_table.json
     STDOUT_REGEX "status: +converged.*clear +collision .* yes\n.*collision 'clear': closest pair [a-z_0-9]+ / [a-z_0-9]+ at 0\\.0[1-9]")
+  # SolveResult::collision in the pose file: the closest pair, its distance and witnesses.
+  ikopt_cli_test(cli.solve_panda_table_pose_file
+    ARGS solve|--model|${_panda}|--goals|data/goals/panda_table.json|--out|${_cli_tmp}/panda_table_pose.json
+    STDOUT_REGEX "closest pair [a-z_0-9]+ / [a-z_0-9]+ at 0\\.0[1-9][0-9]* m .*witnesses \\("
+    OUT_FILE ${_cli_tmp}/panda_table_pose.json
+    OUT_REGEX "\"collision\": {\n +\"term\": \"clear\",\n +\"a\": \"[a-z_0-9]+\",\n +\"b\": \"[a-z_0-9]+\",\n +\"distance\": 0\\.0[1-9][0-9]*,\n +\"margin\": 0\\.01,\n +\"p_WA\": .*\"p_WB\": .*\"pairs\": 63")
   ikopt_cli_test(cli.solve_collision_without_geometry ARGS solve|--goals|data/goals/panda_table.json
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --goals data/goals/panda_table.json.*goals\\[1\\].*no collision geometry.*\n$")
   # A mesh that resolves nowhere: reported when a collision goal needs it, not otherwise.
