@@ -5,6 +5,9 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
 
 namespace ikopt {
 namespace {
@@ -92,8 +95,19 @@ Eigen::MatrixXd Block(const Eigen::MatrixXd& A, const std::vector<int>& F) {
   return out;
 }
 
+// Arms (≤ kSmall variables and rows) take the small paths: the null-space form on Eigen
+// matrices of at most N = kSmall rows and columns (stack storage), the range-space form and
+// the corrections on the hand-written kernels of namespace small.
+constexpr int kSmall = 16;
+
+template <int N>
+using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
+template <int N>
+using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+
 // Minimum-norm Gauss–Newton corrections −Mᵀ(MMᵀ + εI)⁻¹ h (over the columns of M), with
-// M Mᵀ factored once for any number of right-hand sides.
+// M Mᵀ factored once for any number of right-hand sides (Correction() below takes the small
+// kernels on arms).
 class MinimumNormSolver {
  public:
   explicit MinimumNormSolver(const Eigen::MatrixXd& M) : M_(M) {
@@ -112,10 +126,6 @@ class MinimumNormSolver {
   const Eigen::MatrixXd& M_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };
-
-Eigen::VectorXd Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h) {
-  return MinimumNormSolver(M).Correction(h);
-}
 
 // One step of the header on the free columns, by the null-space method. A rank-revealing QR
 // of Mᵀ (pivots below 1e-10 of the largest count as zero), Mᵀ P = [Q₁ Q₂] [R₁₁ R₁₂; 0 0], gives
@@ -154,17 +164,13 @@ bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag) {
   return true;
 }
 
-// The null-space form, on matrices of at most N rows and columns (N = Eigen::Dynamic: any
-// size). Arms (≤ kSmall variables and rows) run it on stack storage: no heap allocation in the
-// factorisations and products, which dominated its cost.
-constexpr int kSmall = 16;
-
+// The null-space form (see SmallMat for N).
 template <int N>
 Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bool use_c,
                    const Eigen::VectorXd& rl_in, const Eigen::VectorXd& h_in,
                    const Eigen::MatrixXd& M_in, double mu) {
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
-  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+  using Mat = SmallMat<N>;
+  using Vec = SmallVec<N>;
   const Mat Jl = Jl_in, M = M_in;
   const Vec rl = rl_in, h = h_in;
   Mat C;
@@ -230,8 +236,272 @@ Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bo
   return out;
 }
 
-// *range_space: whether the dense range-space form may be tried (it is switched off for the
-// rest of a refinement the first time it fails, so a problem it does not suit pays once).
+// The same step in range-space form (big problems; arms: small::RangeSpaceStep), with
+// H = J_lᵀJ_l (+ C) + μI when H is positive definite: one n × n Cholesky and p × p systems
+// instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the null-space
+// form's cost on 25–66 variables):
+//   δ_h = −Mᵀ(MMᵀ)⁻¹h,  g = J_lᵀ(r_l + J_l δ_h),  (M H⁻¹ Mᵀ) λ = −M H⁻¹ g,  Δ = −H⁻¹(g + Mᵀλ).
+// Equal to the null-space step when M has full row rank. Returns false (and leaves *out
+// alone) when H is not positive definite or M H⁻¹ Mᵀ is singular to 1e-10 of its largest
+// pivot (rank-deficient M): the caller then takes the null-space form. Rows of M that are zero
+// (a one-sided goal away from its bound) constrain nothing and are left out; their h must be
+// 0 too, or the correction could not reach them (then: false).
+bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bool use_c,
+                    const Eigen::VectorXd& rl_in, const Eigen::VectorXd& h_in,
+                    const Eigen::MatrixXd& M_in, double mu, Step* out) {
+  using Mat = Eigen::MatrixXd;
+  using Vec = Eigen::VectorXd;
+  const int nf = static_cast<int>(Jl_in.cols());
+  const int p = static_cast<int>(M_in.rows());
+  Mat H = Jl_in.transpose() * Jl_in;
+  if (use_c) H += C_in;
+  H.diagonal().array() += mu;
+  Eigen::LLT<Mat> llt(H);
+  if (llt.info() != Eigen::Success) return false;
+  int q = 0;
+  std::vector<int> row_of(p);
+  for (int i = 0; i < p; ++i) {
+    if (M_in.row(i).squaredNorm() > 0.0) {
+      row_of[q++] = i;
+    } else if (h_in[i] != 0.0) {
+      return false;
+    }
+  }
+  if (q == 0) return false;
+  Mat Mq(q, nf);
+  Vec hq(q);
+  for (int a = 0; a < q; ++a) {
+    Mq.row(a) = M_in.row(row_of[a]);
+    hq[a] = h_in[row_of[a]];
+  }
+  const MinimumNormSolver mm(Mq);
+  const Vec dh = mm.Correction(hq);
+  const Vec rl = rl_in;
+  const Vec g = Jl_in.transpose() * (rl + Jl_in * dh);
+  const Mat Y = llt.solve(Mq.transpose());  // H⁻¹ Mᵀ
+  const Mat S = Mq * Y;
+  Eigen::LDLT<Mat> ldlt(S);
+  const Vec Hg = llt.solve(g);
+  const double smax = S.diagonal().cwiseAbs().maxCoeff();
+  const double smin = ldlt.vectorD().cwiseAbs().minCoeff();
+  if (ldlt.info() != Eigen::Success || !(smax > 0.0) || !(smin > 1e-10 * smax)) return false;
+  const Vec lq = -ldlt.solve(Mq * Hg);
+  Step st;
+  st.delta = dh - Hg - Y * lq;
+  st.lambda = Eigen::VectorXd::Zero(p);
+  for (int a = 0; a < q; ++a) st.lambda[row_of[a]] = lq[a];
+  st.projected_gradient = (g + mm.Correction(Mq * g)).cwiseAbs().maxCoeff();
+  st.ok = st.delta.allFinite() && st.lambda.allFinite();
+  if (!st.ok) return false;
+  *out = std::move(st);
+  return true;
+}
+
+// Small dense kernels for the arm path (n ≤ kSmall): the range-space step and the minimum-norm
+// correction. Written out because Eigen, at sizes known only at run time, sends 7 × 7 products
+// and triangular solves with matrix right-hand sides through its blocked GEMM / TRSM code (with
+// a heap workspace), which costs several times the arithmetic at these sizes (callgrind, the
+// Panda bench with a level-1 posture: 19 600 instructions per step with Eigen's LLT, LDLT and
+// products, as many as the null-space QR). Row-major arrays, so that every inner loop is a dot
+// product of two contiguous rows.
+namespace small {
+
+using Square = double[kSmall][kSmall];
+
+inline double Dot(const double* a, const double* b, int n) {
+  double s = 0.0;
+  for (int k = 0; k < n; ++k) s += a[k] * b[k];
+  return s;
+}
+
+// A = L Lᵀ in place on the lower triangle of the leading n × n block. False unless every pivot
+// L_ii² is positive and finite; *dmin, *dmax: the smallest and largest pivot.
+bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
+  *dmin = std::numeric_limits<double>::infinity();
+  *dmax = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double d = L[j][j] - Dot(L[j], L[j], j);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    *dmin = std::min(*dmin, d);
+    *dmax = std::max(*dmax, d);
+    const double ljj = std::sqrt(d);
+    L[j][j] = ljj;
+    for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) / ljj;
+  }
+  return true;
+}
+
+// v ← L⁻¹ v and v ← L⁻ᵀ v (L from Cholesky), and v ← (L Lᵀ)⁻¹ v.
+void ForwardSolve(const Square& L, int n, double* v) {
+  for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) / L[i][i];
+}
+void BackSolve(const Square& L, int n, double* v) {
+  for (int i = n - 1; i >= 0; --i) {
+    double x = v[i];
+    for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
+    v[i] = x / L[i][i];
+  }
+}
+void CholeskySolve(const Square& L, int n, double* v) {
+  ForwardSolve(L, n, v);
+  BackSolve(L, n, v);
+}
+
+// The Gram matrix of the q rows of A (n columns) plus ε I, ε = 1e-14 max(1, max diagonal)
+// (as MinimumNormSolver), factored. False if a pivot vanished in rounding.
+bool FactorRowGram(const Square& A, int q, int n, Square& G) {
+  double gmax = 1.0;
+  for (int i = 0; i < q; ++i) {
+    for (int j = 0; j <= i; ++j) G[i][j] = Dot(A[i], A[j], n);
+    gmax = std::max(gmax, G[i][i]);
+  }
+  for (int i = 0; i < q; ++i) G[i][i] += 1e-14 * gmax;
+  double dmin, dmax;
+  return Cholesky(G, q, &dmin, &dmax);
+}
+
+// out = −Aᵀ (A Aᵀ + εI)⁻¹ b (A: q rows of n, G: FactorRowGram of A), b of size q.
+void MinimumNorm(const Square& A, const Square& G, int q, int n, const double* b, double* out) {
+  double t[kSmall];
+  std::copy(b, b + q, t);
+  CholeskySolve(G, q, t);
+  std::fill(out, out + n, 0.0);
+  for (int a = 0; a < q; ++a) {
+    for (int i = 0; i < n; ++i) out[i] -= t[a] * A[a][i];
+  }
+}
+
+// Rows of M as a row-major array.
+void CopyRows(const Eigen::MatrixXd& M, const int* rows, int q, Square& A) {
+  for (int a = 0; a < q; ++a) {
+    for (int i = 0; i < M.cols(); ++i) A[a][i] = M(rows[a], i);
+  }
+}
+
+// The range-space step of RangeSpaceStep (below) on n ≤ kSmall variables and p ≤ kSmall held
+// rows, with the same results and the same refusals. An H that is not positive definite (the
+// learnt curvature C is indefinite) is tried again as H + ρ MᵀM, ρ = 10², 10⁴, 10⁶ times
+// max diag H / max diag MᵀM: on the null space of M, where the step lives, the added term is
+// zero, so Δ and λ are the same (MΔ = 0 removes it from the step's conditions), and H + ρMᵀM
+// is positive definite for ρ large enough when ZᵀHZ is.
+bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+                    const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
+                    double mu, Step* out) {
+  const int nf = static_cast<int>(Jl.cols()), ml = static_cast<int>(Jl.rows());
+  const int p = static_cast<int>(M.rows());
+  int rows[kSmall];
+  int q = 0;
+  for (int i = 0; i < p; ++i) {
+    if (M.row(i).squaredNorm() > 0.0) {
+      rows[q++] = i;
+    } else if (h[i] != 0.0) {
+      return false;
+    }
+  }
+  if (q == 0) return false;
+  Square Mq, LA, L, W, LS;
+  CopyRows(M, rows, q, Mq);
+  // H = J_lᵀJ_l (+ C) + μI (+ ρ MᵀM), lower triangle; columns of J_l and M are contiguous.
+  double H0[kSmall][kSmall];
+  double hmax = 0.0, mmax = 0.0;
+  for (int i = 0; i < nf; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      H0[i][j] = Dot(Jl.col(i).data(), Jl.col(j).data(), ml) + (use_c ? C(i, j) : 0.0);
+    }
+    H0[i][i] += mu;
+    hmax = std::max(hmax, std::abs(H0[i][i]));
+    mmax = std::max(mmax, M.col(i).squaredNorm());
+  }
+  double dmin, dmax;
+  bool factored = false;
+  for (int attempt = 0; attempt < 4 && !factored; ++attempt) {
+    const double rho = attempt == 0 ? 0.0 : std::pow(100.0, attempt) * hmax / mmax;
+    if (attempt > 0 && !(std::isfinite(rho) && rho > 0.0)) break;
+    for (int i = 0; i < nf; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        L[i][j] = H0[i][j];
+        if (rho > 0.0) L[i][j] += rho * Dot(M.col(i).data(), M.col(j).data(), p);
+      }
+    }
+    factored = Cholesky(L, nf, &dmin, &dmax);
+  }
+  if (!factored) return false;
+  if (!FactorRowGram(Mq, q, nf, LA)) return false;
+  // δ_h = −Mqᵀ A⁻¹ h_q;  g = J_lᵀ(r_l + J_l δ_h).
+  double hq[kSmall], dh[kSmall], g[kSmall], res[kSmall];
+  for (int a = 0; a < q; ++a) hq[a] = h[rows[a]];
+  MinimumNorm(Mq, LA, q, nf, hq, dh);
+  for (int k = 0; k < ml; ++k) {
+    double v = rl[k];
+    for (int i = 0; i < nf; ++i) v += Jl(k, i) * dh[i];
+    res[k] = v;
+  }
+  for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
+  // W = L⁻¹ Mqᵀ (row a of W here: column a, L⁻¹ of row a of Mq);  S = Wᵀ W = Mq H⁻¹ Mqᵀ.
+  for (int a = 0; a < q; ++a) {
+    std::copy(Mq[a], Mq[a] + nf, W[a]);
+    ForwardSolve(L, nf, W[a]);
+  }
+  double smax = 0.0;
+  for (int a = 0; a < q; ++a) {
+    for (int b = 0; b <= a; ++b) LS[a][b] = Dot(W[a], W[b], nf);
+    smax = std::max(smax, LS[a][a]);
+  }
+  if (!Cholesky(LS, q, &dmin, &dmax) || !(dmin > 1e-10 * smax)) return false;
+  // u = L⁻¹ g;  λ = −S⁻¹ Wᵀ u;  Δ = δ_h − L⁻ᵀ(u + W λ).
+  double u[kSmall], lq[kSmall], z[kSmall];
+  std::copy(g, g + nf, u);
+  ForwardSolve(L, nf, u);
+  for (int a = 0; a < q; ++a) lq[a] = Dot(W[a], u, nf);
+  CholeskySolve(LS, q, lq);
+  std::copy(u, u + nf, z);
+  for (int a = 0; a < q; ++a) {
+    lq[a] = -lq[a];
+    for (int i = 0; i < nf; ++i) z[i] += lq[a] * W[a][i];
+  }
+  BackSolve(L, nf, z);
+  Step st;
+  st.delta.resize(nf);
+  for (int i = 0; i < nf; ++i) st.delta[i] = dh[i] - z[i];
+  st.lambda = Eigen::VectorXd::Zero(p);
+  for (int a = 0; a < q; ++a) st.lambda[rows[a]] = lq[a];
+  // The gradient projected on the null space of Mq: g − Mqᵀ A⁻¹ Mq g.
+  double mg[kSmall], pg[kSmall];
+  for (int a = 0; a < q; ++a) mg[a] = Dot(Mq[a], g, nf);
+  MinimumNorm(Mq, LA, q, nf, mg, pg);
+  double pg_max = 0.0;
+  for (int i = 0; i < nf; ++i) pg_max = std::max(pg_max, std::abs(g[i] + pg[i]));
+  st.projected_gradient = pg_max;
+  st.ok = st.delta.allFinite() && st.lambda.allFinite();
+  if (!st.ok) return false;
+  *out = std::move(st);
+  return true;
+}
+
+}  // namespace small
+
+// −Mᵀ(MMᵀ + εI)⁻¹ h, ε = 1e-14 max(1, max diag MMᵀ): on arms by the small kernels (a Cholesky
+// of the Gram matrix; should a pivot vanish in rounding, the pivoting LDLT below takes over).
+Eigen::VectorXd Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h) {
+  const int q = static_cast<int>(M.rows()), n = static_cast<int>(M.cols());
+  if (q <= kSmall && n <= kSmall) {
+    if (q == 0) return Eigen::VectorXd::Zero(n);
+    int rows[kSmall];
+    for (int a = 0; a < q; ++a) rows[a] = a;
+    small::Square A, G;
+    small::CopyRows(M, rows, q, A);
+    if (small::FactorRowGram(A, q, n, G)) {
+      Eigen::VectorXd out(n);
+      small::MinimumNorm(A, G, q, n, h.data(), out.data());
+      return out;
+    }
+  }
+  return MinimumNormSolver(M).Correction(h);
+}
+
+// *range_space: whether the dense range-space form may be tried on a big problem (it is
+// switched off for the rest of a refinement the first time it fails, so a problem it does not
+// suit pays once; on arms a failed try costs little and is made every time).
 Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
                const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
                double mu, bool* range_space) {
@@ -263,57 +533,11 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     return out;
   }
   if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {
+    if (p > 0 && p < nf && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, &out)) return out;
     return NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
   }
   if (*range_space && p > 0 && p < nf) {
-    // Bigger problems (whole bodies): the same step in range-space form with the dense
-    // H = J_lᵀJ_l (+ C) + μI when H is positive definite — one n × n Cholesky and a p × p
-    // system instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the
-    // null-space form's cost on 25–66 variables). Equal to the null-space step when M has full
-    // row rank; a singular H or M falls through to the null-space form.
-    Eigen::MatrixXd H = Jl.transpose() * Jl;
-    if (use_c) H += C;
-    H.diagonal().array() += mu;
-    Eigen::LLT<Eigen::MatrixXd> llt(H);
-    // Rows of M that are zero (a one-sided goal away from its bound) constrain nothing: they
-    // are left out (their h is 0 too, or the correction could not reach them anyway).
-    std::vector<int> rows;
-    bool zero_rows_hold = true;
-    for (int i = 0; i < p; ++i) {
-      if (M.row(i).squaredNorm() > 0.0) {
-        rows.push_back(i);
-      } else if (h[i] != 0.0) {
-        zero_rows_hold = false;
-      }
-    }
-    const int q = static_cast<int>(rows.size());
-    if (llt.info() == Eigen::Success && zero_rows_hold && q > 0) {
-      Eigen::MatrixXd Mq(q, nf);
-      Eigen::VectorXd hq(q);
-      for (int a = 0; a < q; ++a) {
-        Mq.row(a) = M.row(rows[a]);
-        hq[a] = h[rows[a]];
-      }
-      const MinimumNormSolver mm(Mq);
-      const Eigen::VectorXd dh = mm.Correction(hq);
-      const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
-      const Eigen::MatrixXd Y = llt.solve(Mq.transpose());  // H⁻¹ Mᵀ
-      const Eigen::MatrixXd S = Mq * Y;
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-      const Eigen::VectorXd Hg = llt.solve(g);
-      const double smax = S.diagonal().cwiseAbs().maxCoeff();
-      const double smin = ldlt.vectorD().cwiseAbs().minCoeff();
-      if (ldlt.info() == Eigen::Success && smax > 0.0 && smin > 1e-10 * smax) {
-        const Eigen::VectorXd lq = -ldlt.solve(Mq * Hg);
-        out.delta = dh - Hg - Y * lq;
-        out.lambda = Eigen::VectorXd::Zero(p);
-        for (int a = 0; a < q; ++a) out.lambda[rows[a]] = lq[a];
-        out.projected_gradient = (g + mm.Correction(Mq * g)).cwiseAbs().maxCoeff();
-        out.ok = out.delta.allFinite() && out.lambda.allFinite();
-        if (out.ok) return out;
-      }
-    }
-    out = Step();
+    if (RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, &out)) return out;
     *range_space = false;
   }
   return NullSpaceStep<Eigen::Dynamic>(Jl, C, use_c, rl, h, M, mu);
