@@ -236,6 +236,21 @@ Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bo
   return out;
 }
 
+// The rows of M that constrain the step (not zero: a zero row is a one-sided goal away from its
+// bound) into rows[0 … q−1]; returns q, or −1 if a zero row has h ≠ 0 (the correction could
+// not reach it). rows holds at least M.rows() entries.
+int ConstrainingRows(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, int* rows) {
+  int q = 0;
+  for (int i = 0; i < M.rows(); ++i) {
+    if (M.row(i).squaredNorm() > 0.0) {
+      rows[q++] = i;
+    } else if (h[i] != 0.0) {
+      return -1;
+    }
+  }
+  return q;
+}
+
 // The same step in range-space form (big problems; arms: small::RangeSpaceStep), with
 // H = J_lᵀJ_l (+ C) + μI when H is positive definite: one n × n Cholesky and p × p systems
 // instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the null-space
@@ -258,16 +273,9 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, b
   H.diagonal().array() += mu;
   Eigen::LLT<Mat> llt(H);
   if (llt.info() != Eigen::Success) return false;
-  int q = 0;
   std::vector<int> row_of(p);
-  for (int i = 0; i < p; ++i) {
-    if (M_in.row(i).squaredNorm() > 0.0) {
-      row_of[q++] = i;
-    } else if (h_in[i] != 0.0) {
-      return false;
-    }
-  }
-  if (q == 0) return false;
+  const int q = ConstrainingRows(M_in, h_in, row_of.data());
+  if (q <= 0) return false;
   Mat Mq(q, nf);
   Vec hq(q);
   for (int a = 0; a < q; ++a) {
@@ -390,15 +398,8 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   const int nf = static_cast<int>(Jl.cols()), ml = static_cast<int>(Jl.rows());
   const int p = static_cast<int>(M.rows());
   int rows[kSmall];
-  int q = 0;
-  for (int i = 0; i < p; ++i) {
-    if (M.row(i).squaredNorm() > 0.0) {
-      rows[q++] = i;
-    } else if (h[i] != 0.0) {
-      return false;
-    }
-  }
-  if (q == 0) return false;
+  const int q = ConstrainingRows(M, h, rows);
+  if (q <= 0) return false;
   Square Mq, LA, L, W, LS;
   CopyRows(M, rows, q, Mq);
   // H = J_lᵀJ_l (+ C) + μI (+ ρ MᵀM), lower triangle; columns of J_l and M are contiguous.
