@@ -74,7 +74,7 @@ target_compile_options(objectives_benchmark PRIVATE ${IKOPT_WARNINGS})
 # Solvers: one Panda pose solve per backend from a near seed, the mid-limit seed and an
 # already-solved seed; one local attempt of lm, ceres and (experiment) ceres::TinySolver.
 # Ceres is linked for the TinySolver header only (the library keeps Ceres private).
-add_executable(solver_benchmark solver_benchmark.cc)
+add_executable(solver_benchmark solver_benchmark.cc allocation_counter.cc)
 target_link_libraries(solver_benchmark PRIVATE ikopt::ikopt benchmark::benchmark Ceres::ceres)
 target_compile_definitions(solver_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(solver_benchmark PRIVATE ${IKOPT_WARNINGS})

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/allocation_counter.h"
 #include "io/urdf_loader.h"
 #include "objectives/pose_goal.h"
 #include "solver/backends.h"
@@ -98,14 +99,26 @@ const std::vector<Problem>& Problems(Set set) {
   return out;
 }
 
-void BM_Solve(benchmark::State& state, Set set, const std::string& solver_name) {
+// reuse: Solver::Solve(problem, options, &result) into one SolveResult (BM_SolveInto), else the
+// by-value Solve (a fresh SolveResult per call). `allocs`: heap allocations per solve.
+void BM_Solve(benchmark::State& state, Set set, const std::string& solver_name,
+              bool reuse = false) {
   const std::vector<Problem>& problems = Problems(set);
   auto solver = MakeSolver(solver_name);
   const SolverOptions options;
   size_t i = 0;
   int64_t solved = 0, solves = 0, restarts = 0;
+  SolveResult r;
+  if (reuse) {  // one pass sizes the buffers (the steady state starts after it)
+    for (const Problem& p : problems) solver->Solve(p, options, &r);
+  }
+  const int64_t allocations_before = AllocationCount();
   for (auto _ : state) {
-    SolveResult r = solver->Solve(problems[i], options);
+    if (reuse) {
+      solver->Solve(problems[i], options, &r);
+    } else {
+      r = solver->Solve(problems[i], options);
+    }
     benchmark::DoNotOptimize(r.q.data());
     solved += r.converged();
     restarts += r.restarts;
@@ -114,6 +127,8 @@ void BM_Solve(benchmark::State& state, Set set, const std::string& solver_name) 
   }
   state.counters["success_rate"] = static_cast<double>(solved) / static_cast<double>(solves);
   state.counters["restarts"] = static_cast<double>(restarts) / static_cast<double>(solves);
+  state.counters["allocs"] =
+      static_cast<double>(AllocationCount() - allocations_before) / static_cast<double>(solves);
 }
 
 // ceres::TinySolver over the same stacked residual (fixed 6 × 7: its best case). No bounds.
@@ -218,6 +233,14 @@ void RegisterAll() {
                                    })
           ->Unit(benchmark::kMicrosecond);
     }
+  }
+  const std::pair<Set, const char*> all_sets[] = {
+      {Set::kNear, "near"}, {Set::kMid, "mid"}, {Set::kAt, "at"}};
+  for (const auto& [set, set_name] : all_sets) {
+    benchmark::RegisterBenchmark(
+        (std::string("BM_SolveInto/") + set_name + "/default").c_str(),
+        [set = set](benchmark::State& st) { BM_Solve(st, set, "default", true); })
+        ->Unit(benchmark::kMicrosecond);
   }
   for (const char* solver : {"lm", "ceres", "nlopt"}) {
     benchmark::RegisterBenchmark(

@@ -54,7 +54,8 @@ void Kinematics::SetActiveFrames(const std::vector<FrameId>& frames) {
     for (int s = 0; s < n; ++s) active_.push_back(s);
     return;
   }
-  std::vector<char> need(n, 0);
+  std::vector<char>& need = need_;
+  need.assign(n, 0);
   for (FrameId f : frames) {
     for (int s = skeleton_->frame(f).segment; s >= 0 && !need[s]; s = skeleton_->segment(s).parent) {
       need[s] = 1;

@@ -101,6 +101,7 @@ class Kinematics {
   };
   std::vector<SegmentShape> shape_;
   std::vector<int> active_;  // segments Update() computes, ascending (pre-order)
+  std::vector<char> need_;   // scratch of SetActiveFrames (kept: no allocation when reset)
   // Centre-of-mass sums per segment subtree (computed lazily, invalidated by Update()).
   mutable bool mass_sums_valid_ = false;
   mutable std::vector<Eigen::Vector3d> subtree_mc_;  // Σ m_k c_k over subtree

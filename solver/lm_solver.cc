@@ -37,6 +37,16 @@ std::string LmSolver::Unsupported(const ProblemEvaluator& ev) const {
 LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
                                 const LocalBudget& budget) {
   LocalOutcome out;
+  MinimizeInto(ev, x0, budget, &out);
+  return out;
+}
+
+void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
+                            const LocalBudget& budget, LocalOutcome* out_ptr) {
+  LocalOutcome& out = *out_ptr;
+  out.stop = LocalOutcome::Stop::kStationary;
+  out.iterations = 0;
+  out.message.clear();
   const int k = ev.num_variables();
   const Eigen::VectorXd& lo = ev.lower();
   const Eigen::VectorXd& hi = ev.upper();
@@ -50,11 +60,11 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   if (!ev.Evaluate(x_, &r_, &J_)) {
     out.stop = LocalOutcome::Stop::kNumerical;
     out.message = "lm: non-finite residual or Jacobian at the start point";
-    return out;
+    return;
   }
   if (k == 0 || ev.GoalsMet(r_)) {
     out.stop = k == 0 ? LocalOutcome::Stop::kStationary : LocalOutcome::Stop::kGoalsMet;
-    return out;
+    return;
   }
   double cost = 0.5 * r_.squaredNorm();
   double max_diag = 0.0;
@@ -68,12 +78,17 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   std::vector<int>& free_idx = free_idx_;
   free_idx.reserve(k);
   const int m = static_cast<int>(r_.size());
+  // Buffers of the step's maps (below), grown only: sizes for any free set of this problem.
+  const Eigen::Index n_sys = std::max(k, m);
+  if (A_.size() < n_sys * n_sys) A_.resize(n_sys * n_sys);
+  if (delta_.size() < k) delta_.resize(k);
+  if (JF_.size() < static_cast<Eigen::Index>(m) * k) JF_.resize(static_cast<Eigen::Index>(m) * k);
   for (int it = 0; it < budget.max_iterations; ++it) {
     out.iterations = it + 1;
     if (budget.TimeUp()) {
       out.stop = LocalOutcome::Stop::kTime;
       out.x = x_;
-      return out;
+      return;
     }
     // Active set and projected gradient.
     free_idx.clear();
@@ -93,34 +108,39 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // Step on the free variables: δ_F = −(J_Fᵀ J_F + μ I)⁻¹ J_Fᵀ r. With fewer residuals than
     // free variables the identical step is δ_F = −J_Fᵀ (J_F J_Fᵀ + μ I)⁻¹ r, an m × m system:
     // big skeletons with a few effector goals never form a k × k matrix.
+    // The free set changes size from one iteration to the next: the system matrix, the step
+    // and J_F are compact (column-major, leading dimension = their size, as a fresh matrix
+    // would be) maps over buffers sized for the largest case, factorised in place, so a new
+    // size allocates nothing.
     const int nf = static_cast<int>(free_idx.size());
-    delta_.resize(nf);
+    Eigen::Map<Eigen::VectorXd> delta(delta_.data(), nf);
     bool factored;
     if (2 * m < nf) {  // clearly fewer residuals: the m × m form
-      JF_.resize(m, nf);
-      for (int a = 0; a < nf; ++a) JF_.col(a) = J_.col(free_idx[a]);
-      A_.resize(m, m);
-      A_.triangularView<Eigen::Lower>() = JF_ * JF_.transpose();
-      A_.diagonal().array() += mu;
-      llt_.compute(A_);
-      factored = llt_.info() == Eigen::Success;
+      Eigen::Map<Eigen::MatrixXd> JF(JF_.data(), m, nf);
+      for (int a = 0; a < nf; ++a) JF.col(a) = J_.col(free_idx[a]);
+      Eigen::Map<Eigen::MatrixXd> A(A_.data(), m, m);
+      A.triangularView<Eigen::Lower>() = JF * JF.transpose();
+      A.diagonal().array() += mu;
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(A);
+      factored = llt.info() == Eigen::Success;
       if (factored) {
-        y_ = llt_.solve(r_);
-        delta_.noalias() = -JF_.transpose() * y_;
+        y_ = r_;
+        llt.solveInPlace(y_);
+        delta.noalias() = -JF.transpose() * y_;
       }
     } else {
-      A_.resize(nf, nf);
+      Eigen::Map<Eigen::MatrixXd> A(A_.data(), nf, nf);
       for (int a = 0; a < nf; ++a) {
         const auto ca = J_.col(free_idx[a]);
-        for (int b = 0; b <= a; ++b) A_(a, b) = ca.dot(J_.col(free_idx[b]));
-        A_(a, a) += mu;
-        delta_[a] = -g_[free_idx[a]];
+        for (int b = 0; b <= a; ++b) A(a, b) = ca.dot(J_.col(free_idx[b]));
+        A(a, a) += mu;
+        delta[a] = -g_[free_idx[a]];
       }
-      llt_.compute(A_);  // reads the lower triangle
-      factored = llt_.info() == Eigen::Success;
-      if (factored) llt_.solveInPlace(delta_);
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(A);  // in place; reads the lower triangle
+      factored = llt.info() == Eigen::Success;
+      if (factored) llt.solveInPlace(delta);
     }
-    if (!factored || !delta_.allFinite()) {
+    if (!factored || !delta.allFinite()) {
       mu *= nu;
       nu *= 2.0;
       continue;
@@ -128,7 +148,7 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     x_try_ = x_;
     for (int a = 0; a < nf; ++a) {
       const int i = free_idx[a];
-      x_try_[i] = std::min(hi[i], std::max(lo[i], x_[i] + delta_[a]));
+      x_try_[i] = std::min(hi[i], std::max(lo[i], x_[i] + delta[a]));
     }
     d_ = x_try_ - x_;
     const double dn = d_.norm();
@@ -158,7 +178,7 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       if (ev.GoalsMet(r_)) {
         out.stop = LocalOutcome::Stop::kGoalsMet;
         out.x = x_;
-        return out;
+        return;
       }
       Gradient(J_, r_, &g_, &max_diag);
       const double t = 2.0 * rho - 1.0;
@@ -181,7 +201,7 @@ LocalOutcome LmSolver::Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   }
   if (budget.max_iterations == 0) out.stop = LocalOutcome::Stop::kIterations;
   out.x = x_;
-  return out;
+  return;
 }
 
 }  // namespace ikopt

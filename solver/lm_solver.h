@@ -35,12 +35,16 @@ class LmSolver final : public LocalSolver {
   std::string Unsupported(const ProblemEvaluator& ev) const override;
   LocalOutcome Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
                         const LocalBudget& budget) override;
+  /// Allocates nothing once its scratch and `out` are sized (steady state).
+  void MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBudget& budget,
+                    LocalOutcome* out) override;
 
  private:
-  // Scratch kept between attempts (no allocation in the loop once sized).
-  Eigen::VectorXd r_, r_try_, g_, delta_, x_, x_try_, d_, Jd_, y_;
-  Eigen::MatrixXd J_, J_try_, JF_, A_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // Scratch kept between attempts and solves (no allocation once sized). A_, delta_ and JF_
+  // are flat buffers under the step's compact maps (the free set changes size).
+  Eigen::VectorXd r_, r_try_, g_, x_, x_try_, d_, Jd_, y_;
+  Eigen::VectorXd A_, delta_, JF_;
+  Eigen::MatrixXd J_, J_try_;
   std::vector<int> free_idx_;
 };
 

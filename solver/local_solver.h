@@ -62,6 +62,13 @@ class LocalSolver {
   /// One attempt from x0 (within the bounds). Must not throw; must return x within bounds.
   virtual LocalOutcome Minimize(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
                                 const LocalBudget& budget) = 0;
+  /// Minimize() into caller storage: `out` is overwritten whole, and its buffers (x, message)
+  /// are reused, so a backend that overrides this allocates nothing per attempt in steady state
+  /// (the lean LM does; the restart driver calls this). The default calls Minimize().
+  virtual void MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
+                            const LocalBudget& budget, LocalOutcome* out) {
+    *out = Minimize(ev, x0, budget);
+  }
   /// True if this backend clamps to the limits after a step (classic Jacobian methods): the
   /// driver then reports its answers as they are. Ours return false.
   virtual bool clamps_limits() const { return false; }

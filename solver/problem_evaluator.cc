@@ -2,12 +2,43 @@
 #include "solver/problem_evaluator.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace ikopt {
 
 ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& options)
-    : problem_(&problem), options_(&options), kin_(problem.skeleton()) {
+    : skeleton_(problem.skeleton_ptr()),
+      problem_(&problem),
+      options_(&options),
+      kin_(problem.skeleton()) {
+  Compile();
+}
+
+void ProblemEvaluator::Reset(const Problem& problem, const SolverOptions& options) {
+  assert(CanReset(problem));
+  problem_ = &problem;
+  options_ = &options;
+  error_.clear();
+  free_.clear();
+  all_free_ = true;
+  m_ = 0;
+  m_hard_ = 0;
+  soft_.clear();
+  hard_.clear();
+  level_number_.assign(1, 0);
+  level_begin_.assign(2, 0);
+  level_goals_.assign(1, false);
+  term_level_.clear();
+  active_levels_ = 1;
+  evaluations_ = 0;
+  kin_.SetActiveFrames({});  // the constructor's full pass, until Compile() restricts it
+  Compile();
+}
+
+void ProblemEvaluator::Compile() {
+  const Problem& problem = *problem_;
+  const SolverOptions& options = *options_;
   const Skeleton& sk = problem.skeleton();
   const int n = sk.num_dofs();
   const JointBounds& b = problem.bounds();
@@ -63,7 +94,8 @@ ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& 
   }
   // Levels: the user's numbers (automatic: goals 0, preferences 1), compacted to 0 … L−1.
   const std::vector<Term>& terms = problem.terms();
-  std::vector<int> number(terms.size(), 0);
+  std::vector<int>& number = number_;
+  number.assign(terms.size(), 0);
   level_number_.clear();
   for (size_t i = 0; i < terms.size(); ++i) {
     const Term& t = terms[i];
@@ -120,10 +152,20 @@ ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& 
   }
   if (!all_free_) J_full_.resize(m_, n);
   // Forward kinematics only over the segments some term reads (all if any term needs more).
-  std::vector<FrameId> frames;
+  std::vector<FrameId>& frames = frames_;
+  frames.clear();
   bool known = true;
   for (const Term& t : problem.terms()) known = known && t.objective->AppendFrames(&frames);
   if (known && !frames.empty()) kin_.SetActiveFrames(frames);
+  // Term types for Report(), asked again only of objectives not seen at that index before.
+  type_of_.resize(terms.size());
+  type_.resize(terms.size());
+  for (size_t i = 0; i < terms.size(); ++i) {
+    if (type_of_[i] != terms[i].objective) {
+      type_[i] = terms[i].objective->type();
+      type_of_[i] = terms[i].objective;
+    }
+  }
 }
 
 Eigen::VectorXd ProblemEvaluator::Full(const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -140,13 +182,34 @@ Eigen::VectorXd ProblemEvaluator::Reduce(const Eigen::Ref<const Eigen::VectorXd>
   return x;
 }
 
+void ProblemEvaluator::FullInto(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                Eigen::VectorXd* q) const {
+  if (all_free_) {
+    *q = x;
+    return;
+  }
+  *q = q_fixed_;
+  for (size_t k = 0; k < free_.size(); ++k) (*q)[free_[k]] = x[k];
+}
+
+void ProblemEvaluator::ReduceInto(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  Eigen::VectorXd* x) const {
+  if (all_free_) {
+    *x = q;
+    return;
+  }
+  x->resize(static_cast<Eigen::Index>(free_.size()));
+  for (size_t k = 0; k < free_.size(); ++k) (*x)[k] = q[free_[k]];
+}
+
 bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
                                 Eigen::MatrixXd* J) {
   ++evaluations_;
   if (all_free_) {
     kin_.Update(x);
   } else {
-    kin_.Update(Full(x));
+    FullInto(x, &q_work_);
+    kin_.Update(q_work_);
   }
   const int m = num_residuals();
   r->resize(m);
@@ -178,9 +241,10 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
 
 bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
                                     Eigen::VectorXd* c, Eigen::MatrixXd* Jc) {
-  kin_.Update(Full(x));
+  FullInto(x, &q_work_);
+  kin_.Update(q_work_);
   c->resize(m_hard_);
-  Eigen::MatrixXd Jf;
+  Eigen::MatrixXd& Jf = J_hard_full_;
   if (Jc) Jf.setZero(m_hard_, skeleton().num_dofs());
   for (const Compiled& h : hard_) {
     auto cs = c->segment(h.row, h.size);
@@ -236,7 +300,8 @@ bool ProblemEvaluator::LevelGoalsMet(const Eigen::VectorXd& r, int l) const {
 
 void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
   kin_.Update(q);
-  result->terms.clear();
+  // In place: the reports' strings and vectors keep their storage from an earlier Report.
+  result->terms.resize(problem_->terms().size());
   result->cost = 0.0;
   result->levels.assign(num_levels(), LevelReport{});
   for (int l = 0; l < num_levels(); ++l) {
@@ -246,9 +311,9 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
   }
   for (size_t i = 0; i < problem_->terms().size(); ++i) {
     const Term& t = problem_->terms()[i];
-    TermReport rep;
+    TermReport& rep = result->terms[i];
     rep.name = t.name;
-    rep.type = t.objective->type();
+    rep.type = type_[i];
     rep.weight = t.weight;
     rep.hard = t.hard;
     rep.preference = t.objective->is_preference();
@@ -266,7 +331,6 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
       lr.cost += rep.cost;
       if (!rep.preference && !rep.satisfied) lr.converged = false;
     }
-    result->terms.push_back(std::move(rep));
   }
   result->max_constraint_violation = std::max(problem_->bounds().Violation(q),
                                               problem_->linear_constraints().MaxViolation(q));

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,15 @@ namespace ikopt {
 class ProblemEvaluator {
  public:
   /// Compiles the problem. Never throws; check error() (names the field at fault) before use.
+  /// Keeps a reference to the problem's skeleton (shared ownership) for its lifetime.
   ProblemEvaluator(const Problem& problem, const SolverOptions& options);
+
+  /// True if Reset() can take `problem`: it is on the skeleton this evaluator was built for.
+  bool CanReset(const Problem& problem) const { return &problem.skeleton() == skeleton_.get(); }
+  /// Compiles another problem on the same skeleton (CanReset) as the constructor would, reusing
+  /// this evaluator's storage: no heap allocation once the sizes fit those of an earlier problem
+  /// (the solver's steady state). Resets the evaluation count.
+  void Reset(const Problem& problem, const SolverOptions& options);
 
   const std::string& error() const { return error_; }
   const Problem& problem() const { return *problem_; }
@@ -66,6 +75,10 @@ class ProblemEvaluator {
   Eigen::VectorXd Full(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// x from θ.
   Eigen::VectorXd Reduce(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// The same into caller storage (resized only when its size differs). `q` / `x` must not
+  /// alias the argument.
+  void FullInto(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* q) const;
+  void ReduceInto(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd* x) const;
 
   /// Stacked weighted residual r (size m) and, if J != nullptr, J (m × k). Returns false if a
   /// term produced a non-finite value (numerical failure). Counts one evaluation.
@@ -99,7 +112,9 @@ class ProblemEvaluator {
     int level = 0;  // internal level (soft terms)
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
+  void Compile();
 
+  std::shared_ptr<const Skeleton> skeleton_;
   const Problem* problem_;
   const SolverOptions* options_;
   std::string error_;
@@ -118,6 +133,14 @@ class ProblemEvaluator {
   Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked
   int evaluations_ = 0;
   mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)
+  // Scratch kept so that Reset() and the evaluations allocate nothing in steady state.
+  Eigen::VectorXd q_work_;          // θ of the current evaluation
+  Eigen::MatrixXd J_hard_full_;     // hard-term Jacobian over all DOF
+  std::vector<int> number_;         // user's level number per problem term (Compile)
+  std::vector<FrameId> frames_;     // frames the terms read (Compile)
+  // The objective whose type() type_[i] holds (owned too, so that its address is not reused).
+  std::vector<std::shared_ptr<const Objective>> type_of_;
+  std::vector<std::string> type_;          // Objective::type() per problem term (Report)
 };
 
 }  // namespace ikopt

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -59,9 +60,10 @@ const char* SolveStatusName(SolveStatus status) {
 namespace {
 
 // Random start within the bounds; unbounded DOF draw around the seed (±π rad, ±1 m).
-Eigen::VectorXd RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x_seed,
-                            std::mt19937_64& rng) {
-  Eigen::VectorXd x(ev.num_variables());
+void RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x_seed, std::mt19937_64& rng,
+                 Eigen::VectorXd* out) {
+  Eigen::VectorXd& x = *out;
+  x.resize(ev.num_variables());
   for (int k = 0; k < x.size(); ++k) {
     const double span = ev.skeleton().dof_is_translation(ev.free_dofs()[k]) ? 1.0 : M_PI;
     double lo = ev.lower()[k], hi = ev.upper()[k];
@@ -72,7 +74,13 @@ Eigen::VectorXd RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x
     const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
     x[k] = lo + u * (hi - lo);
   }
-  return x;
+}
+
+// Appends the decimal digits of n (std::to_string's text) without a heap allocation.
+void AppendInt(std::string* s, int n) {
+  char buf[16];
+  const int len = std::snprintf(buf, sizeof buf, "%d", n);
+  s->append(buf, static_cast<size_t>(len));
 }
 
 // SolveResult::collision: the closest pair over the problem's collision goals at r.q.
@@ -118,257 +126,305 @@ Solver::Solver(std::unique_ptr<LocalSolver> local) : local_(std::move(local)) {}
 std::string Solver::name() const { return is_default_ ? "default" : local_->name(); }
 
 SolveResult Solver::Solve(const Problem& problem, const SolverOptions& options) {
+  SolveResult result;
+  Solve(problem, options, &result);
+  return result;
+}
+
+void Solver::Solve(const Problem& problem, const SolverOptions& options, SolveResult* out) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  SolveResult result;
-  auto finish = [&](SolveResult&& r) {
-    if (r.status != SolveStatus::kInvalidInput) ReportCollision(problem, &r);
-    r.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    return std::move(r);
-  };
+  SolveResult& result = *out;
+  // Every field is written below; the vectors of reports keep their elements (and so their
+  // storage) because Report() overwrites them in place.
+  result.status = SolveStatus::kInvalidInput;
+  result.message.clear();
+  result.cost = 0.0;
+  result.max_constraint_violation = 0.0;
+  result.iterations = result.evaluations = result.restarts = 0;
+  result.time_s = 0.0;
+  result.collision.reset();
+  bool reported = false;  // result.terms / levels hold a Report
   try {
-    ProblemEvaluator ev(problem, options);
-    result.q = problem.seed();
-    if (!ev.error().empty()) {
-      result.status = SolveStatus::kInvalidInput;
-      result.message = ev.error();
-      return finish(std::move(result));
-    }
-    LocalSolver* ls = local_.get();
-    if (is_default_ && fallback_ && Constrained(problem)) ls = fallback_.get();
-    if (const std::string why = ls->Unsupported(ev); !why.empty()) {
-      result.status = SolveStatus::kInvalidInput;
-      result.message = why;
-      return finish(std::move(result));
-    }
-    std::string notes;
-    const Eigen::VectorXd x_raw = ev.Reduce(problem.seed());
-    const Eigen::VectorXd x_seed = x_raw.cwiseMax(ev.lower()).cwiseMin(ev.upper());
-    if (x_seed != x_raw) notes = "seed was outside the bounds and was projected onto them; ";
+    SolveImpl(problem, options, &result);
+    reported = true;
+  } catch (const std::exception& e) {
+    result.status = SolveStatus::kNumericalFailure;
+    result.message.assign("internal error: ").append(e.what());
+  } catch (...) {
+    result.status = SolveStatus::kNumericalFailure;
+    result.message.assign("internal error (unknown exception)");
+  }
+  if (!reported) {
+    result.terms.clear();
+    result.levels.clear();
+    result.solutions.clear();
+    if (result.q.size() != problem.skeleton().num_dofs()) result.q = problem.seed();
+  }
+  if (result.status != SolveStatus::kInvalidInput) ReportCollision(problem, &result);
+  result.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
-    // Priority levels: the attempts solve level 0 alone (every backend sees only its rows);
-    // the chosen answer is refined on the levels below afterwards (solver/level_refinement.h).
-    const int num_levels = ev.num_levels();
-    const int judged = num_levels > 1 ? 1 : -1;
-    if (num_levels > 1) ev.set_active_levels(1);
-    ls->Prepare(ev);
-    std::mt19937_64 rng(options.seed);
-    LocalBudget budget;
-    budget.max_iterations = options.max_iterations;
-    if (options.time_limit_s > 0.0) {
-      budget.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options.time_limit_s));
-    }
+// The body of Solve: on return, result holds the answer and (unless invalid input, where
+// terms, levels and solutions are emptied here) a Report() of it.
+void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
+                       SolveResult* out) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  SolveResult& result = *out;
+  if (ev_ && ev_->CanReset(problem)) {
+    ev_->Reset(problem, options);
+  } else {
+    ev_ = std::make_unique<ProblemEvaluator>(problem, options);
+  }
+  ProblemEvaluator& ev = *ev_;
+  result.q = problem.seed();
+  auto invalid = [&](const std::string& why) {
+    result.status = SolveStatus::kInvalidInput;
+    result.message = why;
+    result.terms.clear();
+    result.levels.clear();
+    result.solutions.clear();
+  };
+  if (!ev.error().empty()) return invalid(ev.error());
+  LocalSolver* ls = local_.get();
+  if (is_default_ && fallback_ && Constrained(problem)) ls = fallback_.get();
+  if (const std::string why = ls->Unsupported(ev); !why.empty()) return invalid(why);
+  std::string& notes = notes_;
+  notes.clear();
+  ev.ReduceInto(problem.seed(), &x_raw_);
+  x_seed_ = x_raw_.cwiseMax(ev.lower()).cwiseMin(ev.upper());
+  const Eigen::VectorXd& x_seed = x_seed_;
+  if (x_seed != x_raw_) notes = "seed was outside the bounds and was projected onto them; ";
 
-    struct Candidate {
-      Eigen::VectorXd q;
-      double cost = std::numeric_limits<double>::infinity();
-      LocalOutcome::Stop stop = LocalOutcome::Stop::kNumerical;
-      std::string message;
-    };
-    Candidate best_any;            // lowest cost over all attempts (for best-effort)
-    std::vector<Candidate> solved;  // distinct feasible solutions, in order found
-    bool time_up = false, out_of_evals = false;
-    int numerical = 0, attempts = 0;
-    LocalOutcome::Stop last_stop = LocalOutcome::Stop::kStationary;
-    SolveResult probe;
-    for (int a = 0; a <= options.max_restarts; ++a) {
-      if (budget.TimeUp() && a > 0) {
-        time_up = true;
+  // Priority levels: the attempts solve level 0 alone (every backend sees only its rows);
+  // the chosen answer is refined on the levels below afterwards (solver/level_refinement.h).
+  const int num_levels = ev.num_levels();
+  const int judged = num_levels > 1 ? 1 : -1;
+  if (num_levels > 1) ev.set_active_levels(1);
+  ls->Prepare(ev);
+  std::mt19937_64 rng(options.seed);
+  LocalBudget budget;
+  budget.max_iterations = options.max_iterations;
+  if (options.time_limit_s > 0.0) {
+    budget.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(options.time_limit_s));
+  }
+
+  // best_any: lowest cost over all attempts (for best-effort); solved_[0, num_solved): the
+  // distinct feasible solutions, in the order found.
+  Candidate& best_any = best_any_;
+  bool have_best = false;  // best_any.q holds a point
+  best_any.cost = std::numeric_limits<double>::infinity();
+  best_any.stop = LocalOutcome::Stop::kNumerical;
+  best_any.message.clear();
+  Candidate& c = candidate_;
+  int num_solved = 0;
+  auto keep_solved = [&](const Candidate& s) {
+    if (static_cast<int>(solved_.size()) <= num_solved) solved_.emplace_back();
+    solved_[num_solved++] = s;
+  };
+  bool time_up = false, out_of_evals = false;
+  int numerical = 0, attempts = 0;
+  LocalOutcome::Stop last_stop = LocalOutcome::Stop::kStationary;
+  LocalOutcome& lo = outcome_;
+  for (int a = 0; a <= options.max_restarts; ++a) {
+    if (budget.TimeUp() && a > 0) {
+      time_up = true;
+      break;
+    }
+    if (options.max_evaluations > 0) {
+      const int left = options.max_evaluations - ev.evaluations();
+      if (left <= 0) {
+        out_of_evals = true;
         break;
       }
-      if (options.max_evaluations > 0) {
-        const int left = options.max_evaluations - ev.evaluations();
-        if (left <= 0) {
-          out_of_evals = true;
-          break;
+      budget.max_evaluations = left;
+    }
+    if (a > 0) RandomStart(ev, x_seed, rng, &x0_);
+    ls->MinimizeInto(ev, a == 0 ? x_seed : x0_, budget, &lo);
+    ++attempts;
+    result.iterations += lo.iterations;
+    last_stop = lo.stop;
+    if (lo.stop == LocalOutcome::Stop::kNumerical || lo.x.size() != ev.num_variables() ||
+        !lo.x.allFinite()) {
+      ++numerical;
+      if (best_any.message.empty()) best_any.message = lo.message;
+      continue;
+    }
+    ev.FullInto(lo.x, &c.q);
+    c.stop = lo.stop;
+    c.message = lo.message;
+    const bool feasible = ev.Feasible(c.q, &probe_, judged);
+    c.cost = probe_.levels.front().cost;
+    if (!(c.cost >= best_any.cost)) {
+      best_any = c;
+      have_best = best_any.q.size() > 0;
+    }
+    if (feasible) {
+      bool distinct = true;
+      for (int i = 0; i < num_solved; ++i) {
+        if ((solved_[i].q - c.q).cwiseAbs().maxCoeff() < options.distinct_tolerance) {
+          distinct = false;
         }
-        budget.max_evaluations = left;
       }
-      const Eigen::VectorXd x0 = a == 0 ? x_seed : RandomStart(ev, x_seed, rng);
-      LocalOutcome out = ls->Minimize(ev, x0, budget);
-      ++attempts;
-      result.iterations += out.iterations;
-      last_stop = out.stop;
-      if (out.stop == LocalOutcome::Stop::kNumerical || out.x.size() != ev.num_variables() ||
-          !out.x.allFinite()) {
-        ++numerical;
-        if (best_any.message.empty()) best_any.message = out.message;
-        continue;
-      }
-      Candidate c;
-      c.q = ev.Full(out.x);
-      c.stop = out.stop;
-      c.message = out.message;
-      const bool feasible = ev.Feasible(c.q, &probe, judged);
-      c.cost = probe.levels.front().cost;
-      if (!(c.cost >= best_any.cost)) best_any = c;
+      if (distinct) keep_solved(c);
+      if (options.mode == SolveMode::kSpeed && num_solved >= options.num_solutions) break;
+    }
+    if (lo.stop == LocalOutcome::Stop::kTime) {
+      time_up = true;
+      break;
+    }
+  }
+  // Best effort, polished: the stall test gives attempts up early so that restarts can look
+  // elsewhere; when none met the goals, finish the best one into its minimum (the closest
+  // pose, e.g. the arm stretched toward an unreachable target) with the stall test off.
+  if (num_solved == 0 && have_best && !time_up && options.stall_steps > 0 &&
+      best_any.stop == LocalOutcome::Stop::kStationary &&
+      (options.max_evaluations == 0 || ev.evaluations() < options.max_evaluations)) {
+    polish_ = options;
+    polish_.stall_steps = 0;
+    ev.set_options(polish_);
+    if (options.max_evaluations > 0) {
+      budget.max_evaluations = options.max_evaluations - ev.evaluations();
+    }
+    ev.ReduceInto(best_any.q, &x0_);
+    ls->MinimizeInto(ev, x0_, budget, &lo);
+    ev.set_options(options);
+    result.iterations += lo.iterations;
+    if (lo.stop != LocalOutcome::Stop::kNumerical && lo.x.allFinite()) {
+      ev.FullInto(lo.x, &c.q);
+      c.stop = LocalOutcome::Stop::kStationary;  // the attempts already ended stationary
+      c.message.clear();
+      const bool feasible = ev.Feasible(c.q, &probe_, judged);
+      c.cost = probe_.levels.front().cost;
       if (feasible) {
-        bool distinct = true;
-        for (const Candidate& s : solved) {
-          if ((s.q - c.q).cwiseAbs().maxCoeff() < options.distinct_tolerance) distinct = false;
-        }
-        if (distinct) solved.push_back(c);
-        if (options.mode == SolveMode::kSpeed &&
-            static_cast<int>(solved.size()) >= options.num_solutions) {
-          break;
-        }
+        keep_solved(c);
+      } else if (c.cost <= best_any.cost) {
+        best_any = c;
       }
-      if (out.stop == LocalOutcome::Stop::kTime) {
-        time_up = true;
-        break;
-      }
+      if (lo.stop == LocalOutcome::Stop::kTime) time_up = true;
     }
-    // Best effort, polished: the stall test gives attempts up early so that restarts can look
-    // elsewhere; when none met the goals, finish the best one into its minimum (the closest
-    // pose, e.g. the arm stretched toward an unreachable target) with the stall test off.
-    if (solved.empty() && best_any.q.size() > 0 && !time_up && options.stall_steps > 0 &&
-        best_any.stop == LocalOutcome::Stop::kStationary &&
-        (options.max_evaluations == 0 || ev.evaluations() < options.max_evaluations)) {
-      SolverOptions polish = options;
-      polish.stall_steps = 0;
-      ev.set_options(polish);
-      if (options.max_evaluations > 0) {
-        budget.max_evaluations = options.max_evaluations - ev.evaluations();
-      }
-      LocalOutcome out = ls->Minimize(ev, ev.Reduce(best_any.q), budget);
-      ev.set_options(options);
-      result.iterations += out.iterations;
-      if (out.stop != LocalOutcome::Stop::kNumerical && out.x.allFinite()) {
-        Candidate c;
-        c.q = ev.Full(out.x);
-        c.stop = LocalOutcome::Stop::kStationary;  // the attempts already ended stationary
-        const bool feasible = ev.Feasible(c.q, &probe, judged);
-        c.cost = probe.levels.front().cost;
-        if (feasible) {
-          solved.push_back(c);
-        } else if (c.cost <= best_any.cost) {
-          best_any = c;
-        }
-        if (out.stop == LocalOutcome::Stop::kTime) time_up = true;
-      }
-    }
-    result.restarts = std::max(0, attempts - 1);
+  }
+  result.restarts = std::max(0, attempts - 1);
 
-    if (!solved.empty()) {
-      size_t pick = 0;
-      const Eigen::VectorXd& q_seed = problem.seed();
-      for (size_t i = 1; i < solved.size(); ++i) {
-        if (options.mode == SolveMode::kDistance &&
-            (solved[i].q - q_seed).norm() < (solved[pick].q - q_seed).norm()) {
-          pick = i;
-        }
-        if (options.mode == SolveMode::kBest && solved[i].cost < solved[pick].cost) pick = i;
-      }
+  if (num_solved > 0) {
+    // The mode's order, stable (insertion sort over indices: no allocation, a handful of
+    // solutions): speed keeps the order found; distance sorts by |q − seed|, best by cost.
+    const Eigen::VectorXd& q_seed = problem.seed();
+    order_.resize(num_solved);
+    for (int i = 0; i < num_solved; ++i) order_[i] = i;
+    auto before = [&](int x, int y) {
       if (options.mode == SolveMode::kDistance) {
-        std::stable_sort(solved.begin(), solved.end(), [&](const Candidate& x, const Candidate& y) {
-          return (x.q - q_seed).norm() < (y.q - q_seed).norm();
-        });
-        pick = 0;
-      } else if (options.mode == SolveMode::kBest) {
-        std::stable_sort(solved.begin(), solved.end(),
-                         [](const Candidate& x, const Candidate& y) { return x.cost < y.cost; });
-        pick = 0;
+        return (solved_[x].q - q_seed).norm() < (solved_[y].q - q_seed).norm();
       }
-      result.q = solved[pick].q;
-      result.status = SolveStatus::kConverged;
-      for (size_t i = 0; i < solved.size() && static_cast<int>(i) < options.num_solutions; ++i) {
-        result.solutions.push_back(solved[i].q);
-      }
-      result.message = notes + "converged after " + std::to_string(attempts) + " attempt(s)";
-    } else if (best_any.q.size() == 0) {
-      result.q = problem.seed();
+      if (options.mode == SolveMode::kBest) return solved_[x].cost < solved_[y].cost;
+      return false;
+    };
+    for (int i = 1; i < num_solved; ++i) {
+      const int v = order_[i];
+      int j = i;
+      for (; j > 0 && before(v, order_[j - 1]); --j) order_[j] = order_[j - 1];
+      order_[j] = v;
+    }
+    result.q = solved_[order_[0]].q;
+    result.status = SolveStatus::kConverged;
+    const int kept = std::min(num_solved, options.num_solutions);
+    result.solutions.resize(kept);
+    for (int i = 0; i < kept; ++i) result.solutions[i] = solved_[order_[i]].q;
+    result.message.assign(notes).append("converged after ");
+    AppendInt(&result.message, attempts);
+    result.message.append(" attempt(s)");
+  } else {
+    result.solutions.clear();
+    if (!have_best) {
       result.status = time_up ? SolveStatus::kTimeLimit : SolveStatus::kNumericalFailure;
-      result.message = notes + (time_up ? "time limit before any attempt finished"
-                                        : "every attempt failed numerically: " + best_any.message);
+      result.message.assign(notes).append(time_up ? "time limit before any attempt finished"
+                                                  : "every attempt failed numerically: ");
+      if (!time_up) result.message.append(best_any.message);
       if (numerical == 0 && !time_up) {
         result.status = SolveStatus::kIterationLimit;
-        result.message = notes + "no attempt could run within the budget";
+        result.message.assign(notes).append("no attempt could run within the budget");
       }
-      result.q = ev.Full(x_seed);
+      ev.FullInto(x_seed, &result.q);
     } else {
       result.q = best_any.q;
       if (time_up) {
         result.status = SolveStatus::kTimeLimit;
-        result.message = notes + "time limit reached; closest pose found returned";
+        result.message.assign(notes).append("time limit reached; closest pose found returned");
       } else if (best_any.stop == LocalOutcome::Stop::kIterations || out_of_evals ||
                  (last_stop == LocalOutcome::Stop::kIterations &&
                   best_any.stop != LocalOutcome::Stop::kStationary)) {
         result.status = SolveStatus::kIterationLimit;
-        result.message = notes + "iteration/evaluation budget used up before the goals were met";
+        result.message.assign(notes).append(
+            "iteration/evaluation budget used up before the goals were met");
       } else {
         result.status = SolveStatus::kBestEffort;
-        result.message = notes + "goals not met after " + std::to_string(attempts) +
-                         " attempt(s) (unreachable or conflicting): closest pose found";
+        result.message.assign(notes).append("goals not met after ");
+        AppendInt(&result.message, attempts);
+        result.message.append(" attempt(s) (unreachable or conflicting): closest pose found");
       }
-      if (!best_any.message.empty()) result.message += " [" + best_any.message + "]";
+      if (!best_any.message.empty()) result.message.append(" [").append(best_any.message).append("]");
     }
-    std::vector<int> level_iterations(num_levels, 0);
-    std::vector<bool> level_stationary(num_levels, true);
-    level_iterations[0] = result.iterations;
-    bool reported = false;  // result holds Report(result.q)
-    if (num_levels > 1) {
-      ev.set_active_levels(num_levels);
-      const bool have_point = result.status == SolveStatus::kConverged ||
-                              result.status == SolveStatus::kBestEffort ||
-                              result.status == SolveStatus::kIterationLimit;
-      if (have_point) {
-        const Eigen::VectorXd q_level0 = result.q;
-        // Converged: level 0 (with the hard terms and constraints) holds at q_level0.
-        const bool level0_feasible = result.status == SolveStatus::kConverged;
-        const LevelRefinement ref = RefineLevels(ev, ev.Reduce(result.q), budget);
-        result.q = ev.Full(ref.x);
-        ev.Report(result.q, &result);
-        reported = true;
-        // The refinement holds the levels above by construction; should it ever fail to (a
-        // restoration that could not converge), the level-0 answer stands unrefined.
-        if (level0_feasible && !ev.Satisfies(result.q, result, 1)) {
-          result.q = q_level0;
-          reported = false;
-          result.message += "; the refinement of the lower levels was undone (it lost level 0)";
-        }
-        for (int l = 1; l < num_levels; ++l) {
-          level_iterations[l] = ref.iterations[l];
-          level_stationary[l] = ref.stationary[l];
-          result.iterations += ref.iterations[l];
-        }
-        if (ref.time_up && result.status == SolveStatus::kConverged) {
-          result.message += "; time limit during the refinement of the lower levels";
-        }
-      } else {
-        std::fill(level_stationary.begin() + 1, level_stationary.end(), false);
-      }
-    }
-    result.evaluations = ev.evaluations();
-    if (!reported) ev.Report(result.q, &result);
-    for (int l = 0; l < num_levels; ++l) {
-      LevelReport& lr = result.levels[l];
-      lr.iterations = level_iterations[l];
-      if (!lr.has_goals) lr.converged = level_stationary[l];
-    }
-    if (result.status == SolveStatus::kConverged) {
-      for (int l = 1; l < num_levels; ++l) {
-        if (result.levels[l].has_goals && !result.levels[l].converged) {
-          result.status = SolveStatus::kBestEffort;
-          result.message += "; the goals of level " + std::to_string(result.levels[l].level) +
-                            " are not all met (best within the levels above)";
-          break;
-        }
-      }
-    }
-    if (result.status == SolveStatus::kConverged) {
-      result.solutions.front() = result.q;
-    }
-    return finish(std::move(result));
-  } catch (const std::exception& e) {
-    result.status = SolveStatus::kNumericalFailure;
-    result.message = std::string("internal error: ") + e.what();
-  } catch (...) {
-    result.status = SolveStatus::kNumericalFailure;
-    result.message = "internal error (unknown exception)";
   }
-  if (result.q.size() != problem.skeleton().num_dofs()) result.q = problem.seed();
-  return finish(std::move(result));
+  std::vector<int>& level_iterations = level_iterations_;
+  std::vector<char>& level_stationary = level_stationary_;
+  level_iterations.assign(num_levels, 0);
+  level_stationary.assign(num_levels, 1);
+  level_iterations[0] = result.iterations;
+  bool reported = false;  // result holds Report(result.q)
+  if (num_levels > 1) {
+    ev.set_active_levels(num_levels);
+    const bool have_point = result.status == SolveStatus::kConverged ||
+                            result.status == SolveStatus::kBestEffort ||
+                            result.status == SolveStatus::kIterationLimit;
+    if (have_point) {
+      const Eigen::VectorXd q_level0 = result.q;
+      // Converged: level 0 (with the hard terms and constraints) holds at q_level0.
+      const bool level0_feasible = result.status == SolveStatus::kConverged;
+      const LevelRefinement ref = RefineLevels(ev, ev.Reduce(result.q), budget);
+      result.q = ev.Full(ref.x);
+      ev.Report(result.q, &result);
+      reported = true;
+      // The refinement holds the levels above by construction; should it ever fail to (a
+      // restoration that could not converge), the level-0 answer stands unrefined.
+      if (level0_feasible && !ev.Satisfies(result.q, result, 1)) {
+        result.q = q_level0;
+        reported = false;
+        result.message += "; the refinement of the lower levels was undone (it lost level 0)";
+      }
+      for (int l = 1; l < num_levels; ++l) {
+        level_iterations[l] = ref.iterations[l];
+        level_stationary[l] = ref.stationary[l];
+        result.iterations += ref.iterations[l];
+      }
+      if (ref.time_up && result.status == SolveStatus::kConverged) {
+        result.message += "; time limit during the refinement of the lower levels";
+      }
+    } else {
+      std::fill(level_stationary.begin() + 1, level_stationary.end(), 0);
+    }
+  }
+  result.evaluations = ev.evaluations();
+  if (!reported) ev.Report(result.q, &result);
+  for (int l = 0; l < num_levels; ++l) {
+    LevelReport& lr = result.levels[l];
+    lr.iterations = level_iterations[l];
+    if (!lr.has_goals) lr.converged = level_stationary[l] != 0;
+  }
+  if (result.status == SolveStatus::kConverged) {
+    for (int l = 1; l < num_levels; ++l) {
+      if (result.levels[l].has_goals && !result.levels[l].converged) {
+        result.status = SolveStatus::kBestEffort;
+        result.message += "; the goals of level " + std::to_string(result.levels[l].level) +
+                          " are not all met (best within the levels above)";
+        break;
+      }
+    }
+  }
+  if (result.status == SolveStatus::kConverged) {
+    result.solutions.front() = result.q;
+  }
 }
 
 std::unique_ptr<Solver> MakeSolver(const std::string& name) {

@@ -35,11 +35,38 @@ class Solver {
   std::string name() const;
   /// Solves. Never throws.
   [[nodiscard]] SolveResult Solve(const Problem& problem, const SolverOptions& options);
+  /// Solves into `result`, reusing its storage (and this solver's compiled problem and scratch):
+  /// the same answer as Solve(). On the default path (lm, one priority level, no collision
+  /// goal) a solve allocates nothing on the heap once an earlier solve with the same
+  /// skeleton and problem sizes has sized the buffers: call it in a loop with one SolveResult.
+  /// The solver keeps a reference to the last problem's skeleton and objectives until the next
+  /// solve on another skeleton. Never throws.
+  void Solve(const Problem& problem, const SolverOptions& options, SolveResult* result);
 
  private:
+  struct Candidate {
+    Eigen::VectorXd q;
+    double cost = 0.0;
+    LocalOutcome::Stop stop = LocalOutcome::Stop::kNumerical;
+    std::string message;
+  };
+  void SolveImpl(const Problem& problem, const SolverOptions& options, SolveResult* result);
+
   std::unique_ptr<LocalSolver> local_;
   std::unique_ptr<LocalSolver> fallback_;  // "default": nlopt for constrained problems
   bool is_default_ = false;
+  // Scratch kept between solves so that the steady state allocates nothing (solver/solver.cc).
+  std::unique_ptr<ProblemEvaluator> ev_;
+  Candidate best_any_, candidate_;
+  std::vector<Candidate> solved_;  // the first num_solved of a solve are its distinct solutions
+  std::vector<int> order_;         // solved_ in the mode's order
+  SolveResult probe_;
+  LocalOutcome outcome_;
+  Eigen::VectorXd x_raw_, x_seed_, x0_;
+  std::vector<int> level_iterations_;
+  std::vector<char> level_stationary_;
+  std::string notes_;
+  SolverOptions polish_;
   friend std::unique_ptr<Solver> MakeSolver(const std::string& name);
 };
 

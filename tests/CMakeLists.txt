@@ -80,3 +80,8 @@ endforeach()
 if(TARGET collision_goal_test)
   target_link_libraries(collision_goal_test PRIVATE assimp::assimp)
 endif()
+
+# The allocation test counts every heap allocation of its process (bench/allocation_counter.h).
+if(TARGET allocation_test)
+  target_sources(allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/allocation_counter.cc)
+endif()
