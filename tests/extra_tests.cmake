@@ -231,6 +231,16 @@ if(TARGET ikopt_cli)
   endforeach()
 
   # The whole clip (994 frames), foot locks, CMU limits: statistics, BVH and SVG written.
+  # scripts/make-finger-rig (issue #17, big figures): the CMU clip with finger (and toe) chains
+  # loads in animate with the expected channel count and a short foot-lock edit converges.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME animate.finger_rig
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/finger_rig_test.py
+      ${PROJECT_SOURCE_DIR}/scripts/make-finger-rig $<TARGET_FILE:ikopt_cli> ${_clip}
+      ${PROJECT_SOURCE_DIR}/data/limits/cmu_limits.json
+      ${PROJECT_SOURCE_DIR}/examples/character/131_01_foot_lock.json ${_anim_tmp}/finger_rig)
+  set_tests_properties(animate.finger_rig PROPERTIES LABELS cli TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "SKIPPED: models not found")
   ikopt_cli_test(cli.animate_foot_lock TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--limits|data/limits/cmu_limits.json|--out|${_anim_tmp}/lock.bvh|--stats|${_anim_tmp}/lock.csv|--svg|${_anim_tmp}/lock.svg|--frames|0,200,400
     STDOUT_REGEX "edited: +frames 0\\.\\.993 \\(994\\).*status: +994 converged.*left_toe +LeftToe +10 "

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""scripts/make-finger-rig: its rigs load in `ikopt animate` with the expected channel count.
+
+Usage: finger_rig_test.py SCRIPT IKOPT CLIP.bvh LIMITS.json GOALS.json TMPDIR
+Prints "SKIPPED: models not found: CLIP" (CTest: skipped) when the CMU clip is absent.
+"""
+import json
+import os
+import subprocess
+import sys
+
+script, ikopt, clip, limits, goals, tmp = sys.argv[1:7]
+if not os.path.exists(clip):
+    print("SKIPPED: models not found: " + clip)
+    sys.exit(0)
+os.makedirs(tmp, exist_ok=True)
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL: " + what)
+
+
+def run(cmd):
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+# A short foot-lock edit (frames 0..5) of the goal file, for loading the rigs in animate.
+spec = json.load(open(goals))
+spec["range"] = [0, 5]
+short = os.path.join(tmp, "foot_lock_short.json")
+json.dump(spec, open(short, "w"))
+
+# channels = 96 + 3 x (2 hands x fingers x joints + 2 feet x toes x toe joints); joints with
+# channels = 31 + the added ones.
+for args, channels, joints in ((["--fingers", "5", "--joints", "3"], 186, 61),
+                               (["--fingers", "5", "--joints", "4"], 216, 71),
+                               (["--fingers", "2", "--joints", "1"], 108, 35),
+                               (["--fingers", "5", "--joints", "3", "--toes", "5"], 246, 81),
+                               (["--fingers", "5", "--joints", "3", "--curl-deg", "0"], 186, 61)):
+    name = "rig_" + "_".join(a.strip("-") for a in args)
+    bvh = os.path.join(tmp, name + ".bvh")
+    lim = os.path.join(tmp, name + ".limits.json")
+    rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", bvh,
+                        "--limits-in", limits, "--limits-out", lim] + args)
+    check(rc == 0, "%s: exit %d (%s)" % (name, rc, err.strip()))
+    check("%d joints with channels, %d channels, 994 frames" % (joints, channels) in out,
+          "%s: generator said %r" % (name, out.strip()))
+    # The generated limits name every added joint (animate rejects a joint the BVH lacks).
+    added = json.load(open(lim)) if rc == 0 else {}
+    check(len([k for k in added if k.startswith(("LeftHand", "RightHand", "LeftFoot",
+                                                  "RightFoot"))]) == joints - 31,
+          "%s: limits for %d added joints" % (name, joints - 31))
+    stats = os.path.join(tmp, name + ".csv")
+    rc, out, err = run([ikopt, "animate", "--bvh", bvh, "--goals", short, "--limits", lim,
+                        "--out", os.path.join(tmp, name + ".out.bvh"), "--stats", stats])
+    check(rc == 0, "%s: animate exit %d (%s)" % (name, rc, err.strip()))
+    check("(994 frames, 120 Hz, %d channels)" % channels in out,
+          "%s: animate did not read %d channels:\n%s" % (name, channels, out[:400]))
+    check("6 converged" in out, "%s: not all 6 frames converged:\n%s" % (name, out[:600]))
+    if rc == 0:
+        # The input's channels are replayed unchanged: the generated rig's first motion row
+        # starts with the clip's six root values, as text.
+        src = open(clip).read().split("Frame Time:")[1].split("\n")[1].split()
+        gen = open(bvh).read().split("Frame Time:")[1].split("\n")[1].split()
+        check(gen[:6] == src[:6], "%s: root channels of frame 0 changed" % name)
+        check(len(gen) == channels, "%s: %d values in a motion row" % (name, len(gen)))
+
+# Bad input: one line naming the field.
+rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", os.path.join(tmp, "x.bvh"),
+                    "--hands", "lhand,nohand"])
+check(rc == 1 and err.count("\n") == 1 and "--hands: no joint 'nohand'" in err,
+      "bad --hands: exit %d, stderr %r" % (rc, err))
+check(not os.path.exists(os.path.join(tmp, "x.bvh")), "bad --hands wrote its output")
+rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", os.path.join(tmp, "y.bvh"),
+                    "--joints", "0"])
+check(rc == 1 and "--joints: must be >= 1" in err, "bad --joints: exit %d, %r" % (rc, err))
+
+print("%d failures" % len(failures))
+sys.exit(1 if failures else 0)
