@@ -112,7 +112,16 @@ class MinimumNormSolver {
  public:
   explicit MinimumNormSolver(const Eigen::MatrixXd& M) : M_(M) {
     if (M.rows() == 0) return;
-    Eigen::MatrixXd S = M * M.transpose();
+    // Big problems: the symmetric rank-k update (half the products of M Mᵀ; the LDLT reads
+    // the lower triangle only). Arms keep the general product, so their answers stay as they
+    // were to the bit.
+    Eigen::MatrixXd S;
+    if (M.cols() > kSmall) {
+      S.setZero(M.rows(), M.rows());
+      S.selfadjointView<Eigen::Lower>().rankUpdate(M);
+    } else {
+      S = M * M.transpose();
+    }
     const double eps = 1e-14 * std::max(1.0, S.diagonal().maxCoeff());
     S.diagonal().array() += eps;
     ldlt_.compute(S);
@@ -268,7 +277,13 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, b
   using Vec = Eigen::VectorXd;
   const int nf = static_cast<int>(Jl_in.cols());
   const int p = static_cast<int>(M_in.rows());
-  Mat H = Jl_in.transpose() * Jl_in;
+  Mat H;
+  if (nf > kSmall) {  // the lower triangle by a rank-k update (the LLT reads only it)
+    H.setZero(nf, nf);
+    H.selfadjointView<Eigen::Lower>().rankUpdate(Jl_in.transpose());
+  } else {
+    H = Jl_in.transpose() * Jl_in;
+  }
   if (use_c) H += C_in;
   H.diagonal().array() += mu;
   Eigen::LLT<Mat> llt(H);
