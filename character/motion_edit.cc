@@ -67,7 +67,8 @@ struct Compiled {
   // posture / smoothness
   Eigen::VectorXd k;
   bool any_k = false;
-  // DOF that move what the goal looks at (all DOF for balance); empty for preferences.
+  // DOF that move what the goal looks at (balance: every DOF that moves some mass); empty for
+  // preferences.
   std::vector<int> dofs;
   // Windowed goals: the edit already applied to what the goal moves when its window opened
   // (the point's offset from the clip, the frame's rotation from the clip's; balance: the scale
@@ -78,6 +79,28 @@ struct Compiled {
   Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
   double ramp_scale = 1.0;
 };
+
+// The DOF that move some mass: those driving a segment whose subtree (itself and everything
+// below it) carries mass, ascending. The centre-of-mass Jacobian (Kinematics::
+// CenterOfMassJacobian) has a column only for them; the others (a massless finger chain, say)
+// leave the centre of mass where it is, so a balance goal does not depend on them.
+std::vector<int> MassMovingDofs(const Skeleton& sk) {
+  const std::vector<Segment>& segs = sk.segments();
+  std::vector<double> subtree(segs.size(), 0.0);
+  for (int s = static_cast<int>(segs.size()) - 1; s >= 0; --s) {  // children after parents
+    subtree[s] += segs[s].mass;
+    if (segs[s].parent >= 0) subtree[segs[s].parent] += subtree[s];
+  }
+  std::vector<bool> moves(sk.num_dofs(), false);
+  for (size_t s = 0; s < segs.size(); ++s) {
+    if (segs[s].dof >= 0 && subtree[s] > 0.0) moves[segs[s].dof] = true;
+  }
+  std::vector<int> dofs;
+  for (int d = 0; d < sk.num_dofs(); ++d) {
+    if (moves[d]) dofs.push_back(d);
+  }
+  return dofs;
+}
 
 std::string Millimetres(double m) {
   std::ostringstream s;
@@ -327,7 +350,7 @@ class Animator {
           c.feet.push_back(std::move(cf));
         }
         if (sk.TotalMass() <= 0.0) return where + ": the figure has no mass";
-        for (int d = 0; d < sk.num_dofs(); ++d) c.dofs.push_back(d);  // the centre of mass
+        c.dofs = MassMovingDofs(sk);  // the centre of mass
         break;
       }
       case Kind::kPosture:
