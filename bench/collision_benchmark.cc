@@ -1,7 +1,8 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // The all-pairs self-distance query with gradients: CollisionGoal::Evaluate with the Jacobian
-// on the Panda (mesh hulls) and the iiwa14 (primitive cylinders + two mesh hulls), over random
+// on the Panda (mesh hulls), the iiwa14 (primitive cylinders + two mesh hulls) and the iiwa14
+// sphere model (one cylinder on link 0, one to three spheres per other link), over random
 // configurations within the limits (FK excluded: the workspace is updated outside the timed
 // loop). "all" uses a margin so large that the broad phase never skips a pair (every checked
 // pair runs the narrow phase); "margin1cm" is the goal as used (margin 0.01 m, band 0.005 m).
@@ -101,6 +102,10 @@ BENCHMARK_CAPTURE(BM_SelfDistanceWithGradient, iiwa14_primitives_all,
                   std::string("iiwa14/iiwa14_primitive_collision.urdf"), 100.0);
 BENCHMARK_CAPTURE(BM_SelfDistanceWithGradient, iiwa14_primitives_margin1cm,
                   std::string("iiwa14/iiwa14_primitive_collision.urdf"), 0.01);
+BENCHMARK_CAPTURE(BM_SelfDistanceWithGradient, iiwa14_spheres_all,
+                  std::string("iiwa14/iiwa14_spheres_collision.urdf"), 100.0);
+BENCHMARK_CAPTURE(BM_SelfDistanceWithGradient, iiwa14_spheres_margin1cm,
+                  std::string("iiwa14/iiwa14_spheres_collision.urdf"), 0.01);
 
 }  // namespace
 
