@@ -41,16 +41,14 @@ void CollisionModel::AddShape(const std::string& link, FrameId frame, PlacedShap
     index = num_links() - 1;
   }
   LinkGeometry& g = links_[*index];
+  BoundingSphere(shape.shape, shape.X_LS, &shape.p_LC, &shape.bounding_radius);
   g.shapes.push_back(std::move(shape));
   // Bounding sphere of the per-shape spheres: centre at the mean of their centres.
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   std::vector<std::pair<Eigen::Vector3d, double>> spheres;
   for (const auto& ps : g.shapes) {
-    Eigen::Vector3d ci;
-    double ri;
-    BoundingSphere(ps.shape, ps.X_LS, &ci, &ri);
-    spheres.emplace_back(ci, ri);
-    c += ci;
+    spheres.emplace_back(ps.p_LC, ps.bounding_radius);
+    c += ps.p_LC;
   }
   c /= static_cast<double>(spheres.size());
   double r = 0.0;

@@ -24,6 +24,10 @@ struct PlacedShape {
   Shape shape;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< pose in the link frame
   std::string source;  ///< where it came from (e.g. the mesh file), for reports
+  /// A sphere enclosing this shape (centre in L, m; BoundingSphere), set by
+  /// CollisionModel::AddShape: the per-shape broad phase inside a link pair.
+  Eigen::Vector3d p_LC = Eigen::Vector3d::Zero();
+  double bounding_radius = 0.0;  ///< m
 };
 
 struct LinkGeometry {

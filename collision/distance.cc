@@ -103,6 +103,24 @@ DistanceResult SweptSwept(const Shape& a, const Eigen::Isometry3d& X_WA, const S
   return FromCorePoints(cA, a.inflation(), cB, b.inflation(), fallback);
 }
 
+// Sphere (A) against sphere (B): SweptSwept for two point cores, with the fallback normal (for
+// concentric spheres only) computed only when it is needed.
+DistanceResult SphereSphere(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                            const Eigen::Isometry3d& X_WB) {
+  const Vector3d& c_A = X_WA.translation();
+  const Vector3d& c_B = X_WB.translation();
+  Vector3d fallback = Vector3d::UnitX();
+  if (!((c_B - c_A).norm() > 1e-14)) {
+    fallback = X_WA.linear().col(2).cross(X_WB.linear().col(2));
+    if (fallback.norm() < 1e-9) {
+      fallback = AnyPerpendicular(X_WB.linear().col(2));
+    } else {
+      fallback.normalize();
+    }
+  }
+  return FromCorePoints(c_A, a.radius(), c_B, b.radius(), fallback);
+}
+
 // Sphere (A) against box (B).
 DistanceResult SphereBox(const Shape& sphere, const Eigen::Isometry3d& X_WA, const Shape& box,
                          const Eigen::Isometry3d& X_WB) {
@@ -164,15 +182,18 @@ struct Vertex {
   Vector3d b = Vector3d::Zero();  // support point of B's core, world
 };
 
+// The Minkowski difference of the two cores, queried by support points. It remembers the last
+// support vertex of each convex hull (a local object per query: no state outlives the call), so
+// the hill climbing of the next, nearby direction starts where the previous one ended.
 class MinkowskiCores {
  public:
   MinkowskiCores(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
                  const Eigen::Isometry3d& X_WB)
       : a_(a), b_(b), X_WA_(X_WA), X_WB_(X_WB) {}
-  Vertex Support(const Vector3d& d_W) const {
+  Vertex Support(const Vector3d& d_W) {
     Vertex v;
-    v.a = X_WA_ * a_.CoreSupport(X_WA_.linear().transpose() * d_W);
-    v.b = X_WB_ * b_.CoreSupport(X_WB_.linear().transpose() * (-d_W));
+    v.a = X_WA_ * a_.CoreSupport(X_WA_.linear().transpose() * d_W, &hint_a_);
+    v.b = X_WB_ * b_.CoreSupport(X_WB_.linear().transpose() * (-d_W), &hint_b_);
     v.w = v.a - v.b;
     return v;
   }
@@ -189,6 +210,8 @@ class MinkowskiCores {
   const Shape& b_;
   const Eigen::Isometry3d& X_WA_;
   const Eigen::Isometry3d& X_WB_;
+  int hint_a_ = -1;  // last support vertex of a hull (−1: none yet)
+  int hint_b_ = -1;
 };
 
 // Closest point to the origin of triangle abc, as barycentric weights (Ericson 5.1.5).
@@ -318,6 +341,7 @@ bool ReduceSimplex(Simplex* s) {
 
 struct GjkOutcome {
   bool overlap = false;
+  bool beyond = false;  // stopped early: the core distance is proven ≥ the cutoff
   Simplex simplex;
   Vector3d v = Vector3d::Zero();  // closest point of A − B to the origin (cores)
 };
@@ -325,7 +349,9 @@ struct GjkOutcome {
 constexpr double kGjkTolerance = 1e-11;  // m, gap between the upper and lower distance bound
 constexpr int kMaxIterations = 128;
 
-GjkOutcome RunGjk(const MinkowskiCores& M) {
+// core_cutoff (m, may be +∞): stop as soon as the lower bound (v·w)/|v| of the core distance
+// reaches it (out.beyond).
+GjkOutcome RunGjk(MinkowskiCores& M, double core_cutoff) {
   GjkOutcome out;
   Simplex& s = out.simplex;
   s.v[0] = M.Centre();
@@ -343,6 +369,11 @@ GjkOutcome RunGjk(const MinkowskiCores& M) {
     }
     const Vertex w = M.Support(-v);
     const double vw = v.dot(w.w);
+    // Every point x of A − B has vᵀx ≥ vᵀw, so |x| ≥ (v·w)/|v|.
+    if (vw > 0.0 && vw >= core_cutoff * std::sqrt(vv)) {
+      out.beyond = true;
+      break;
+    }
     if (vv - vw <= kGjkTolerance * std::sqrt(vv)) break;  // |v| − (v·w)/|v| ≤ tol
     bool duplicate = false;
     for (int i = 0; i < s.n; ++i) duplicate |= (s.v[i].w - w.w).squaredNorm() <= 1e-28;
@@ -386,7 +417,7 @@ bool MakeFace(const std::vector<Vertex>& V, int a, int b, int c, Face* f) {
 }
 
 // Grows the simplex to a tetrahedron enclosing the origin; false if A − B is flat.
-bool BlowUp(const MinkowskiCores& M, std::vector<Vertex>* V) {
+bool BlowUp(MinkowskiCores& M, std::vector<Vertex>* V) {
   static const Vector3d kAxes[6] = {Vector3d::UnitX(),  -Vector3d::UnitX(), Vector3d::UnitY(),
                                     -Vector3d::UnitY(), Vector3d::UnitZ(),  -Vector3d::UnitZ()};
   constexpr double kMin = 1e-12;
@@ -432,8 +463,8 @@ bool BlowUp(const MinkowskiCores& M, std::vector<Vertex>* V) {
 }
 
 // EPA on the cores: depth ≥ 0 and outward normal of A − B (which is the A→B normal).
-bool RunEpa(const MinkowskiCores& M, const Simplex& start, double* depth, Vector3d* n,
-            Vector3d* a, Vector3d* b) {
+bool RunEpa(MinkowskiCores& M, const Simplex& start, double* depth, Vector3d* n, Vector3d* a,
+            Vector3d* b) {
   std::vector<Vertex> V(start.v.begin(), start.v.begin() + start.n);
   if (!BlowUp(M, &V)) return false;
   std::vector<Face> faces;
@@ -529,16 +560,14 @@ bool RunEpa(const MinkowskiCores& M, const Simplex& start, double* depth, Vector
   return true;
 }
 
-}  // namespace
-
-DistanceResult SignedDistanceGjk(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
-                                 const Eigen::Isometry3d& X_WB) {
-  if (!a.is_bounded() || !b.is_bounded()) {
-    throw std::invalid_argument("SignedDistanceGjk: half spaces have no support function");
-  }
-  const MinkowskiCores M(a, X_WA, b, X_WB);
-  const GjkOutcome g = RunGjk(M);
+// GJK/EPA with an optional early stop (cutoff, m; +∞: none). Returns false only if the distance
+// is proven ≥ cutoff (then *out is untouched).
+bool GjkDistance(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                 const Eigen::Isometry3d& X_WB, double cutoff, DistanceResult* result) {
+  MinkowskiCores M(a, X_WA, b, X_WB);
   const double rA = a.inflation(), rB = b.inflation();
+  const GjkOutcome g = RunGjk(M, cutoff + rA + rB);
+  if (g.beyond) return false;
   if (!g.overlap) {
     Vector3d cA = Vector3d::Zero(), cB = Vector3d::Zero();
     for (int i = 0; i < g.simplex.n; ++i) {
@@ -547,43 +576,70 @@ DistanceResult SignedDistanceGjk(const Shape& a, const Eigen::Isometry3d& X_WA, 
     }
     // v = cA − cB; the normal A → B is −v / |v|.
     const double L = g.v.norm();
-    DistanceResult out;
+    DistanceResult& out = *result;
     out.n_W = -g.v / L;
     out.distance = L - rA - rB;
     out.p_WA = cA + rA * out.n_W;
     out.p_WB = cB - rB * out.n_W;
-    return out;
+    return true;
   }
   double depth = 0.0;
   Vector3d n, pa, pb;
-  DistanceResult out;
   if (!RunEpa(M, g.simplex, &depth, &n, &pa, &pb)) {
     // Flat Minkowski difference (e.g. two coplanar discs): touching, any normal.
     n = Vector3d::UnitZ();
     depth = 0.0;
     pa = pb = X_WA * a.CoreSupport(Vector3d::Zero());
   }
+  DistanceResult& out = *result;
   out.n_W = n;
   out.distance = -depth - rA - rB;
   out.p_WA = pa + rA * n;
   out.p_WB = pb - rB * n;
+  return true;
+}
+
+}  // namespace
+
+DistanceResult SignedDistanceGjk(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                                 const Eigen::Isometry3d& X_WB) {
+  if (!a.is_bounded() || !b.is_bounded()) {
+    throw std::invalid_argument("SignedDistanceGjk: half spaces have no support function");
+  }
+  DistanceResult out;
+  GjkDistance(a, X_WA, b, X_WB, std::numeric_limits<double>::infinity(), &out);
   return out;
 }
 
-DistanceResult SignedDistance(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
-                              const Eigen::Isometry3d& X_WB) {
+bool SignedDistanceBelow(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                         const Eigen::Isometry3d& X_WB, double cutoff, DistanceResult* out) {
   const ShapeType ta = a.type(), tb = b.type();
   if (ta == ShapeType::kHalfSpace && tb == ShapeType::kHalfSpace) {
     throw std::invalid_argument("SignedDistance: two half spaces");
   }
-  if (tb == ShapeType::kHalfSpace) return ShapeHalfSpace(a, X_WA, X_WB);
-  if (ta == ShapeType::kHalfSpace) return Swapped(ShapeHalfSpace(b, X_WB, X_WA));
-  if (IsSwept(a) && IsSwept(b)) return SweptSwept(a, X_WA, b, X_WB);
-  if (ta == ShapeType::kSphere && tb == ShapeType::kBox) return SphereBox(a, X_WA, b, X_WB);
-  if (tb == ShapeType::kSphere && ta == ShapeType::kBox) {
-    return Swapped(SphereBox(b, X_WB, a, X_WA));
+  if (tb == ShapeType::kHalfSpace) {
+    *out = ShapeHalfSpace(a, X_WA, X_WB);
+  } else if (ta == ShapeType::kHalfSpace) {
+    *out = Swapped(ShapeHalfSpace(b, X_WB, X_WA));
+  } else if (ta == ShapeType::kSphere && tb == ShapeType::kSphere) {
+    *out = SphereSphere(a, X_WA, b, X_WB);
+  } else if (IsSwept(a) && IsSwept(b)) {
+    *out = SweptSwept(a, X_WA, b, X_WB);
+  } else if (ta == ShapeType::kSphere && tb == ShapeType::kBox) {
+    *out = SphereBox(a, X_WA, b, X_WB);
+  } else if (tb == ShapeType::kSphere && ta == ShapeType::kBox) {
+    *out = Swapped(SphereBox(b, X_WB, a, X_WA));
+  } else {
+    return GjkDistance(a, X_WA, b, X_WB, cutoff, out);
   }
-  return SignedDistanceGjk(a, X_WA, b, X_WB);
+  return true;
+}
+
+DistanceResult SignedDistance(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                              const Eigen::Isometry3d& X_WB) {
+  DistanceResult out;
+  SignedDistanceBelow(a, X_WA, b, X_WB, std::numeric_limits<double>::infinity(), &out);
+  return out;
 }
 
 }  // namespace ikopt

@@ -51,6 +51,14 @@ struct DistanceResult {
 DistanceResult SignedDistance(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
                               const Eigen::Isometry3d& X_WB);
 
+/// The same query with an early stop for callers that only need distances below `cutoff` (m,
+/// may be +∞): returns false, leaving *out untouched, only when the distance is proven ≥ cutoff
+/// (GJK's lower bound (v·w)/|v| on the core distance, less the inflations, reached it before
+/// convergence); otherwise writes exactly what SignedDistance returns and returns true (which
+/// may also be a distance ≥ cutoff, from a closed form or a GJK that converged first).
+bool SignedDistanceBelow(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                         const Eigen::Isometry3d& X_WB, double cutoff, DistanceResult* out);
+
 /// The generic path (GJK on the cores, EPA if they overlap) for any two bounded shapes, even
 /// where a closed form exists; tests use it to check one method against the other.
 DistanceResult SignedDistanceGjk(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,

@@ -15,6 +15,12 @@ void CheckPositive(double x, const char* field) {
   }
 }
 
+// Directions of the start table of a hull: the 6 axes and the 8 cube diagonals (unnormalised:
+// only the comparison of dot products per direction matters).
+constexpr double kStartDirections[14][3] = {
+    {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
+    {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+
 }  // namespace
 
 const char* ShapeTypeName(ShapeType type) {
@@ -82,6 +88,15 @@ Shape Shape::Convex(std::shared_ptr<const ConvexHullData> hull) {
   }
   Shape s;
   s.type_ = ShapeType::kConvex;
+  const auto& V = hull->vertices;
+  for (int k = 0; k < kNumStarts; ++k) {
+    const Eigen::Vector3d u(kStartDirections[k][0], kStartDirections[k][1], kStartDirections[k][2]);
+    int best = 0;
+    for (int i = 1; i < static_cast<int>(V.size()); ++i) {
+      if (u.dot(V[i]) > u.dot(V[best])) best = i;
+    }
+    s.start_vertex_[k] = best;
+  }
   s.hull_ = std::move(hull);
   return s;
 }
@@ -97,6 +112,11 @@ double Shape::inflation() const {
 }
 
 Eigen::Vector3d Shape::CoreSupport(const Eigen::Vector3d& d) const {
+  int start = -1;
+  return CoreSupport(d, &start);
+}
+
+Eigen::Vector3d Shape::CoreSupport(const Eigen::Vector3d& d, int* vertex_hint) const {
   switch (type_) {
     case ShapeType::kSphere: return Eigen::Vector3d::Zero();
     case ShapeType::kCapsule: return Eigen::Vector3d(0, 0, d.z() >= 0.0 ? half_length_ : -half_length_);
@@ -118,8 +138,23 @@ Eigen::Vector3d Shape::CoreSupport(const Eigen::Vector3d& d) const {
       // neighbour is a global maximiser of dᵀx.
       const auto& V = hull_->vertices;
       const auto& N = hull_->neighbours;
-      int best = 0;
-      double best_dot = d.dot(V[0]);
+      const int n_v = static_cast<int>(V.size());
+      int best;
+      double best_dot;
+      if (*vertex_hint >= 0 && *vertex_hint < n_v) {
+        best = *vertex_hint;
+        best_dot = d.dot(V[best]);
+      } else {  // cold start: the best vertex of the start table
+        best = start_vertex_[0];
+        best_dot = d.dot(V[best]);
+        for (int k = 1; k < kNumStarts; ++k) {
+          const double dot = d.dot(V[start_vertex_[k]]);
+          if (dot > best_dot) {
+            best_dot = dot;
+            best = start_vertex_[k];
+          }
+        }
+      }
       for (bool improved = true; improved;) {
         improved = false;
         for (int n : N[best]) {
@@ -131,6 +166,7 @@ Eigen::Vector3d Shape::CoreSupport(const Eigen::Vector3d& d) const {
           }
         }
       }
+      *vertex_hint = best;
       return V[best];
     }
     case ShapeType::kHalfSpace: break;

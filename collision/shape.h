@@ -69,6 +69,15 @@ class Shape {
   double inflation() const;
   /// Support point of the core (see the header comment). Precondition: is_bounded().
   Eigen::Vector3d CoreSupport(const Eigen::Vector3d& d_S) const;
+  /// The same, warm-started: for a convex hull, hill climbing over the edge graph starts at
+  /// vertex *vertex_hint (if it is out of range, e.g. −1: from the best of 14 vertices
+  /// precomputed at construction, the extremes along the axes and the cube diagonals) and *vertex_hint receives
+  /// the index of the returned vertex; other shapes ignore the hint. Any start gives a maximiser
+  /// of d_Sᵀx (a vertex without a better neighbour is a global maximiser on a convex polytope),
+  /// so the support value never depends on the hint; only among tied vertices may the returned
+  /// point differ. A caller that asks for nearby directions in a row (GJK, EPA) passes the
+  /// previous answer's index and climbs a step or two instead of across the hull.
+  Eigen::Vector3d CoreSupport(const Eigen::Vector3d& d_S, int* vertex_hint) const;
   /// Support point of the whole shape.
   Eigen::Vector3d Support(const Eigen::Vector3d& d_S) const;
   /// Radius of a ball about the origin of S that contains the shape (∞ for the half space).
@@ -82,6 +91,10 @@ class Shape {
   double half_length_ = 0.0;
   Eigen::Vector3d half_ = Eigen::Vector3d::Zero();
   std::shared_ptr<const ConvexHullData> hull_;
+  // Convex: the hull vertex that maximises kStartDirections[k]ᵀx (a linear scan at
+  // construction), one per direction; a cold hill climb starts from the best of them.
+  static constexpr int kNumStarts = 14;
+  std::array<int, kNumStarts> start_vertex_{};
 };
 
 }  // namespace ikopt

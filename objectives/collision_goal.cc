@@ -136,7 +136,16 @@ void CollisionGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> 
       r[i] = 0.0;
       continue;
     }
-    const DistanceResult d = PairDistance(kin, i);
+    // Narrow phase, stopped early once the distance is proven ≥ m + b (r = 0 there).
+    DistanceResult d;
+    if (p.b >= 0) {
+      if (!LinkDistanceBelow(*model_, p.a, p.b, kin, reach, &d)) {
+        r[i] = 0.0;
+        continue;
+      }
+    } else {
+      d = PairDistance(kin, i);
+    }
     double dh = 0.0;
     r[i] = Hinge(m - d.distance, b, &dh);
     if (!J || dh == 0.0) continue;

@@ -19,7 +19,11 @@
 // between the closest shapes of a multi-shape link), the usual limit of distance-based IK.
 //
 // Broad phase: a pair whose bounding spheres are at least m + b apart gets r = 0 without a
-// narrow-phase query. Half-space obstacles use the sphere's height above the plane.
+// narrow-phase query. Half-space obstacles use the sphere's height above the plane. Self pairs
+// then go through collision/link_distance.h LinkDistanceBelow with the cutoff m + b: shape pairs
+// of multi-shape links are culled by their own spheres, and GJK stops as soon as its lower
+// bound proves d ≥ m + b. Both only skip work whose residual is 0: r and J are those of the
+// full query.
 //
 // ErrorOf: GoalError::position = max over pairs of max(0, m − d) (m), recovered from r by the
 // inverse of h, so "satisfied within tol" means every checked distance is ≥ m − tol.
