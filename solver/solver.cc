@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <typeinfo>
 
 #include "objectives/collision_goal.h"
 #include "skeleton/kinematics.h"
@@ -75,19 +76,25 @@ Eigen::VectorXd RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x
   return x;
 }
 
-// SolveResult::collision: the closest pair over the problem's collision goals at r.q.
+// SolveResult::collision: the closest pair over the problem's collision goals at r.q. The pair
+// count is summed over every collision goal, whichever goal (if any) reports the closest pair.
+// Terms are recognised by typeid (CollisionGoal is final, so this equals the dynamic_cast it
+// replaces at the cost of a type_info comparison per term); the Kinematics is built only when a
+// collision goal exists.
 void ReportCollision(const Problem& problem, SolveResult* r) {
   std::optional<Kinematics> kin;
+  int num_pairs = 0;
   for (const Term& t : problem.terms()) {
-    const auto* goal = dynamic_cast<const CollisionGoal*>(t.objective.get());
-    if (!goal) continue;
+    const Objective& objective = *t.objective;
+    if (typeid(objective) != typeid(CollisionGoal)) continue;
+    const auto& goal = static_cast<const CollisionGoal&>(objective);
     if (!kin) {
       if (r->q.size() != problem.skeleton().num_dofs() || !r->q.allFinite()) return;
       kin.emplace(problem.skeleton());
       kin->Update(r->q);
     }
-    const CollisionSummary s = goal->Closest(*kin);
-    const int before = r->collision ? r->collision->num_pairs : 0;
+    const CollisionSummary s = goal.Closest(*kin);
+    num_pairs += s.num_pairs;
     if (s.pair >= 0 && (!r->collision || s.distance < r->collision->distance)) {
       CollisionReport c;
       c.term = t.name;
@@ -96,11 +103,11 @@ void ReportCollision(const Problem& problem, SolveResult* r) {
       c.distance = s.distance;
       c.p_WA = s.p_WA;
       c.p_WB = s.p_WB;
-      c.margin = goal->options().margin;
+      c.margin = goal.options().margin;
       r->collision = c;
     }
-    if (r->collision) r->collision->num_pairs = before + s.num_pairs;
   }
+  if (r->collision) r->collision->num_pairs = num_pairs;
 }
 
 bool Constrained(const Problem& p) {

@@ -449,5 +449,42 @@ TEST(CollisionGoal, ClosestEqualsTheFullScan) {
   }
 }
 
+// SolveResult::collision sums the pairs of every collision goal, whichever goal reports the
+// closest pair and in either term order.
+TEST(CollisionGoal, SolveReportCountsThePairsOfEveryCollisionGoal) {
+  IKOPT_SKIP_WITHOUT_MODELS("panda/panda.urdf", "panda/meshes/collision/link0.stl");
+  const Loaded l = Load("panda/panda.urdf");
+  const Skeleton& sk = *l.skeleton;
+  CollisionGoalOptions self_only;  // self pairs only
+  CollisionObstacle far_ball;
+  far_ball.name = "far_ball";
+  far_ball.shape = Shape::Sphere(0.05);
+  far_ball.X_PS.translation() = Eigen::Vector3d(5.0, 0.0, 0.0);  // metres away from everything
+  CollisionGoalOptions obstacle_only;
+  obstacle_only.self = false;
+  obstacle_only.obstacles = {far_ball};
+  const auto self_goal =
+      std::make_shared<CollisionGoal>(sk, l.setup.model, l.setup.allowed, self_only);
+  const auto ball_goal =
+      std::make_shared<CollisionGoal>(sk, l.setup.model, l.setup.allowed, obstacle_only);
+  const int total = self_goal->num_residuals() + ball_goal->num_residuals();
+  ASSERT_GT(self_goal->num_residuals(), 0);
+  ASSERT_GT(ball_goal->num_residuals(), 0);
+  for (bool ball_first : {true, false}) {
+    Problem p(l.skeleton);
+    p.AddGoal(std::make_shared<PositionGoal>(sk, sk.GetFrame("panda_link8"),
+                                             Eigen::Vector3d(0.4, 0.1, 0.5)),
+              1.0, "reach");
+    if (ball_first) p.AddGoal(ball_goal, 1.0, "ball");
+    p.AddGoal(self_goal, 1.0, "self");
+    if (!ball_first) p.AddGoal(ball_goal, 1.0, "ball");
+    const SolveResult r = MakeSolver("default")->Solve(p, SolverOptions());
+    ASSERT_TRUE(r.collision.has_value()) << "ball_first " << ball_first;
+    EXPECT_EQ(r.collision->num_pairs, total) << "ball_first " << ball_first;
+    EXPECT_EQ(r.collision->term, "self") << "the self pairs are closer than a ball 5 m away";
+    EXPECT_LT(r.collision->distance, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace ikopt
