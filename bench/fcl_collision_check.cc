@@ -27,7 +27,9 @@ namespace {
 
 using GeometryPtr = std::shared_ptr<const FclCollisionCheck::Geometry>;
 
-Expected<std::shared_ptr<fcl::CollisionGeometryd>> MeshFile(const std::string& path) {
+}  // namespace
+
+Expected<std::shared_ptr<fcl::CollisionGeometryd>> FclMeshFromFile(const std::string& path) {
   using R = Expected<std::shared_ptr<fcl::CollisionGeometryd>>;
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
@@ -52,6 +54,8 @@ Expected<std::shared_ptr<fcl::CollisionGeometryd>> MeshFile(const std::string& p
   if (triangles == 0) return R::Error(path + ": no triangles in the mesh");
   return std::shared_ptr<fcl::CollisionGeometryd>(bvh);
 }
+
+namespace {
 
 std::shared_ptr<fcl::CollisionGeometryd> HullMesh(const ConvexHullData& hull) {
   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -85,7 +89,7 @@ Expected<GeometryPtr> Convert(const Shape& s, const Eigen::Isometry3d& X_PS,
       if (source.empty()) {
         g->geometry = HullMesh(*s.hull());
       } else {
-        auto mesh = MeshFile(source);
+        auto mesh = FclMeshFromFile(source);
         if (!mesh.ok()) return Expected<GeometryPtr>::Error(mesh.error());
         g->geometry = mesh.value();
       }

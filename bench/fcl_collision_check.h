@@ -31,7 +31,18 @@
 #include "objectives/collision_goal.h"
 #include "skeleton/kinematics.h"
 
+namespace fcl {
+template <typename S>
+class CollisionGeometry;
+}  // namespace fcl
+
 namespace ikopt::bench {
+
+/// The triangles of every mesh in a mesh file (assimp: triangulated, node transforms applied,
+/// unit scale, metres as stored) as an FCL triangle mesh (BVHModel<OBBRSS>). Returns an error
+/// naming the file if assimp cannot read it or it has no triangles. Each call uses its own
+/// importer (calls may run concurrently).
+Expected<std::shared_ptr<fcl::CollisionGeometry<double>>> FclMeshFromFile(const std::string& path);
 
 class FclCollisionCheck {
  public:

@@ -76,7 +76,8 @@ foreach(t collision_distance_test collision_model_test collision_goal_test)
     target_link_libraries(${t} PRIVATE fcl)
   endif()
 endforeach()
-# The table demo reads the original meshes (assimp) to check them with FCL.
+# The table demo checks the original meshes with FCL, read by the collision protocol's judge
+# (bench/fcl_collision_check.h; bench/ is always configured with the tests and finds FCL too).
 if(TARGET collision_goal_test)
-  target_link_libraries(collision_goal_test PRIVATE assimp::assimp)
+  target_link_libraries(collision_goal_test PRIVATE ikopt_bench_collision)
 endif()

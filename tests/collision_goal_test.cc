@@ -5,10 +5,6 @@
 // error report, the goal-file block, and the table demo (checked by FCL on the original meshes).
 #include <gtest/gtest.h>
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -17,6 +13,7 @@
 #include <cstdio>
 #include <random>
 
+#include "bench/fcl_collision_check.h"
 #include "collision/link_distance.h"
 #include "io/collision_loader.h"
 #include "io/goal_file.h"
@@ -267,41 +264,25 @@ TEST(CollisionGoalFile, BadInputIsAOneLineErrorNamingTheField) {
 
 // ---- the demo: a table under the Panda ------------------------------------------------------
 
-// FCL mesh models of the original (non-convexified) collision meshes of every link.
+// FCL mesh models of the original (non-convexified) collision meshes of every link, read by the
+// collision protocol's judge (bench/fcl_collision_check.h).
 struct MeshLink {
   std::string link;
   FrameId frame;
   Eigen::Isometry3d X_LS;
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> mesh;
+  std::shared_ptr<fcl::CollisionGeometryd> mesh;
 };
 
-std::vector<MeshLink> OriginalMeshes(const Skeleton& sk, const CollisionModel& model) {
+std::vector<MeshLink> OriginalMeshes(const CollisionModel& model) {
   std::vector<MeshLink> out;
   for (const auto& g : model.links()) {
     for (const auto& s : g.shapes) {
       if (s.shape.type() != ShapeType::kConvex) continue;
-      Assimp::Importer importer;
-      const aiScene* scene = importer.ReadFile(s.source, aiProcess_Triangulate);
-      if (!scene) throw std::runtime_error("cannot read " + s.source);
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      bvh->beginModel();
-      for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh* mesh = scene->mMeshes[m];
-        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-          if (mesh->mFaces[f].mNumIndices != 3) continue;
-          Eigen::Vector3d p[3];
-          for (int k = 0; k < 3; ++k) {
-            const aiVector3D v = mesh->mVertices[mesh->mFaces[f].mIndices[k]];
-            p[k] = Eigen::Vector3d(v.x, v.y, v.z);
-          }
-          bvh->addTriangle(p[0], p[1], p[2]);
-        }
-      }
-      bvh->endModel();
-      out.push_back({g.link, g.frame, s.X_LS, bvh});
+      auto mesh = bench::FclMeshFromFile(s.source);
+      if (!mesh.ok()) throw std::runtime_error(mesh.error());
+      out.push_back({g.link, g.frame, s.X_LS, std::move(mesh).value()});
     }
   }
-  (void)sk;
   return out;
 }
 
@@ -333,7 +314,7 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
     }
     return MakeSolver("default")->Solve(p, SolverOptions());
   };
-  const auto meshes = OriginalMeshes(sk, *l.setup.model);
+  const auto meshes = OriginalMeshes(*l.setup.model);
   ASSERT_EQ(meshes.size(), 9u);
   fcl::CollisionObjectd table_obj(std::make_shared<fcl::Boxd>(size), table.X_PS);
   auto mesh_distance = [&](const Eigen::VectorXd& q, std::string* closest) {
