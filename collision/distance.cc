@@ -339,6 +339,27 @@ bool ReduceSimplex(Simplex* s) {
   return false;
 }
 
+// The face of tetrahedron s (n == 4) closest to the origin, as the reduced simplex.
+void ClosestFace(Simplex* s) {
+  static const int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  double best = std::numeric_limits<double>::infinity();
+  Simplex best_s;
+  for (const auto& f : kFaces) {
+    Simplex t;
+    t.n = 3;
+    for (int i = 0; i < 3; ++i) t.v[i] = s->v[f[i]];
+    const Vector3d l = TriangleWeights(t.v[0].w, t.v[1].w, t.v[2].w);
+    for (int i = 0; i < 3; ++i) t.lambda[i] = l[i];
+    const double d2 = t.Point().squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      best_s = t;
+    }
+  }
+  best_s.Compact();
+  *s = best_s;
+}
+
 struct GjkOutcome {
   bool overlap = false;
   bool beyond = false;  // stopped early: the core distance is proven ≥ the cutoff
@@ -381,8 +402,18 @@ GjkOutcome RunGjk(MinkowskiCores& M, double core_cutoff) {
     const Simplex previous = s;
     s.v[s.n++] = w;
     if (ReduceSimplex(&s)) {
-      out.overlap = true;
-      break;
+      if (!(vw > 0.0)) {
+        out.overlap = true;
+        break;
+      }
+      // Every point x of the previous simplex has vᵀx ≥ |v|², so a tetrahedron with vᵀw > 0
+      // cannot hold the origin: "inside" came from rounding on a nearly flat tetrahedron (seen
+      // on two separated cylinders). Its closest point to the origin is on a face: take the
+      // best face and go on.
+      s.n = 4;
+      s.v = previous.v;
+      s.v[3] = w;
+      ClosestFace(&s);
     }
     const Vector3d v_new = s.Point();
     if (v_new.squaredNorm() >= vv) {

@@ -275,6 +275,24 @@ TEST(CollisionDistance, HalfSpaceClosedForm) {
   }
 }
 
+// Two separated cylinders (iiwa14 primitives link_0 / link_3 at a random configuration) on
+// which GJK built a nearly flat tetrahedron that the simplex reduction called "inside" by
+// rounding; the answer was −0 (touching) where FCL gives 4.7068 mm.
+TEST(CollisionDistance, SeparatedCylindersOnANearlyFlatSimplex) {
+  const Shape a = Shape::Cylinder(0.139, 0.17), b = Shape::Cylinder(0.092, 0.29);
+  // The poses bit for bit as FK gave them (the symptom hangs on the last bits).
+  Isometry3d Xa = Isometry3d::Identity(), Xb = Isometry3d::Identity();
+  Xa.translation() = Vector3d(-0.014999999999999999, 0, 0.070000000000000007);
+  Xb.matrix().topRows<3>() << -0.46192880034599682, 0.22687079887516939, -0.85740971771297914,
+      -0.28713364862710317, 0.79033047110645005, 0.54400404188366147, -0.28184632134355786,
+      -0.082650417691733383, 0.40249165190294928, -0.80782995923150924, -0.43059403980600253,
+      0.19275638642546242;
+  const DistanceResult r = SignedDistance(a, Xa, b, Xb);
+  EXPECT_NEAR(r.distance, FclDistance(a, Xa, b, Xb, fcl::GST_LIBCCD), 1e-9);
+  EXPECT_NEAR(r.distance, 0.0047067917782, 1e-9);
+  ExpectConsistent(r, 1e-9);
+}
+
 TEST(CollisionDistance, BadInput) {
   EXPECT_THROW(Shape::Sphere(0.0), std::invalid_argument);
   EXPECT_THROW(Shape::Box(Vector3d(1, std::nan(""), 1)), std::invalid_argument);
