@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace ikopt {
 
@@ -32,8 +33,19 @@ void ProblemEvaluator::Reset(const Problem& problem, const SolverOptions& option
   term_level_.clear();
   active_levels_ = 1;
   evaluations_ = 0;
-  kin_.SetActiveFrames({});  // the constructor's full pass, until Compile() restricts it
+  kin_valid_ = false;
   Compile();
+}
+
+void ProblemEvaluator::UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  // A θ equal bit for bit to the last one gives the same poses (the pass is deterministic);
+  // bits, not ==, so that −0 and +0 (and NaN) are told apart as the pass would.
+  if (kin_valid_ && kin_.q().size() == q.size() &&
+      std::memcmp(kin_.q().data(), q.data(), sizeof(double) * q.size()) == 0) {
+    return;
+  }
+  kin_.Update(q);
+  kin_valid_ = true;
 }
 
 void ProblemEvaluator::Compile() {
@@ -156,7 +168,14 @@ void ProblemEvaluator::Compile() {
   frames.clear();
   bool known = true;
   for (const Term& t : problem.terms()) known = known && t.objective->AppendFrames(&frames);
-  if (known && !frames.empty()) kin_.SetActiveFrames(frames);
+  // The active segments: recomputed only when the frames differ from the last problem's.
+  const bool restrict = known && !frames.empty();
+  if (restrict != kin_restricted_ || (restrict && frames != kin_frames_)) {
+    kin_.SetActiveFrames(restrict ? frames : std::vector<FrameId>{});
+    kin_restricted_ = restrict;
+    if (restrict) kin_frames_ = frames;
+    kin_valid_ = false;
+  }
   // Term types for Report(), asked again only of objectives not seen at that index before.
   type_of_.resize(terms.size());
   type_.resize(terms.size());
@@ -206,10 +225,10 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
                                 Eigen::MatrixXd* J) {
   ++evaluations_;
   if (all_free_) {
-    kin_.Update(x);
+    UpdateKinematics(x);
   } else {
     FullInto(x, &q_work_);
-    kin_.Update(q_work_);
+    UpdateKinematics(q_work_);
   }
   const int m = num_residuals();
   r->resize(m);
@@ -242,7 +261,7 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
 bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
                                     Eigen::VectorXd* c, Eigen::MatrixXd* Jc) {
   FullInto(x, &q_work_);
-  kin_.Update(q_work_);
+  UpdateKinematics(q_work_);
   c->resize(m_hard_);
   Eigen::MatrixXd& Jf = J_hard_full_;
   if (Jc) Jf.setZero(m_hard_, skeleton().num_dofs());
@@ -299,7 +318,7 @@ bool ProblemEvaluator::LevelGoalsMet(const Eigen::VectorXd& r, int l) const {
 }
 
 void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
-  kin_.Update(q);
+  UpdateKinematics(q);
   // In place: the reports' strings and vectors keep their storage from an earlier Report.
   result->terms.resize(problem_->terms().size());
   result->cost = 0.0;

@@ -113,12 +113,19 @@ class ProblemEvaluator {
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
   void Compile();
+  /// kin_.Update(q), skipped when the workspace already holds θ = q (bit for bit): Report()
+  /// after an evaluation at the same point (the driver's feasibility check and final report)
+  /// does no second forward-kinematics pass.
+  void UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q);
 
   std::shared_ptr<const Skeleton> skeleton_;
   const Problem* problem_;
   const SolverOptions* options_;
   std::string error_;
   Kinematics kin_;
+  bool kin_valid_ = false;       // kin_ holds the poses of kin_.q() over the active segments
+  bool kin_restricted_ = false;  // kin_'s active set was restricted to kin_frames_
+  std::vector<FrameId> kin_frames_;
   std::vector<Compiled> soft_, hard_;
   std::vector<int> free_;
   bool all_free_ = true;

@@ -5,7 +5,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
+#include <charconv>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -80,8 +81,8 @@ void RandomStart(const ProblemEvaluator& ev, const Eigen::VectorXd& x_seed, std:
 // Appends the decimal digits of n (std::to_string's text) without a heap allocation.
 void AppendInt(std::string* s, int n) {
   char buf[16];
-  const int len = std::snprintf(buf, sizeof buf, "%d", n);
-  s->append(buf, static_cast<size_t>(len));
+  const std::to_chars_result end = std::to_chars(buf, buf + sizeof buf, n);
+  s->append(buf, static_cast<size_t>(end.ptr - buf));
 }
 
 // SolveResult::collision: the closest pair over the problem's collision goals at r.q. The pair
@@ -226,6 +227,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
   best_any.stop = LocalOutcome::Stop::kNumerical;
   best_any.message.clear();
   Candidate& c = candidate_;
+  bool have_probe = false;  // probe_ holds Report(c.q)
   int num_solved = 0;
   auto keep_solved = [&](const Candidate& s) {
     if (static_cast<int>(solved_.size()) <= num_solved) solved_.emplace_back();
@@ -263,6 +265,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
     c.stop = lo.stop;
     c.message = lo.message;
     const bool feasible = ev.Feasible(c.q, &probe_, judged);
+    have_probe = true;
     c.cost = probe_.levels.front().cost;
     if (!(c.cost >= best_any.cost)) {
       best_any = c;
@@ -304,6 +307,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
       c.stop = LocalOutcome::Stop::kStationary;  // the attempts already ended stationary
       c.message.clear();
       const bool feasible = ev.Feasible(c.q, &probe_, judged);
+      have_probe = true;
       c.cost = probe_.levels.front().cost;
       if (feasible) {
         keep_solved(c);
@@ -413,7 +417,21 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
     }
   }
   result.evaluations = ev.evaluations();
-  if (!reported) ev.Report(result.q, &result);
+  if (!reported) {
+    // probe_ holds Report(c.q) once a feasibility check ran; the answer is usually that point
+    // (speed mode stops at the first solution): take its report instead of making it again.
+    const bool probe_is_answer =
+        have_probe && c.q.size() == result.q.size() &&
+        std::memcmp(c.q.data(), result.q.data(), sizeof(double) * c.q.size()) == 0;
+    if (probe_is_answer) {
+      result.terms.swap(probe_.terms);
+      result.levels.swap(probe_.levels);
+      result.cost = probe_.cost;
+      result.max_constraint_violation = probe_.max_constraint_violation;
+    } else {
+      ev.Report(result.q, &result);
+    }
+  }
   for (int l = 0; l < num_levels; ++l) {
     LevelReport& lr = result.levels[l];
     lr.iterations = level_iterations[l];
