@@ -70,7 +70,7 @@ std::vector<SolveResult> SolveBatch(const std::vector<const Problem*>& problems,
       worker.options = options;
     }
     worker.options.seed = options.seed + static_cast<std::uint64_t>(i);
-    results[i] = worker.solver->Solve(*problems[i], worker.options);
+    worker.solver->Solve(*problems[i], worker.options, &results[i]);
   });
   return results;
 }
