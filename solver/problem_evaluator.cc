@@ -41,7 +41,8 @@ void ProblemEvaluator::UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
   // A θ equal bit for bit to the last one gives the same poses (the pass is deterministic);
   // bits, not ==, so that −0 and +0 (and NaN) are told apart as the pass would.
   if (kin_valid_ && kin_.q().size() == q.size() &&
-      std::memcmp(kin_.q().data(), q.data(), sizeof(double) * q.size()) == 0) {
+      (q.size() == 0 ||
+       std::memcmp(kin_.q().data(), q.data(), sizeof(double) * q.size()) == 0)) {
     return;
   }
   kin_.Update(q);

@@ -422,7 +422,8 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
     // (speed mode stops at the first solution): take its report instead of making it again.
     const bool probe_is_answer =
         have_probe && c.q.size() == result.q.size() &&
-        std::memcmp(c.q.data(), result.q.data(), sizeof(double) * c.q.size()) == 0;
+        (c.q.size() == 0 ||
+         std::memcmp(c.q.data(), result.q.data(), sizeof(double) * c.q.size()) == 0);
     if (probe_is_answer) {
       result.terms.swap(probe_.terms);
       result.levels.swap(probe_.levels);
