@@ -65,6 +65,13 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
     kin->Update(q);
     return !fcl->InCollision(*kin);
   };
+  // Targets: configurations that satisfy the goal themselves, every judged pair at least the
+  // margin apart by FCL (a target closer than the margin is one no answer may meet).
+  const double clearance = o.margin;
+  const auto clear_by_margin = [fcl, kin, clearance](const Eigen::VectorXd& q) {
+    kin->Update(q);
+    return !fcl->InCollision(*kin, nullptr, clearance);
+  };
 
   CollisionBenchReport report;
   report.goal_pairs = goal->num_residuals();
@@ -77,7 +84,7 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   report.num_obstacles = static_cast<int>(o.obstacles.size());
 
   BenchOptions with = o.bench;
-  with.accept_target = collision_free;
+  with.accept_target = clear_by_margin;
   with.accept_answer = collision_free;
   const double weight = o.weight;
   const int level = o.level;

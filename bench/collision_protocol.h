@@ -6,7 +6,9 @@
 //   1. Targets: configurations drawn as in the plain protocol (same seeded generator) and
 //      redrawn until collision-free: no checked self pair and no (link, obstacle) pair collides
 //      according to FCL on the original geometry (bench/fcl_collision_check.h: the URDF's mesh
-//      files, not ikopt's hulls). Deterministic for a seed.
+//      files, not ikopt's hulls), and with a margin m > 0 no such pair is closer than m
+//      (fcl::distance; half spaces by collision only): the target itself meets the goal, up
+//      to the hulls' difference from the meshes. Deterministic for a seed.
 //   2. Problem: ChainProblem's pose goal plus a CollisionGoal (objectives/collision_goal.h:
 //      margin, smoothing band, the same allowed pairs and obstacles), soft, weight `weight`, at
 //      priority level `level` (0: with the pose goal).

@@ -12,6 +12,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 
 #include <utility>
 
@@ -105,13 +106,21 @@ Expected<GeometryPtr> Convert(const Shape& s, const Eigen::Isometry3d& X_PS,
   return GeometryPtr(g);
 }
 
+// True if the two geometries collide or, with clearance > 0, are closer than it (fcl::distance;
+// a half space is judged by collision only: FCL has no mesh–half-space distance).
 bool Collide(const FclCollisionCheck::Geometry& a, const Eigen::Isometry3d& X_WA,
-             const FclCollisionCheck::Geometry& b, const Eigen::Isometry3d& X_WB) {
+             const FclCollisionCheck::Geometry& b, const Eigen::Isometry3d& X_WB,
+             double clearance) {
   const fcl::CollisionObjectd oa(a.geometry, X_WA);
   const fcl::CollisionObjectd ob(b.geometry, X_WB);
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
-  return fcl::collide(&oa, &ob, request, result) > 0;
+  if (fcl::collide(&oa, &ob, request, result) > 0) return true;
+  if (!(clearance > 0.0) || a.half_space || b.half_space) return false;
+  fcl::DistanceRequestd dreq;
+  fcl::DistanceResultd dres;
+  const double d = fcl::distance(&oa, &ob, dreq, dres);
+  return d < clearance;
 }
 
 }  // namespace
@@ -150,14 +159,15 @@ Expected<FclCollisionCheck> FclCollisionCheck::Make(
   return c;
 }
 
-bool FclCollisionCheck::InCollision(const Kinematics& kin, std::string* pair) const {
+bool FclCollisionCheck::InCollision(const Kinematics& kin, std::string* pair,
+                                    double clearance) const {
   const int n = model_->num_links();
   std::vector<Eigen::Isometry3d> X_WL(n);
   for (int l = 0; l < n; ++l) X_WL[l] = kin.FramePose(model_->link(l).frame);
   for (const auto& [a, b] : self_pairs_) {
     for (const GeometryPtr& ga : link_geometry_[a]) {
       for (const GeometryPtr& gb : link_geometry_[b]) {
-        if (Collide(*ga, X_WL[a] * ga->X_PS, *gb, X_WL[b] * gb->X_PS)) {
+        if (Collide(*ga, X_WL[a] * ga->X_PS, *gb, X_WL[b] * gb->X_PS, clearance)) {
           if (pair) *pair = model_->link(a).link + " / " + model_->link(b).link;
           return true;
         }
@@ -171,7 +181,7 @@ bool FclCollisionCheck::InCollision(const Kinematics& kin, std::string* pair) co
       X_WO = obstacle_link_[k] ? kin.FramePose(*obstacle_link_[k]) * go.X_PS : go.X_PS;
     }
     for (const GeometryPtr& gl : link_geometry_[l]) {
-      if (Collide(*gl, X_WL[l] * gl->X_PS, go, X_WO)) {
+      if (Collide(*gl, X_WL[l] * gl->X_PS, go, X_WO, clearance)) {
         if (pair) *pair = model_->link(l).link + " / " + obstacle_names_[k];
         return true;
       }

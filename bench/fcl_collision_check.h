@@ -51,9 +51,12 @@ class FclCollisionCheck {
                                           const AllowedCollisionMatrix& allowed,
                                           const std::vector<CollisionObstacle>& obstacles);
 
-  /// True if some judged pair collides at kin (updated to the configuration). If `pair` is
-  /// given, it receives "a / b" of the first colliding pair found.
-  bool InCollision(const Kinematics& kin, std::string* pair = nullptr) const;
+  /// True if some judged pair collides at kin (updated to the configuration) or, with
+  /// clearance > 0 (m), is closer than that by fcl::distance on the same geometry (a pair with
+  /// a half space: collision only). If `pair` is given, it receives "a / b" of the first such
+  /// pair found.
+  bool InCollision(const Kinematics& kin, std::string* pair = nullptr,
+                   double clearance = 0.0) const;
 
   int num_self_pairs() const { return static_cast<int>(self_pairs_.size()); }
   int num_obstacle_pairs() const { return static_cast<int>(obstacle_pairs_.size()); }
