@@ -201,7 +201,6 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   }
   if (budget.max_iterations == 0) out.stop = LocalOutcome::Stop::kIterations;
   out.x = x_;
-  return;
 }
 
 }  // namespace ikopt

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstring>
 
 namespace ikopt {
 
@@ -20,6 +19,21 @@ void ProblemEvaluator::Reset(const Problem& problem, const SolverOptions& option
   assert(CanReset(problem));
   problem_ = &problem;
   options_ = &options;
+  kin_valid_ = false;
+  Compile();
+}
+
+void ProblemEvaluator::UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  // A θ equal bit for bit to the last one gives the same poses (the pass is deterministic);
+  // bits, not ==, so that −0 and +0 (and NaN) are told apart as the pass would.
+  if (kin_valid_ && SameBits(kin_.q(), q)) return;
+  kin_.Update(q);
+  kin_valid_ = true;
+}
+
+void ProblemEvaluator::Compile() {
+  // The empty state (an evaluator whose compile stops at an error is left in it); clear() and
+  // assign() keep the storage of an earlier problem.
   error_.clear();
   free_.clear();
   all_free_ = true;
@@ -33,23 +47,6 @@ void ProblemEvaluator::Reset(const Problem& problem, const SolverOptions& option
   term_level_.clear();
   active_levels_ = 1;
   evaluations_ = 0;
-  kin_valid_ = false;
-  Compile();
-}
-
-void ProblemEvaluator::UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  // A θ equal bit for bit to the last one gives the same poses (the pass is deterministic);
-  // bits, not ==, so that −0 and +0 (and NaN) are told apart as the pass would.
-  if (kin_valid_ && kin_.q().size() == q.size() &&
-      (q.size() == 0 ||
-       std::memcmp(kin_.q().data(), q.data(), sizeof(double) * q.size()) == 0)) {
-    return;
-  }
-  kin_.Update(q);
-  kin_valid_ = true;
-}
-
-void ProblemEvaluator::Compile() {
   const Problem& problem = *problem_;
   const SolverOptions& options = *options_;
   const Skeleton& sk = problem.skeleton();

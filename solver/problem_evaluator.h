@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,15 @@
 #include "solver/solver_options.h"
 
 namespace ikopt {
+
+/// True if a and b have the same size and the same bits (−0 and +0 differ, a NaN equals its
+/// own bits): the test for "this θ was already evaluated".
+inline bool SameBits(const Eigen::Ref<const Eigen::VectorXd>& a,
+                     const Eigen::Ref<const Eigen::VectorXd>& b) {
+  return a.size() == b.size() &&
+         (a.size() == 0 ||
+          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0);
+}
 
 class ProblemEvaluator {
  public:

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <charconv>
-#include <cstring>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -119,6 +118,13 @@ void ReportCollision(const Problem& problem, SolveResult* r) {
   if (r->collision) r->collision->num_pairs = num_pairs;
 }
 
+// A result without a report (invalid input, an internal error): no term, level or solution.
+void ClearReports(SolveResult* r) {
+  r->terms.clear();
+  r->levels.clear();
+  r->solutions.clear();
+}
+
 bool Constrained(const Problem& p) {
   if (!p.linear_constraints().empty()) return true;
   for (const Term& t : p.terms()) {
@@ -154,7 +160,7 @@ void Solver::Solve(const Problem& problem, const SolverOptions& options, SolveRe
   result.collision.reset();
   bool reported = false;  // result.terms / levels hold a Report
   try {
-    SolveImpl(problem, options, &result);
+    SolveImpl(problem, options, t0, &result);
     reported = true;
   } catch (const std::exception& e) {
     result.status = SolveStatus::kNumericalFailure;
@@ -164,9 +170,7 @@ void Solver::Solve(const Problem& problem, const SolverOptions& options, SolveRe
     result.message.assign("internal error (unknown exception)");
   }
   if (!reported) {
-    result.terms.clear();
-    result.levels.clear();
-    result.solutions.clear();
+    ClearReports(&result);
     if (result.q.size() != problem.skeleton().num_dofs()) result.q = problem.seed();
   }
   if (result.status != SolveStatus::kInvalidInput) ReportCollision(problem, &result);
@@ -176,9 +180,8 @@ void Solver::Solve(const Problem& problem, const SolverOptions& options, SolveRe
 // The body of Solve: on return, result holds the answer and (unless invalid input, where
 // terms, levels and solutions are emptied here) a Report() of it.
 void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
-                       SolveResult* out) {
+                       std::chrono::steady_clock::time_point t0, SolveResult* out) {
   using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
   SolveResult& result = *out;
   if (ev_ && ev_->CanReset(problem)) {
     ev_->Reset(problem, options);
@@ -190,9 +193,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
   auto invalid = [&](const std::string& why) {
     result.status = SolveStatus::kInvalidInput;
     result.message = why;
-    result.terms.clear();
-    result.levels.clear();
-    result.solutions.clear();
+    ClearReports(&result);
   };
   if (!ev.error().empty()) return invalid(ev.error());
   LocalSolver* ls = local_.get();
@@ -420,11 +421,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
   if (!reported) {
     // probe_ holds Report(c.q) once a feasibility check ran; the answer is usually that point
     // (speed mode stops at the first solution): take its report instead of making it again.
-    const bool probe_is_answer =
-        have_probe && c.q.size() == result.q.size() &&
-        (c.q.size() == 0 ||
-         std::memcmp(c.q.data(), result.q.data(), sizeof(double) * c.q.size()) == 0);
-    if (probe_is_answer) {
+    if (have_probe && SameBits(c.q, result.q)) {
       result.terms.swap(probe_.terms);
       result.levels.swap(probe_.levels);
       result.cost = probe_.cost;

@@ -15,6 +15,7 @@
 //   Jacobian-method baselines: "jt", "pinv", "dls", "dls-adaptive", "sdls"     (solver/jacobian_methods.h)
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,7 +51,8 @@ class Solver {
     LocalOutcome::Stop stop = LocalOutcome::Stop::kNumerical;
     std::string message;
   };
-  void SolveImpl(const Problem& problem, const SolverOptions& options, SolveResult* result);
+  void SolveImpl(const Problem& problem, const SolverOptions& options,
+                 std::chrono::steady_clock::time_point t0, SolveResult* result);
 
   std::unique_ptr<LocalSolver> local_;
   std::unique_ptr<LocalSolver> fallback_;  // "default": nlopt for constrained problems
