@@ -61,16 +61,12 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   if (!check.ok()) return E::Error(check.error());
   const auto fcl = std::make_shared<const FclCollisionCheck>(std::move(check).value());
   auto kin = std::make_shared<Kinematics>(*skeleton);
-  const auto collision_free = [fcl, kin](const Eigen::VectorXd& q) {
-    kin->Update(q);
-    return !fcl->InCollision(*kin);
-  };
-  // Targets: configurations that satisfy the goal themselves, every judged pair at least the
-  // margin apart by FCL (a target closer than the margin is one no answer may meet).
-  const double clearance = o.margin;
-  const auto clear_by_margin = [fcl, kin, clearance](const Eigen::VectorXd& q) {
-    kin->Update(q);
-    return !fcl->InCollision(*kin, nullptr, clearance);
+  // "No judged pair collides or is closer than `clearance` by FCL" at q.
+  const auto clear_by = [fcl, kin](double clearance) {
+    return [fcl, kin, clearance](const Eigen::VectorXd& q) {
+      kin->Update(q);
+      return !fcl->InCollision(*kin, nullptr, clearance);
+    };
   };
 
   CollisionBenchReport report;
@@ -84,8 +80,10 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   report.num_obstacles = static_cast<int>(o.obstacles.size());
 
   BenchOptions with = o.bench;
-  with.accept_target = clear_by_margin;
-  with.accept_answer = collision_free;
+  // Targets satisfy the goal themselves: every judged pair at least the margin apart (a target
+  // closer than the margin is one no answer may meet). Answers: collision-free.
+  with.accept_target = clear_by(o.margin);
+  with.accept_answer = clear_by(0.0);
   const double weight = o.weight;
   const int level = o.level;
   with.extend_problem = [goal, weight, level](Problem* p) {
