@@ -61,11 +61,17 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   if (!check.ok()) return E::Error(check.error());
   const auto fcl = std::make_shared<const FclCollisionCheck>(std::move(check).value());
   auto kin = std::make_shared<Kinematics>(*skeleton);
-  // "No judged pair collides or is closer than `clearance` by FCL" at q.
+  // "No judged pair collides or is closer than `clearance` by FCL" at q; else `why` names the
+  // first such pair.
   const auto clear_by = [fcl, kin](double clearance) {
-    return [fcl, kin, clearance](const Eigen::VectorXd& q) {
+    return [fcl, kin, clearance](const Eigen::VectorXd& q, std::string* why) {
       kin->Update(q);
-      return !fcl->InCollision(*kin, nullptr, clearance);
+      std::string pair;
+      if (!fcl->InCollision(*kin, &pair, clearance)) return true;
+      if (why) {
+        *why = pair + (clearance > 0.0 ? " closer than the margin" : " in collision");
+      }
+      return false;
     };
   };
 
@@ -83,7 +89,9 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   // Targets satisfy the goal themselves: every judged pair at least the margin apart (a target
   // closer than the margin is one no answer may meet). Answers: collision-free.
   with.accept_target = clear_by(o.margin);
-  with.accept_answer = clear_by(0.0);
+  with.accept_answer = [clear = clear_by(0.0)](const Eigen::VectorXd& q) {
+    return clear(q, nullptr);
+  };
   const double weight = o.weight;
   const int level = o.level;
   with.extend_problem = [goal, weight, level](Problem* p) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -216,11 +217,22 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
   Eigen::VectorXd q_target(n);
   Eigen::VectorXd q_full;
   if (o.max_target_draws <= 0) return E::Error("max_target_draws: must be > 0");
+  std::map<std::string, int> rejections;  // reason -> draws it rejected, for the current target
+  std::string why;
   for (int t = 0; t < o.trials; ++t) {
+    rejections.clear();
     for (int draw = 0;; ++draw) {
       if (draw == o.max_target_draws) {
-        return E::Error("target " + std::to_string(t) + ": no acceptable configuration in " +
-                        std::to_string(o.max_target_draws) + " draws");
+        std::string msg = "target " + std::to_string(t) + ": no acceptable configuration in " +
+                          std::to_string(o.max_target_draws) + " draws";
+        const auto most = std::max_element(
+            rejections.begin(), rejections.end(),
+            [](const auto& x, const auto& y) { return x.second < y.second; });
+        if (most != rejections.end()) {
+          msg += " (most often rejected: " + most->first + ", in " +
+                 std::to_string(most->second) + " of them)";
+        }
+        return E::Error(msg);
       }
       for (int k = 0; k < n; ++k) {
         const int i = dofs[k];
@@ -233,7 +245,9 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
       ++report.target_draws;
       if (!o.accept_target) break;
       chain.Full(q_target, &q_full);
-      if (o.accept_target(q_full)) break;
+      why.clear();
+      if (o.accept_target(q_full, &why)) break;
+      if (!why.empty()) ++rejections[why];
     }
     report.targets.push_back(chain.TipPose(q_target, &kin));
     report.target_q.push_back(q_target);

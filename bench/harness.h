@@ -70,10 +70,11 @@ struct BenchOptions {
 
   // Hooks of the collision protocol (bench/collision_protocol.h); all unset: the plain protocol.
   /// Set: each target configuration (the full q, the DOF outside the chain at mid-limit) is
-  /// redrawn from the same generator until accept_target(q) is true, at most
-  /// max_target_draws times per trial (then RunBench returns an error).
-  std::function<bool(const Eigen::VectorXd& q)> accept_target;
-  int max_target_draws = 10000;
+  /// redrawn from the same generator until accept_target(q, &why) is true, at most
+  /// max_target_draws times per trial; then RunBench returns an error naming the reason (`why`,
+  /// e.g. the pair in collision) given most often.
+  std::function<bool(const Eigen::VectorXd& q, std::string* why)> accept_target;
+  int max_target_draws = 1000;
   /// Set: called once on the problem of ikopt's solvers after ChainProblem::MakeProblem (adds
   /// terms; term 0 stays the pose goal). KDL's solvers are not affected.
   std::function<void(Problem* problem)> extend_problem;

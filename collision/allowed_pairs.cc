@@ -16,6 +16,7 @@ const char* DisableReasonName(DisableReason reason) {
   switch (reason) {
     case DisableReason::kAdjacent: return "adjacent";
     case DisableReason::kRigid: return "rigid";
+    case DisableReason::kDefault: return "default";
     case DisableReason::kNever: return "never";
     case DisableReason::kAlways: return "always";
     case DisableReason::kSrdf: return "srdf";
@@ -49,6 +50,21 @@ std::vector<std::pair<int, int>> AllowedCollisionMatrix::CheckedPairs() const {
     }
   }
   return pairs;
+}
+
+Eigen::VectorXd DefaultConfiguration(const Skeleton& skeleton) {
+  Eigen::VectorXd q(skeleton.num_dofs());
+  for (int i = 0; i < q.size(); ++i) {
+    const double lo = skeleton.lower_limits()[i], hi = skeleton.upper_limits()[i];
+    if (lo <= 0.0 && 0.0 <= hi) {
+      q[i] = 0.0;
+    } else if (std::isfinite(lo) && std::isfinite(hi)) {
+      q[i] = 0.5 * (lo + hi);
+    } else {
+      q[i] = std::isfinite(lo) ? lo : hi;
+    }
+  }
+  return q;
 }
 
 AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
@@ -87,6 +103,13 @@ AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
           if (a != b && body(a) == bp && body(b) == bc) acm.Disable(a, b, DisableReason::kAdjacent);
         }
       }
+    }
+  }
+  if (options.default_pose && n > 1) {
+    Kinematics kin(skeleton);
+    kin.Update(DefaultConfiguration(skeleton));
+    for (const auto& [a, b] : acm.CheckedPairs()) {
+      if (LinkDistance(model, a, b, kin).distance < 0.0) acm.Disable(a, b, DisableReason::kDefault);
     }
   }
   if (options.samples > 0) {

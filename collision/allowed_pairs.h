@@ -5,6 +5,12 @@
 //   adjacent  the two links are joined by a moving joint (parent–child; links rigidly fixed to
 //             either side count as that side)
 //   rigid     the two links are welded together by fixed joints (one rigid body)
+//   default   in collision (d < 0) at the default configuration: every DOF at 0 where 0 is
+//             within its limits, else at the middle of its limits (the finite bound if only one
+//             is finite) — MoveIt's default state and its setup assistant's "default" rule: a
+//             pair that overlaps in the model's own reference pose is an artefact of approximate
+//             geometry (e.g. the iiwa14 primitives' link_5 / link_7), and checking it would push
+//             every answer away from that pose
 //   never     no collision (d < 0) in any of N random configurations within the limits
 //   always    in collision in every one of the N configurations (as MoveIt's setup assistant)
 //   srdf      an SRDF <disable_collisions> entry
@@ -18,6 +24,7 @@
 // Thread-safety: immutable after construction except through the Disable* calls.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,9 +36,9 @@
 
 namespace ikopt {
 
-enum class DisableReason { kAdjacent, kRigid, kNever, kAlways, kSrdf, kUser };
+enum class DisableReason { kAdjacent, kRigid, kDefault, kNever, kAlways, kSrdf, kUser };
 
-/// "adjacent", "rigid", "never", "always", "srdf", "user".
+/// "adjacent", "rigid", "default", "never", "always", "srdf", "user".
 const char* DisableReasonName(DisableReason reason);
 
 struct DisabledPair {
@@ -63,6 +70,7 @@ class AllowedCollisionMatrix {
 struct AllowedPairOptions {
   bool adjacent = true;   ///< disable links joined by a moving joint
   bool rigid = true;      ///< disable links welded by fixed joints
+  bool default_pose = true;  ///< disable links in collision at the default configuration
   /// Random configurations for never/always (0, the default: no sampling). Off by default:
   /// IK drives links into configurations random sampling rarely visits (on the Panda, 300
   /// samples disable 26 of its 42 non-adjacent link pairs as never), and a pair disabled as
@@ -71,7 +79,10 @@ struct AllowedPairOptions {
   std::uint64_t seed = 0;
 };
 
-/// The topology and sampling rules above, for a model bound to `skeleton`.
+/// The default configuration above (size num_dofs; SI units, radians).
+Eigen::VectorXd DefaultConfiguration(const Skeleton& skeleton);
+
+/// The topology, default-pose and sampling rules above, for a model bound to `skeleton`.
 AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
                                                 const CollisionModel& model,
                                                 const AllowedPairOptions& options = {});

@@ -39,6 +39,7 @@ Loaded Load(const std::string& model) {
   l.skeleton = std::make_shared<const Skeleton>(LoadModel(model));
   CollisionLoadOptions o;
   o.pairs.samples = 0;  // keep every non-adjacent pair: more pairs to check the gradient on
+  o.pairs.default_pose = false;
   auto s = LoadUrdfCollision(ModelPath(model), *l.skeleton, o);
   if (!s.ok()) throw std::runtime_error(s.error());
   l.setup = std::move(s).value();

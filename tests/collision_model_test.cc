@@ -11,8 +11,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
+#include "collision/allowed_pairs.h"
 #include "collision/distance.h"
 #include "collision/link_distance.h"
 #include "io/collision_loader.h"
@@ -79,7 +81,55 @@ TEST(CollisionLoader, PandaMeshesResolveBesideTheUrdf) {
             DisableReason::kAdjacent);
   EXPECT_EQ(setup->allowed.Reason(id("panda_link6"), id("panda_hand")), DisableReason::kAdjacent);
   EXPECT_FALSE(setup->allowed.IsDisabled(id("panda_link1"), id("panda_link5")));
-  EXPECT_FALSE(setup->allowed.IsDisabled(id("panda_leftfinger"), id("panda_rightfinger")));
+  // The default-pose rule: exactly the checked pairs that overlap at the default configuration
+  // (the closed fingers touch there) are disabled as "default"; with the rule off they are
+  // checked, and every other pair's reason is the same.
+  EXPECT_EQ(setup->allowed.Reason(id("panda_leftfinger"), id("panda_rightfinger")),
+            DisableReason::kDefault);
+  CollisionLoadOptions keep = NoSampling();
+  keep.pairs.default_pose = false;
+  const auto all = LoadUrdfCollision(ModelPath("panda/panda.urdf"), sk, keep);
+  ASSERT_TRUE(all.ok()) << all.error();
+  Kinematics kin(sk);
+  kin.Update(DefaultConfiguration(sk));
+  int defaults = 0;
+  for (const auto& [a, b] : all->allowed.CheckedPairs()) {
+    const double d = LinkDistance(m, a, b, kin).distance;
+    EXPECT_EQ(setup->allowed.IsDisabled(a, b), d < 0.0) << m.link(a).link << " / " << m.link(b).link;
+    if (d < 0.0) {
+      EXPECT_EQ(setup->allowed.Reason(a, b), DisableReason::kDefault);
+      ++defaults;
+    }
+  }
+  EXPECT_GT(defaults, 0);
+  EXPECT_EQ(setup->allowed.CheckedPairs().size() + defaults, all->allowed.CheckedPairs().size());
+}
+
+TEST(AllowedPairs, DefaultConfigurationIsZeroOrMidLimits) {
+  // 0 inside the limits; the middle of finite limits that exclude 0; the finite bound of a
+  // half-bounded DOF that excludes 0.
+  SkeletonBuilder b("three");
+  b.AddLink("l0").AddLink("l1").AddLink("l2").AddLink("l3");
+  const auto joint = [&](const char* name, JointType type, const char* parent, const char* child,
+                         double lower, double upper) {
+    JointSpec js;
+    js.name = name;
+    js.type = type;
+    js.parent_link = parent;
+    js.child_link = child;
+    js.lower = lower;
+    js.upper = upper;
+    b.AddJoint(js);
+  };
+  joint("a", JointType::kRevolute, "l0", "l1", -1.0, 2.0);
+  joint("b", JointType::kRevolute, "l1", "l2", -3.0, -1.0);
+  joint("c", JointType::kPrismatic, "l2", "l3", 0.5, std::numeric_limits<double>::infinity());
+  const Skeleton sk = b.Build();
+  const Eigen::VectorXd q = DefaultConfiguration(sk);
+  ASSERT_EQ(q.size(), 3);
+  EXPECT_EQ(q[*sk.FindDof("a")], 0.0);
+  EXPECT_EQ(q[*sk.FindDof("b")], -2.0);
+  EXPECT_EQ(q[*sk.FindDof("c")], 0.5);
 }
 
 TEST(CollisionLoader, PandaHullsAgreeWithFclConvex) {

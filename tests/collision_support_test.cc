@@ -26,6 +26,7 @@ using testing::ModelPath;
 CollisionSetup LoadSetup(const std::string& model, const Skeleton& sk) {
   CollisionLoadOptions o;
   o.pairs.samples = 0;  // every non-adjacent pair
+  o.pairs.default_pose = false;
   auto s = LoadUrdfCollision(ModelPath(model), sk, o);
   if (!s.ok()) throw std::runtime_error(s.error());
   return std::move(s).value();

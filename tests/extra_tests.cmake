@@ -111,13 +111,16 @@ if(TARGET ikopt_cli)
   # ---- collision (ikopt check; solve with a collision goal) ---------------------------------
   set(_panda ${IKOPT_MODELS_DIR}/panda/panda.urdf)
   ikopt_cli_test(cli.check_panda ARGS check|--model|${_panda}
-    STDOUT_REGEX "collision: +11 links with geometry, 42 pairs checked, 13 disabled\n.*panda_link0 +convex [0-9]+ vertices.*panda_leftfinger +box .*panda_link7 +panda_hand +rigid\n.*panda_link0 +panda_link1 +adjacent\n")
-  ikopt_cli_test(cli.check_panda_pose ARGS check|--model|${_panda}|--pose|@INPUT@
+    STDOUT_REGEX "collision: +11 links with geometry, 39 pairs checked, 16 disabled\n.*panda_link0 +convex [0-9]+ vertices.*panda_leftfinger +box .*panda_link7 +panda_hand +rigid\n.*panda_link0 +panda_link1 +adjacent\n.*panda_link5 +panda_link7 +default\n")
+  # The default-pose rule off: the three pairs in collision at the default pose are checked.
+  ikopt_cli_test(cli.check_panda_keep_default ARGS check|--model|${_panda}|--keep-default-pairs
+    STDOUT_REGEX "collision: +11 links with geometry, 42 pairs checked, 13 disabled\n")
+  ikopt_cli_test(cli.check_panda_pose ARGS check|--model|${_panda}|--keep-default-pairs|--pose|@INPUT@
     INPUT_TEXT [=[{"panda_joint4": -0.1, "panda_joint2": 1.5}]=]
     STDOUT_REGEX "pose .*check_panda_pose.input: [1-9][0-9]* checked pairs closer than 0.05 m.*panda_link5 +panda_link7 +0\\.0[0-9]+\n")
   ikopt_cli_test(cli.check_panda_srdf ARGS check|--model|${_panda}|--srdf|@INPUT@
     INPUT_TEXT [=[<robot name="panda"><disable_collisions link1="panda_link1" link2="panda_link5" reason="Never"/></robot>]=]
-    STDOUT_REGEX "41 pairs checked.*panda_link1 +panda_link5 +srdf\n")
+    STDOUT_REGEX "38 pairs checked.*panda_link1 +panda_link5 +srdf\n")
   ikopt_cli_test(cli.check_panda_sampled ARGS check|--model|${_panda}|--pair-samples|300
     STDOUT_REGEX "panda_link0 +panda_link2 +never\n")
   ikopt_cli_test(cli.check_iiwa_primitives
@@ -138,9 +141,9 @@ if(TARGET ikopt_cli)
     INPUT_TEXT "${_pkg_urdf}"
     STDERR_ONE_LINE "^ikopt: --model .*: link 'a': mesh 'package://panda/meshes/collision/link0.stl' not found.*\n$")
   ikopt_cli_test(cli.bench_collision_query ARGS bench|--collision-query|--model|${_panda}|--trials|50|--json|${_cli_tmp}/bench_collision.json
-    STDOUT_REGEX "all pairs, narrow phase +42 +[0-9.]+ .*margin 0.01 m +42 +[0-9.]+"
+    STDOUT_REGEX "all pairs, narrow phase +39 +[0-9.]+ .*margin 0.01 m +39 +[0-9.]+"
     OUT_FILE ${_cli_tmp}/bench_collision.json
-    OUT_REGEX "\"pairs\": 42.*\"per_pair_us\": [0-9.e+-]+")
+    OUT_REGEX "\"pairs\": 39.*\"per_pair_us\": [0-9.e+-]+")
   ikopt_cli_test(cli.bench_collision_query_default_model ARGS bench|--collision-query|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --model panda .*: no self pair to check.*\n$")
   # The protocol on collision-free targets (bench/collision_protocol.h), judged by FCL: the table
@@ -151,7 +154,7 @@ if(TARGET ikopt_cli)
     ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|50|--quiet|--json|${_cli_tmp}/bench_collision_protocol.json
     STDOUT_REGEX "collision protocol: .*N=50 collision-free targets.*judged by FCL.*default +collision goal +[0-9]+ +[0-9]+ +[0-9.]+ +[0-9]+ .*default +without .*mean time ratio"
     OUT_FILE ${_cli_tmp}/bench_collision_protocol.json
-    OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.0,.*\"level\": 1,.*\"with_goal\": .[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": [0-9]+,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": .[^}]*\"in_collision\": [1-9][0-9]*,.*\"mean_time_ratio\": [0-9.e+-]+")
+    OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.0,.*\"level\": 1,.*\"with_goal\": .[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": [0-9]+,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": .[^}]*\"in_collision\": [0-9]+,.*\"mean_time_ratio\": [0-9.e+-]+")
   ikopt_cli_test(cli.bench_collision_protocol_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --collision: needs --model FILE with <collision> elements.*\n$")
   ikopt_cli_test(cli.bench_collision_protocol_bad_obstacle

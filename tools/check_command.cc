@@ -1,7 +1,7 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // `ikopt check [--model FILE] [--floating-base] [--package-path DIR]... [--srdf FILE]
-//              [--ignore-missing-meshes] [--pair-samples N] [--pose FILE.json]`:
+//              [--ignore-missing-meshes] [--pair-samples N] [--keep-default-pairs] [--pose FILE.json]`:
 // the collision model of a URDF (links, shapes, pairs checked, pairs disabled and why) and, for
 // a pose, every checked pair closer than 5 cm with its signed distance.
 #include <algorithm>
@@ -105,8 +105,10 @@ void AddCheckCommand(CLI::App& app) {
       "check", "Show a model's collision geometry and checked pairs; with --pose, the close pairs");
   cmd->footer(
       "Meshes are reduced to their convex hulls. Pairs are disabled when adjacent (joined by a\n"
-      "moving joint), rigid (welded by fixed joints), never or always in collision over\n"
-      "--pair-samples random configurations, or listed in the --srdf file.");
+      "moving joint), rigid (welded by fixed joints), default (in collision at the default\n"
+      "pose: 0, or mid-limits where 0 is outside; --keep-default-pairs keeps them), never or\n"
+      "always in collision over --pair-samples random configurations, or listed in the --srdf\n"
+      "file.");
   auto opt = std::make_shared<CheckOptions>();
   AddModelOptions(*cmd, &opt->model);
   AddCollisionOptions(*cmd, &opt->collision);

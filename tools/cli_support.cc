@@ -185,6 +185,9 @@ void AddCollisionOptions(CLI::App& command, CollisionCliOptions* options) {
           "a pair disabled as never is not checked by collision goals)")
       ->type_name("N")
       ->check(CLI::NonNegativeNumber);
+  command.add_flag("--keep-default-pairs", options->keep_default_pairs,
+                   "also check the link pairs that are in collision at the default pose (0, or "
+                   "mid-limits where 0 is outside the limits); default: disabled as 'default'");
 }
 
 CollisionSetup LoadCollision(const ModelOptions& model, const Skeleton& skeleton,
@@ -194,6 +197,7 @@ CollisionSetup LoadCollision(const ModelOptions& model, const Skeleton& skeleton
   load.srdf_path = options.srdf_path;
   load.ignore_missing_meshes = options.ignore_missing_meshes;
   load.pairs.samples = options.samples;
+  load.pairs.default_pose = !options.keep_default_pairs;
   Expected<CollisionSetup> setup =
       model.path.empty()
           ? LoadUrdfCollisionString(DefaultModelUrdf(), DefaultModelName(), ".", skeleton, load)

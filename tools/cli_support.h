@@ -64,9 +64,11 @@ struct CollisionCliOptions {
   std::string srdf_path;                   ///< --srdf FILE
   bool ignore_missing_meshes = false;      ///< --ignore-missing-meshes
   int samples = 0;                         ///< --pair-samples N (never/always rule; 0: off)
+  bool keep_default_pairs = false;         ///< --keep-default-pairs (default-pose rule off)
 };
 
-/// Adds --package-path, --srdf, --ignore-missing-meshes and --pair-samples to a subcommand.
+/// Adds --package-path, --srdf, --ignore-missing-meshes, --pair-samples and
+/// --keep-default-pairs to a subcommand.
 void AddCollisionOptions(CLI::App& command, CollisionCliOptions* options);
 
 /// The collision geometry of the chosen model (the embedded model: its own URDF text).
