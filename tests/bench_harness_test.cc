@@ -339,6 +339,39 @@ TEST(BenchHarness, BadOptionsAreErrorsNamingTheOption) {
   EXPECT_NE(r.error().find("max_restarts"), std::string::npos);
 }
 
+TEST(BenchHarness, TargetDrawsStopNamingTheCommonestRejection) {
+  // A target filter that rejects every draw: after max_target_draws the run is an error that
+  // names the reason given most often (here by the sign of joint 1: ~half each way).
+  BenchOptions o;
+  o.trials = 3;
+  o.max_target_draws = 40;
+  int calls = 0;
+  o.accept_target = [&calls](const Eigen::VectorXd& q, std::string* why) {
+    ++calls;
+    *why = q[0] < 1.5 ? "low" : "high";  // joint 1 within ±2.9: "low" about 3 draws in 4
+    return false;
+  };
+  const auto r = RunBench(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(calls, 40);
+  EXPECT_NE(r.error().find("target 0: no acceptable configuration in 40 draws (most often "
+                           "rejected: low, in "),
+            std::string::npos)
+      << r.error();
+  // Accepting every second draw: the run goes on, and each target is an accepted draw.
+  o.accept_target = [&calls](const Eigen::VectorXd&, std::string* why) {
+    *why = "odd";
+    return ++calls % 2 == 0;
+  };
+  o.solvers = {"default"};
+  calls = 0;
+  const auto ok = RunBench(o);
+  ASSERT_TRUE(ok.ok()) << ok.error();
+  EXPECT_EQ(ok->targets.size(), 3u);
+  EXPECT_EQ(ok->target_draws, 6);
+  EXPECT_EQ(calls, 6);
+}
+
 TEST(BenchHarness, FloatingBaseTreeChainLocksTheRest) {
   IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
   // Atlas left leg, pelvis -> l_foot with a floating base: 6 DOF, ours solves and stays in
