@@ -413,6 +413,56 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
       if (ref.time_up && result.status == SolveStatus::kConverged) {
         result.message += "; time limit during the refinement of the lower levels";
       }
+      // Restarts per level: a lower level's goals (e.g. a collision goal at level 1) that the
+      // refinement of this level-0 solution could not meet may be met from another one (another
+      // branch of the inverse kinematics). While restarts and time are left, solve level 0 from
+      // further random starts and refine each; the first refined answer that meets the goals of
+      // every level is taken. None: the answer above stands.
+      if (level0_feasible && reported && !ref.time_up && !ev.Satisfies(result.q, result)) {
+        int more = 0;
+        for (; attempts <= options.max_restarts; ++attempts) {
+          if (budget.TimeUp()) break;
+          if (options.max_evaluations > 0) {
+            const int left = options.max_evaluations - ev.evaluations();
+            if (left <= 0) break;
+            budget.max_evaluations = left;
+          }
+          ++more;
+          ev.set_active_levels(1);
+          RandomStart(ev, x_seed, rng, &x0_);
+          ls->MinimizeInto(ev, x0_, budget, &lo);
+          result.iterations += lo.iterations;
+          level_iterations[0] += lo.iterations;
+          if (lo.stop == LocalOutcome::Stop::kNumerical || lo.x.size() != ev.num_variables() ||
+              !lo.x.allFinite()) {
+            ev.set_active_levels(num_levels);
+            continue;
+          }
+          ev.FullInto(lo.x, &c.q);
+          const bool feasible = ev.Feasible(c.q, &probe_, judged);
+          ev.set_active_levels(num_levels);
+          if (!feasible) continue;
+          const LevelRefinement again = RefineLevels(ev, ev.Reduce(c.q), budget);
+          ev.FullInto(again.x, &c.q);
+          for (int l = 1; l < num_levels; ++l) result.iterations += again.iterations[l];
+          if (!ev.Feasible(c.q, &probe_)) continue;
+          result.q = c.q;
+          result.terms.swap(probe_.terms);
+          result.levels.swap(probe_.levels);
+          result.cost = probe_.cost;
+          result.max_constraint_violation = probe_.max_constraint_violation;
+          for (int l = 1; l < num_levels; ++l) {
+            level_iterations[l] = again.iterations[l];
+            level_stationary[l] = again.stationary[l];
+          }
+          result.message += "; every level's goals met after ";
+          AppendInt(&result.message, more);
+          result.message.append(" more attempt(s)");
+          ++attempts;
+          break;
+        }
+        result.restarts = std::max(0, attempts - 1);
+      }
     } else {
       std::fill(level_stationary.begin() + 1, level_stationary.end(), 0);
     }

@@ -173,7 +173,7 @@ if(TARGET ikopt_cli)
     ARGS solve|--model|${_panda}|--goals|data/goals/panda_table.json|--out|${_cli_tmp}/panda_table_pose.json
     STDOUT_REGEX "closest pair [a-z_0-9]+ / [a-z_0-9]+ at 0\\.0[1-9][0-9]* m .*witnesses \\("
     OUT_FILE ${_cli_tmp}/panda_table_pose.json
-    OUT_REGEX "\"collision\": {\n +\"term\": \"clear\",\n +\"a\": \"[a-z_0-9]+\",\n +\"b\": \"[a-z_0-9]+\",\n +\"distance\": 0\\.0[1-9][0-9]*,\n +\"margin\": 0\\.01,\n +\"p_WA\": .*\"p_WB\": .*\"pairs\": 63")
+    OUT_REGEX "\"collision\": {\n +\"term\": \"clear\",\n +\"a\": \"[a-z_0-9]+\",\n +\"b\": \"[a-z_0-9]+\",\n +\"distance\": 0\\.0[1-9][0-9]*,\n +\"margin\": 0\\.01,\n +\"p_WA\": .*\"p_WB\": .*\"pairs\": 60")
   ikopt_cli_test(cli.solve_collision_without_geometry ARGS solve|--goals|data/goals/panda_table.json
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --goals data/goals/panda_table.json.*goals\\[1\\].*no collision geometry.*\n$")
   # A mesh that resolves nowhere: reported when a collision goal needs it, not otherwise.

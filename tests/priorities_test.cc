@@ -3,18 +3,25 @@
 // Priority levels (SolverOptions::priorities, Term::priority; solver/level_refinement.h): a
 // preference at a lower level never disturbs the goals above it, whatever its weight; the
 // answer equals the "goals as hard constraints" reference; several levels on a humanoid;
-// linear constraints and locked joints hold at every level; the weighted mode is the old sum.
+// linear constraints and locked joints hold at every level; the weighted mode is the old sum;
+// restarts per level: a lower level's goals unmet after the refinement are met from another
+// level-0 solution.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "collision/allowed_pairs.h"
+#include "collision/collision_model.h"
 #include "io/goal_file.h"
+#include "objectives/collision_goal.h"
 #include "io/urdf_loader.h"
 #include "objectives/pose_goal.h"
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
 #include "solver/batch.h"
+#include "skeleton/kinematics.h"
+#include "skeleton/two_link.h"
 #include "solver/solver.h"
 #include "tests/support/test_support.h"
 
@@ -266,6 +273,80 @@ TEST(Priorities, ATermPriorityOutOfRangeIsInvalidInput) {
   const SolveResult r = MakeSolver("default")->Solve(g.problem, g.options);
   EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
   EXPECT_NE(r.message.find("rest.priority"), std::string::npos) << r.message;
+}
+
+TEST(Priorities, RestartsFindALevelZeroSolutionWhoseRefinementMeetsTheLowerGoals) {
+  // A planar two-link arm reaching a point has two solutions (elbow up, elbow down) and no null
+  // space, so the refinement cannot move off the one level 0 found. A sphere obstacle sits at
+  // the elbow of the branch the seed leads to; the collision goal keeping the elbow clear is at
+  // level 1. Without restarts the answer is that branch, reported best-effort (level 1 unmet);
+  // with them, the driver solves level 0 again from random starts and returns the other branch.
+  const double L1 = 1.0, L2 = 1.0;
+  const Eigen::Vector2d target(1.2, 0.6);
+  const TwoLinkSolution two = SolveTwoLink(L1, L2, target);
+  ASSERT_EQ(two.status, TwoLinkStatus::kTwoSolutions);
+  auto sk = std::make_shared<const Skeleton>(MakePlanarTwoLinkSkeleton(L1, L2));
+  const auto elbow = [&](const TwoLinkAngles& a) {
+    return Eigen::Vector3d(L1 * std::cos(a.theta1), L1 * std::sin(a.theta1), 0.0);
+  };
+  const TwoLinkAngles blocked = two.branches[0], open = two.branches[1];
+  ASSERT_GT((elbow(blocked) - elbow(open)).norm(), 0.5);
+
+  auto model = std::make_shared<CollisionModel>();
+  PlacedShape ball;
+  ball.shape = Shape::Sphere(0.05);  // about the elbow (link2's origin)
+  model->AddShape("link2", sk->GetFrame("link2"), ball);
+  CollisionGoalOptions co;
+  co.self = false;
+  co.margin = 0.01;
+  CollisionObstacle obstacle;
+  obstacle.name = "post";
+  obstacle.shape = Shape::Sphere(0.15);
+  obstacle.X_PS.translation() = elbow(blocked);
+  co.obstacles.push_back(obstacle);
+  const AllowedCollisionMatrix allowed = ComputeAllowedCollisions(*sk, *model);
+  auto collision = std::make_shared<const CollisionGoal>(*sk, model, allowed, co);
+
+  Problem problem(sk);
+  problem.AddGoal(std::make_shared<const PositionGoal>(
+                      *sk, sk->GetFrame("tip"), Eigen::Vector3d(target.x(), target.y(), 0.0)),
+                  1.0, "reach");
+  problem.AddGoal(collision, 1.0, "clear").priority = 1;
+  problem.set_seed(Eigen::Vector2d(blocked.theta1 + 0.05, blocked.theta2 - 0.05));
+  auto solver = MakeSolver("default");
+  Kinematics kin(*sk);
+  const auto elbow_at = [&](const Eigen::VectorXd& q) {
+    kin.Update(q);
+    return kin.FramePosition(sk->GetFrame("link2"));
+  };
+
+  SolverOptions once;
+  once.max_restarts = 0;
+  const SolveResult stuck = solver->Solve(problem, once);
+  EXPECT_EQ(stuck.status, SolveStatus::kBestEffort) << stuck.message;
+  ASSERT_EQ(stuck.levels.size(), 2u);
+  EXPECT_TRUE(stuck.levels[0].converged);
+  EXPECT_FALSE(stuck.levels[1].converged);
+  EXPECT_LT((elbow_at(stuck.q) - elbow(blocked)).norm(), 1e-4);
+  ASSERT_TRUE(stuck.collision.has_value());
+  EXPECT_LT(stuck.collision->distance, 0.0);
+
+  const SolveResult r = solver->Solve(problem, SolverOptions{});
+  ASSERT_EQ(r.status, SolveStatus::kConverged) << r.message;
+  EXPECT_NE(r.message.find("every level's goals met after"), std::string::npos) << r.message;
+  EXPECT_GE(r.restarts, 1);
+  EXPECT_TRUE(r.levels[0].converged);
+  EXPECT_TRUE(r.levels[1].converged);
+  EXPECT_LT((elbow_at(r.q) - elbow(open)).norm(), 1e-4);
+  kin.Update(r.q);
+  EXPECT_LT((kin.FramePosition(sk->GetFrame("tip")) -
+             Eigen::Vector3d(target.x(), target.y(), 0.0)).norm(), 1e-6);
+  ASSERT_TRUE(r.collision.has_value());
+  EXPECT_GE(r.collision->distance, co.margin - 1e-6);
+  // Deterministic: the same problem and seed give the same answer bit for bit.
+  const SolveResult again = MakeSolver("default")->Solve(problem, SolverOptions{});
+  EXPECT_EQ(again.q, r.q);
+  EXPECT_EQ(again.restarts, r.restarts);
 }
 
 }  // namespace
