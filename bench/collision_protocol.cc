@@ -83,6 +83,7 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   report.smoothing = o.smoothing;
   report.weight = o.weight;
   report.level = o.level;
+  report.hard = o.hard;
   report.num_obstacles = static_cast<int>(o.obstacles.size());
 
   BenchOptions with = o.bench;
@@ -94,9 +95,15 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
   };
   const double weight = o.weight;
   const int level = o.level;
-  with.extend_problem = [goal, weight, level](Problem* p) {
-    p->AddGoal(goal, weight, "collision").priority = level;
-  };
+  if (o.hard) {
+    with.extend_problem = [goal](Problem* p) {
+      p->AddHardGoal(goal, goal->ExactMarginTolerance(), "collision");
+    };
+  } else {
+    with.extend_problem = [goal, weight, level](Problem* p) {
+      p->AddGoal(goal, weight, "collision").priority = level;
+    };
+  }
   if (progress) *progress << "with the collision goal:\n";
   auto r1 = RunBench(with, progress);
   if (!r1.ok()) return E::Error(r1.error());
@@ -130,6 +137,7 @@ nlohmann::ordered_json ToJson(const CollisionBenchReport& r) {
   j["smoothing"] = r.smoothing;
   j["weight"] = r.weight;
   j["level"] = r.level;
+  j["hard"] = r.hard;
   j["obstacles"] = r.num_obstacles;
   j["goal_pairs"] = r.goal_pairs;
   j["fcl_self_pairs"] = r.fcl_self_pairs;
@@ -163,11 +171,12 @@ std::string ToTable(const CollisionBenchReport& r) {
   char line[512];
   std::snprintf(line, sizeof(line),
                 "collision protocol: %s %s -> %s (%d DOF), N=%d collision-free targets (%ld "
-                "drawn), eps=%g, cap %g ms; goal margin %g m, band %g m, level %d, %d pairs; "
+                "drawn), eps=%g, cap %g ms; goal margin %g m, band %g m, %s, %d pairs; "
                 "judged by FCL on the original geometry (%d self + %d obstacle pairs)\n",
                 w.model.c_str(), w.base.c_str(), w.tip.c_str(), w.dof, w.trials, w.target_draws,
-                w.eps, w.timeout_s * 1e3, r.margin, r.smoothing, r.level, r.goal_pairs,
-                r.fcl_self_pairs, r.fcl_obstacle_pairs);
+                w.eps, w.timeout_s * 1e3, r.margin, r.smoothing,
+                r.hard ? "hard (d >= margin)" : ("level " + std::to_string(r.level)).c_str(),
+                r.goal_pairs, r.fcl_self_pairs, r.fcl_obstacle_pairs);
   out << line;
   std::snprintf(line, sizeof(line), "  %-14s %-14s %8s %8s %9s %12s %10s %10s %10s\n", "solver",
                 "run", "strict", "solved", "rate_%", "in_collision", "mean_us", "median_us",

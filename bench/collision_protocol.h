@@ -47,6 +47,9 @@ struct CollisionBenchOptions {
   double smoothing = 0.005;  ///< m, band b of the goal's hinge
   double weight = 1.0;       ///< of the collision term
   int level = 1;             ///< priority level of the collision term
+  /// A hard goal instead (every level's constraint, d ≥ margin exactly:
+  /// CollisionGoal::ExactMarginTolerance; the default solver then runs NLopt SLSQP).
+  bool hard = false;
 };
 
 /// The collision-free, strict numbers of one solver of one run.
@@ -67,6 +70,7 @@ struct CollisionBenchReport {
   int fcl_self_pairs = 0, fcl_obstacle_pairs = 0;
   double margin = 0.0, smoothing = 0.0, weight = 1.0;
   int level = 0;
+  bool hard = false;
   int num_obstacles = 0;
 };
 
@@ -76,7 +80,7 @@ Expected<CollisionBenchReport> RunCollisionProtocol(const CollisionBenchOptions&
                                                     std::shared_ptr<const Skeleton> skeleton,
                                                     std::ostream* progress = nullptr);
 
-/// {"model", "dof", "trials", "target_draws", "margin", "smoothing", "level", "obstacles",
+/// {"model", "dof", "trials", "target_draws", "margin", "smoothing", "level", "hard", "obstacles",
 ///  "goal_pairs", "fcl_self_pairs", "fcl_obstacle_pairs", "with_goal": [per solver: "solver",
 ///  "strict", "solved", "solve_rate", "in_collision", "mean_us", "median_us", "p99_us"],
 ///  "without_goal": [same], "mean_time_ratio" (default solver, with / without)}.

@@ -726,8 +726,11 @@ void ParseGoals(const json& goals, const Context& cx, Problem* p) {
     if (hard) {
       if (Find(g, "weight")) Fail(Sub(gp, "weight"), "a hard goal has no weight");
       if (obj->is_preference()) Fail(Sub(gp, "hard"), "a preference goal cannot be hard");
-      const double tol =
-          Find(g, "tolerance") ? NonNegative(g["tolerance"], Sub(gp, "tolerance")) : 1e-6;
+      // A hard collision goal by default holds exactly d >= margin (objectives/collision_goal.h).
+      const auto* collision = dynamic_cast<const CollisionGoal*>(obj.get());
+      const double tol = Find(g, "tolerance")
+                             ? NonNegative(g["tolerance"], Sub(gp, "tolerance"))
+                             : (collision ? collision->ExactMarginTolerance() : 1e-6);
       t = &p->AddHardGoal(obj, tol, name);
     } else {
       const double w = Find(g, "weight") ? NonNegative(g["weight"], Sub(gp, "weight")) : 1.0;

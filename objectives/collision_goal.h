@@ -25,6 +25,10 @@
 // bound proves d ≥ m + b. Both only skip work whose residual is 0: r and J are those of the
 // full query.
 //
+// Hard form (Problem::AddHardGoal, NLopt SLSQP): |r_i| ≤ tol per pair, an inequality since
+// r ≥ 0. With tol = ExactMarginTolerance() = h(0) = b/4 it is exactly d ≥ m for every pair (h
+// increases strictly on s > −b); a smaller tol asks for more clearance (up to m + b).
+//
 // ErrorOf: GoalError::position = max over pairs of max(0, m − d) (m), recovered from r by the
 // inverse of h, so "satisfied within tol" means every checked distance is ≥ m − tol.
 //
@@ -106,6 +110,9 @@ class CollisionGoal final : public Objective {
   /// below the best distance so far cannot be closer and skips the narrow phase (ties keep the
   /// first pair in pair order, as a full scan would).
   CollisionSummary Closest(const Kinematics& kin) const;
+
+  /// The hard-goal tolerance under which |r| ≤ tol means exactly d ≥ margin: h(0) = b/4.
+  double ExactMarginTolerance() const { return 0.25 * options_.smoothing; }
 
   /// The hinge h and its derivative (exposed for tests).
   static double Hinge(double s, double band, double* derivative = nullptr);

@@ -223,6 +223,18 @@ TEST(CollisionGoalFile, ParsesTheIssueExample) {
   for (int i = 0; i < goal->num_residuals(); ++i) {
     EXPECT_NE(goal->PairName(i), "panda_link1 / panda_link3");
   }
+  // "hard": a constraint per pair; without "tolerance" it is b/4 (exactly d >= margin), with it
+  // the value given.
+  for (const auto& [extra, tolerance] : {std::pair<std::string, double>{"", 0.25 * 0.004},
+                                         std::pair<std::string, double>{", \"tolerance\": 1e-7", 1e-7}}) {
+    const auto h = ParseGoalFile(R"({"goals": [{"type": "collision", "hard": true, "margin": 0.02,
+        "smoothing": 0.004)" + extra + "}]}",
+                                 "hard.json", l.skeleton, FileOptions(l));
+    ASSERT_TRUE(h.ok()) << h.error();
+    ASSERT_EQ(h->problem.terms().size(), 1u);
+    EXPECT_TRUE(h->problem.terms()[0].hard);
+    EXPECT_EQ(h->problem.terms()[0].hard_tolerance, tolerance);
+  }
 }
 
 TEST(CollisionGoalFile, BadInputIsAOneLineErrorNamingTheField) {
@@ -301,17 +313,22 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
   // below the flange and goes through the table.
   const Eigen::Vector3d target(0.55, 0.0, 0.28);
   const double margin = 0.01;
-  auto solve = [&](bool with_collision) {
+  enum class Form { kNone, kSoft, kHard };
+  auto solve = [&](bool with_collision, Form form = Form::kSoft) {
     Problem p(l.skeleton);
     p.AddGoal(std::make_shared<PositionGoal>(sk, sk.GetFrame("panda_link8"), target), 1.0,
               "reach");
-    if (with_collision) {
+    if (with_collision && form != Form::kNone) {
       CollisionGoalOptions o;
       o.margin = margin;
       o.self = true;
       o.obstacles = {table};
-      p.AddGoal(std::make_shared<CollisionGoal>(sk, l.setup.model, l.setup.allowed, o), 1.0,
-                "clear");
+      auto goal = std::make_shared<CollisionGoal>(sk, l.setup.model, l.setup.allowed, o);
+      if (form == Form::kHard) {
+        p.AddHardGoal(goal, goal->ExactMarginTolerance(), "clear");
+      } else {
+        p.AddGoal(goal, 1.0, "clear");
+      }
     }
     return MakeSolver("default")->Solve(p, SolverOptions());
   };
@@ -383,6 +400,15 @@ TEST(CollisionGoal, TableDemoClearWithTheGoalAndThroughWithout) {
   std::printf("table demo: without the goal %s penetrates; with it the closest link (%s) is "
               "%.4f m from the table (FCL, original meshes); %d vs %d iterations\n",
               "a link", link.c_str(), d_with, without.iterations, with.iterations);
+  // The hard form (a constraint per pair, |r| <= b/4, i.e. d >= margin; the default solver
+  // runs NLopt SLSQP for it): also clear by the margin, on the hulls and on the meshes.
+  const SolveResult hard = solve(true, Form::kHard);
+  ASSERT_TRUE(hard.converged()) << hard.message;
+  ASSERT_TRUE(hard.collision.has_value());
+  EXPECT_GE(hard.collision->distance, margin - 1e-6);
+  EXPECT_GE(mesh_distance(hard.q, &link), margin - 1e-6) << "closest link " << link;
+  kin.Update(hard.q);
+  EXPECT_LT((kin.FramePosition(sk.GetFrame("panda_link8")) - target).norm(), 1e-5);
 }
 
 }  // namespace

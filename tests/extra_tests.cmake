@@ -155,6 +155,9 @@ if(TARGET ikopt_cli)
     STDOUT_REGEX "collision protocol: .*N=50 collision-free targets.*judged by FCL.*default +collision goal +[0-9]+ +[0-9]+ +[0-9.]+ +[0-9]+ .*default +without .*mean time ratio"
     OUT_FILE ${_cli_tmp}/bench_collision_protocol.json
     OUT_REGEX "\"trials\": 50,.*\"target_draws\": [0-9]+,.*\"margin\": 0.0,.*\"level\": 1,.*\"with_goal\": .[^}]*\"solver\": \"default\",[^}]*\"solved\": [0-9]+,[^}]*\"in_collision\": [0-9]+,[^}]*\"mean_us\": [0-9.e+-]+,.*\"without_goal\": .[^}]*\"in_collision\": [0-9]+,.*\"mean_time_ratio\": [0-9.e+-]+")
+  ikopt_cli_test(cli.bench_collision_protocol_hard
+    ARGS bench|--collision|--model|${_iiwa_prim}|--base|iiwa_link_0|--tip|iiwa_link_7|--trials|5|--margin|0.01|--collision-hard|--quiet
+    STDOUT_REGEX "goal margin 0.01 m, band 0.005 m, hard \\(d >= margin\\), 20 pairs.*default +collision goal +[0-9]+ +[0-9]+")
   ikopt_cli_test(cli.bench_collision_protocol_default_model ARGS bench|--collision|--trials|5 EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --collision: needs --model FILE with <collision> elements.*\n$")
   ikopt_cli_test(cli.bench_collision_protocol_bad_obstacle

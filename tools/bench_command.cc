@@ -6,7 +6,7 @@
 //              [--markdown FILE] [--quiet]`
 // The TRAC-IK protocol, ikopt's solvers and KDL's side by side (bench/harness.h).
 // `ikopt bench --collision --model FILE [--obstacles FILE.json] [--margin M] [--collision-level L]
-//              [--collision-weight W] [the protocol's options] [--package-path DIR]...`:
+//              [--collision-weight W] [--collision-hard] [the protocol's options] [--package-path DIR]...`:
 //              the protocol on collision-free targets with the collision goal, judged by FCL
 //              (bench/collision_protocol.h), and the same targets without the goal.
 // `ikopt bench --collision-query [--model FILE] [--trials N] [--seed S] [--json FILE]
@@ -56,6 +56,7 @@ struct BenchArgs {
   double margin = 0.0;           // --margin (m)
   double collision_weight = 1.0;
   int collision_level = 1;
+  bool collision_hard = false;
   CollisionCliOptions collision_options;
 };
 
@@ -179,6 +180,7 @@ void RunCollisionProtocolCommand(const BenchArgs& a) {
   o.margin = a.margin;
   o.weight = a.collision_weight;
   o.level = a.collision_level;
+  o.hard = a.collision_hard;
   auto report = bench::RunCollisionProtocol(o, model, a.quiet ? nullptr : &std::cerr);
   if (!report.ok()) throw CommandError(OneLine(report.error()));
   std::cout << bench::ToTable(*report);
@@ -290,6 +292,9 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--collision-weight", args->collision_weight,
                   "with --collision: weight of the collision goal")
       ->capture_default_str();
+  cmd->add_flag("--collision-hard", args->collision_hard,
+                "with --collision: the goal as a hard constraint d >= margin per pair (the default "
+                "solver then runs NLopt SLSQP) instead of a soft goal at --collision-level");
   cmd->add_flag("--collision-query", args->collision_query,
                 "instead of solving: time the all-pairs self-distance query with gradients (the "
                 "collision goal) at --trials random configurations; --json writes the numbers");
