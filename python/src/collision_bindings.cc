@@ -90,8 +90,8 @@ load_collision reads them. Immutable; shared by the goals made from it.)doc")
             }
             return out;
           },
-          "[(link_a, link_b, reason)]: self pairs not checked (reasons: rigid, adjacent, never, "
-          "always, srdf, user)")
+          "[(link_a, link_b, reason)]: self pairs not checked (reasons: rigid, adjacent, default, "
+          "never, always, srdf, user)")
       .def_property_readonly(
           "checked_pairs",
           [](const CollisionSetup& s) {
@@ -108,10 +108,12 @@ load_collision reads them. Immutable; shared by the goals made from it.)doc")
   m.def(
       "load_collision",
       [](const py::handle& path, const Skeleton& sk, const std::vector<std::string>& package_paths,
-         const py::handle& srdf, const NamePairs& ignore_pairs, bool ignore_missing_meshes) {
+         const py::handle& srdf, const NamePairs& ignore_pairs, bool ignore_missing_meshes,
+         bool keep_default_pairs) {
         CollisionLoadOptions o;
         o.package_paths = package_paths;
         o.ignore_missing_meshes = ignore_missing_meshes;
+        o.pairs.default_pose = !keep_default_pairs;
         if (!srdf.is_none()) o.srdf_path = ToPath(srdf, "srdf");
         o.ignore_pairs = ignore_pairs;
         Expected<CollisionSetup> s = LoadUrdfCollision(ToPath(path, "path"), sk, o);
@@ -120,11 +122,14 @@ load_collision reads them. Immutable; shared by the goals made from it.)doc")
       },
       py::arg("path"), py::arg("skeleton"), py::arg("package_paths") = std::vector<std::string>{},
       py::arg("srdf") = py::none(), py::arg("ignore_pairs") = NamePairs{},
-      py::arg("ignore_missing_meshes") = false,
+      py::arg("ignore_missing_meshes") = false, py::arg("keep_default_pairs") = false,
       R"doc(Reads the <collision> elements of URDF file `path` for `skeleton` (loaded from the same
 file): what `ikopt check` and a goal file's "collision" goal use. package_paths: folders for
 package:// meshes (then IKOPT_PACKAGE_PATH, then the URDF's folder); srdf: a file whose
-<disable_collisions> pairs are not checked; ignore_pairs: [(link, link)] not checked. A model
+<disable_collisions> pairs are not checked; ignore_pairs: [(link, link)] not checked;
+keep_default_pairs: also check the pairs in collision at the default pose (0, or mid-limits where
+0 is outside the limits), which are otherwise disabled as "default" (ikopt check
+--keep-default-pairs). A model
 without <collision> elements gives an empty setup. Raises ValueError with the loader's one-line
 message (a missing mesh names the link and every path tried).)doc");
 

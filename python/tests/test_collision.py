@@ -35,6 +35,12 @@ def test_setup_lists_links_and_pairs(panda_col):
     assert len(col.checked_pairs) + len(col.disabled_pairs) == n * (n - 1) // 2
     assert ("panda_link0", "panda_link1") not in col.checked_pairs  # adjacent
     assert col.warnings == []
+    # The default-pose rule: the pairs it disables are checked with keep_default_pairs=True.
+    default = [(a, b) for a, b, r in col.disabled_pairs if r == "default"]
+    assert default
+    kept = ikopt.load_collision(model_path(CHAINS["panda"][0]), sk, keep_default_pairs=True)
+    assert "default" not in {r for _, _, r in kept.disabled_pairs}
+    assert sorted(kept.checked_pairs) == sorted(col.checked_pairs + default)
 
 
 def test_goal_pairs_residuals_and_distances(panda_col):
