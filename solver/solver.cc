@@ -212,7 +212,17 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
   const int judged = num_levels > 1 ? 1 : -1;
   if (num_levels > 1) ev.set_active_levels(1);
   ls->Prepare(ev);
-  std::mt19937_64 rng(options.seed);
+  // The restart generator, seeded on first use: seeding a mt19937_64 fills its 312-word state
+  // (~2.5k instructions), more than a solve at the goal costs otherwise. Same sequence as
+  // seeding it here.
+  bool rng_seeded = false;
+  auto rng = [&]() -> std::mt19937_64& {
+    if (!rng_seeded) {
+      rng_.seed(options.seed);
+      rng_seeded = true;
+    }
+    return rng_;
+  };
   LocalBudget budget;
   budget.max_iterations = options.max_iterations;
   if (options.time_limit_s > 0.0) {
@@ -251,7 +261,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
       }
       budget.max_evaluations = left;
     }
-    if (a > 0) RandomStart(ev, x_seed, rng, &x0_);
+    if (a > 0) RandomStart(ev, x_seed, rng(), &x0_);
     ls->MinimizeInto(ev, a == 0 ? x_seed : x0_, budget, &lo);
     ++attempts;
     result.iterations += lo.iterations;
@@ -429,7 +439,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
           }
           ++more;
           ev.set_active_levels(1);
-          RandomStart(ev, x_seed, rng, &x0_);
+          RandomStart(ev, x_seed, rng(), &x0_);
           ls->MinimizeInto(ev, x0_, budget, &lo);
           result.iterations += lo.iterations;
           level_iterations[0] += lo.iterations;

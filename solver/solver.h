@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,7 @@ class Solver {
   std::vector<char> level_stationary_;
   std::string notes_;
   SolverOptions polish_;
+  std::mt19937_64 rng_;  // the restarts' generator, reseeded by each solve that restarts
   friend std::unique_ptr<Solver> MakeSolver(const std::string& name);
 };
 
