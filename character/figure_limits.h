@@ -4,11 +4,13 @@
 // channels, m for position channels), in the channel's own terms (the Euler angle of the clip,
 // not an anatomical angle). They become bounds on the channel DOF of the figure's skeleton
 // (character/figure.h), which the solvers enforce as bounds, never by clamping. A limits file
-// (io/bvh_limits.h) is read into this type.
+// (io/bvh_limits.h) is read into this type, with an optional collision radius per bone
+// (character/bone_capsules.h).
 //
 // Thread-safety: plain data; ApplyFigureLimits is reentrant.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,10 @@ struct ChannelLimit {
 /// The limits of a figure.
 struct FigureLimits {
   std::vector<ChannelLimit> limits;
+  /// Capsule radius per bone (joint name → m, ≥ 0; 0: the bone carries no capsule), a limits
+  /// file's "radius"; bones not named get character/bone_capsules.h's default. Not a bound:
+  /// ApplyFigureLimits ignores it.
+  std::map<std::string, double> bone_radius_m;
   std::string comment;  ///< free text (a limits file's "comment")
 };
 

@@ -10,10 +10,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "character/bone_capsules.h"
 #include "character/figure_masses.h"
 #include "character/support_polygon.h"
 #include "common/thread_cpu_time.h"
 #include "objectives/aim_goal.h"
+#include "objectives/collision_goal.h"
 #include "objectives/direction_goal.h"
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
@@ -78,6 +80,8 @@ struct Compiled {
   Eigen::Vector3d ramp_offset = Eigen::Vector3d::Zero();
   Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
   double ramp_scale = 1.0;
+  // collision: the goal over the figure's bone capsules, built once (immutable).
+  std::shared_ptr<const CollisionGoal> collision;
 };
 
 // The DOF that move some mass: those driving a segment whose subtree (itself and everything
@@ -379,8 +383,78 @@ class Animator {
         c.any_k = (c.k.array() > 0.0).any();
         break;
       }
+      case Kind::kCollision: {
+        if (std::string e = CompileCollision(g, where, &c); !e.empty()) return e;
+        if (g.weight > 0.0) has_collision_ = true;
+        break;
+      }
     }
     goals_.push_back(std::move(c));
+    return "";
+  }
+
+  // The collision goal over bone capsules (character/bone_capsules.h): radii from the limits
+  // file, pairs touching in the source pose of the first edited frame left unchecked.
+  std::string CompileCollision(const AnimationGoal& g, const std::string& where, Compiled* c) {
+    const Skeleton& sk = *figure_.skeleton;
+    if (!(std::isfinite(g.margin) && g.margin >= 0.0)) {
+      return where + ".margin: must be finite and >= 0";
+    }
+    if (!(std::isfinite(g.smoothing) && g.smoothing > 0.0)) {
+      return where + ".smoothing: must be finite and > 0";
+    }
+    auto not_a_joint = [&](const std::string& field, const std::string& name) {
+      return where + "." + field + ": '" + name + "' is not a joint of the BVH";
+    };
+    for (size_t k = 0; k < g.bones.size(); ++k) {
+      if (!clip_.FindJoint(g.bones[k])) {
+        return not_a_joint("bones[" + std::to_string(k) + "]", g.bones[k]);
+      }
+    }
+    for (size_t k = 0; k < g.ignore_pairs.size(); ++k) {
+      const std::string names[2] = {g.ignore_pairs[k].first, g.ignore_pairs[k].second};
+      for (int e = 0; e < 2; ++e) {
+        if (!clip_.FindJoint(names[e])) {
+          return not_a_joint("ignore_pairs[" + std::to_string(k) + "][" + std::to_string(e) + "]",
+                             names[e]);
+        }
+      }
+    }
+    BoneCapsuleOptions co;
+    if (options_.limits) co.radius_m = options_.limits->bone_radius_m;
+    co.bones = g.bones;
+    BoneCapsules caps;
+    try {
+      caps = MakeBoneCapsules(clip_, figure_, co);
+    } catch (const std::exception& e) {
+      return where + ": " + e.what();
+    }
+    const CollisionModel& model = *caps.model;
+    CollisionGoalOptions opt;
+    opt.self = true;
+    opt.margin = g.margin;
+    opt.smoothing = g.smoothing;
+    // A pair naming a bone without a capsule (length 0, radius 0, not in `bones`) is unchecked
+    // anyway.
+    for (const auto& p : g.ignore_pairs) {
+      if (model.Find(p.first) && model.Find(p.second)) opt.ignore_pairs.push_back(p);
+    }
+    try {
+      const AllowedCollisionMatrix allowed =
+          BoneCapsuleAllowedPairs(sk, model, qc_[first_], g.margin + g.smoothing);
+      c->collision = std::make_shared<CollisionGoal>(sk, caps.model, allowed, opt);
+    } catch (const std::exception& e) {
+      return where + ": " + e.what() + " (" + std::to_string(model.num_links()) +
+             " bones with capsules; pairs of adjacent bones and pairs touching in frame " +
+             std::to_string(first_) + " are not checked)";
+    }
+    std::vector<bool> moves(sk.num_dofs(), false);
+    for (const LinkGeometry& l : model.links()) {
+      for (int d : sk.SupportingDofs(l.frame)) moves[d] = true;
+    }
+    for (int d = 0; d < sk.num_dofs(); ++d) {
+      if (moves[d]) c->dofs.push_back(d);
+    }
     return "";
   }
 
@@ -614,6 +688,9 @@ class Animator {
             obj = std::make_shared<SupportPolygonGoal>(sk, poly, std::nullopt, up_);
             break;
           }
+          case Kind::kCollision:
+            obj = c.collision;
+            break;
           case Kind::kPosture:
           case Kind::kSmoothness: {
             // Folded into one term below: Σ w_i k_i (θ − ref_i)² = Σ W (θ − c)² + const with
@@ -640,6 +717,13 @@ class Animator {
       // it never bends a lock or a reach.
       Term& term = problem.AddGoal(obj, w, c.name);
       if (soft_track) term.priority = 1;
+      if (has_collision_) {
+        // With a collision goal: the locks and the collision goal at level 0, the other judged
+        // goals (reaches, aims, balance) at 1 — a reach never pulls a bone into another —,
+        // tracking and preferences at 2.
+        const bool first_level = g.kind == Kind::kCollision || g.kind == Kind::kFootLock;
+        term.priority = soft_track ? 2 : first_level ? 0 : 1;
+      }
       term_goal.push_back(static_cast<int>(i));
       judged.push_back(!soft_track);
       for (int d : c.dofs) needed[d] = true;
@@ -662,7 +746,9 @@ class Animator {
         W[d] = 0.0;
       }
       if ((W.array() > 0.0).any()) {
-        problem.AddGoal(std::make_shared<PostureGoal>(sk, rest, W), 1.0, "preferences");
+        Term& term =
+            problem.AddGoal(std::make_shared<PostureGoal>(sk, rest, W), 1.0, "preferences");
+        if (has_collision_) term.priority = 2;
         term_goal.push_back(-1);
         judged.push_back(false);
       }
@@ -715,6 +801,18 @@ class Animator {
           tol = c.pos_tol;
           text = Millimetres(err) + " (tolerance " + Millimetres(tol) + ")";
           break;
+        case Kind::kCollision:
+          err = e.position;
+          tol = c.pos_tol;
+          text = Millimetres(err) + " inside the margin (tolerance " + Millimetres(tol) + ")";
+          if (err > tol) {
+            Kinematics kin(sk);
+            kin.Update(r.q);
+            const CollisionSummary closest = c.collision->Closest(kin);
+            text += ", " + closest.a + " / " + closest.b + " at " +
+                    Millimetres(closest.distance);
+          }
+          break;
         case Kind::kAim:
         case Kind::kDirection:
           err = e.rotation;
@@ -754,6 +852,7 @@ class Animator {
   std::vector<bool> locked_;
   std::vector<Compiled> goals_;
   std::vector<Trajectory> trajectories_;
+  bool has_collision_ = false;  // a collision goal with weight > 0: three priority levels
 };
 
 }  // namespace

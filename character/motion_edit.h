@@ -34,6 +34,15 @@
 //               footprints of the feet in contact (each foot a strip ±half_width around the
 //               segment through its points' targets) — skipped in frames with no foot down.
 //   posture, smoothness   the preference terms above (per-DOF stiffness).
+//   collision   the figure's bone capsules (character/bone_capsules.h; radii from the limits'
+//               "radius", else 0.15 × the bone length, at least 1 cm) at least `margin` apart
+//               (objectives/collision_goal.h), in every frame; pairs of adjacent bones and pairs
+//               closer than margin + smoothing in the source pose of the first edited frame are
+//               not checked, nor `ignore_pairs`; `bones` restricts the capsules. With a
+//               collision goal (weight > 0) the priority levels are: 0 the locked feet and the
+//               collision goal, 1 the other judged goals (reach, aim, direction, balance), 2
+//               tracking and the preferences — a reach never pulls a bone into another. Without
+//               one: 0 the judged goals, 1 tracking and preferences.
 // position/aim/direction/balance are active in [first_frame, last_frame]. Over `ramp_frames` at
 // both ends of the window the target blends (smoothstep s) from what the edited figure does by
 // itself — the clip's motion of the point (or axis) plus the edit it already had on the frame

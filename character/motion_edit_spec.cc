@@ -19,6 +19,8 @@ const char* AnimationGoalKindName(AnimationGoal::Kind kind) {
       return "posture";
     case AnimationGoal::Kind::kSmoothness:
       return "smoothness";
+    case AnimationGoal::Kind::kCollision:
+      return "collision";
   }
   return "unknown";
 }

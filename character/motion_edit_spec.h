@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "character/figure_limits.h"
@@ -34,7 +35,16 @@ struct BalanceFoot {
 /// One goal of an animate goal file (names are resolved when the clip is known). `where` is the
 /// "file:line: goals[i]" prefix used in error messages (empty for goals built in code).
 struct AnimationGoal {
-  enum class Kind { kFootLock, kPosition, kAim, kDirection, kBalance, kPosture, kSmoothness };
+  enum class Kind {
+    kFootLock,
+    kPosition,
+    kAim,
+    kDirection,
+    kBalance,
+    kPosture,
+    kSmoothness,
+    kCollision
+  };
   Kind kind = Kind::kPosition;
   std::string name;  ///< default "<type>#<index>"
   double weight = 1.0;
@@ -69,6 +79,13 @@ struct AnimationGoal {
   double stiffness = 1.0;
   std::map<std::string, double> joint_stiffness;
   bool smooth_previous_only = false;  ///< smoothness "reference": "previous" (else previous+clip)
+  // collision: bone capsules (character/bone_capsules.h) kept `margin` apart (m, ≥ 0; the
+  // hinge band `smoothing`, m, > 0; objectives/collision_goal.h); pairs of bones (joint names)
+  // not checked besides the automatic ones; the bones that carry capsules (empty: all).
+  double margin = 0.01;
+  double smoothing = 0.005;
+  std::vector<std::pair<std::string, std::string>> ignore_pairs;
+  std::vector<std::string> bones;
 };
 
 const char* AnimationGoalKindName(AnimationGoal::Kind kind);

@@ -68,6 +68,25 @@ class Reader {
     }
   }
 
+  // Names are checked against the clip by the engine (character/motion_edit.cc).
+  void Collision(const json& g, const std::string& path, AnimationGoal* out) {
+    if (g.contains("margin")) out->margin = NonNegative(g["margin"], Sub(path, "margin"));
+    if (g.contains("smoothing")) out->smoothing = Positive(g["smoothing"], Sub(path, "smoothing"));
+    if (g.contains("ignore_pairs")) {
+      const json& ip = g["ignore_pairs"];
+      const std::string pp = Sub(path, "ignore_pairs");
+      if (!ip.is_array()) Fail(pp, "expected an array of [bone, bone] pairs");
+      for (size_t k = 0; k < ip.size(); ++k) {
+        const std::string kp = json_fields::Index(pp, k);
+        const json& pair = ip[k];
+        if (!pair.is_array() || pair.size() != 2) Fail(kp, "expected [bone, bone]");
+        out->ignore_pairs.emplace_back(String(pair[0], json_fields::Index(kp, 0)),
+                                       String(pair[1], json_fields::Index(kp, 1)));
+      }
+    }
+    if (g.contains("bones")) out->bones = Names(g["bones"], Sub(path, "bones"));
+  }
+
   AnimationGoal Goal(const json& g, const std::string& path, const AnimationSpec& spec) {
     AnimationGoal out;
     out.where = doc_.Where(path) + ": " + path;
@@ -97,10 +116,13 @@ class Reader {
     } else if (type == "smoothness") {
       out.kind = AnimationGoal::Kind::kSmoothness;
       CheckKeys(g, path, {"stiffness", "joints", "reference"}, kCommonKeys);
+    } else if (type == "collision") {
+      out.kind = AnimationGoal::Kind::kCollision;
+      CheckKeys(g, path, {"margin", "smoothing", "ignore_pairs", "bones"}, kCommonKeys);
     } else {
       Fail(Sub(path, "type"), "unknown goal type '" + type +
                                   "' (expected foot_lock, position, aim, direction, balance, "
-                                  "posture or smoothness)");
+                                  "posture, smoothness or collision)");
     }
     if (g.contains("name")) out.name = String(g["name"], Sub(path, "name"));
     if (g.contains("weight")) out.weight = NonNegative(g["weight"], Sub(path, "weight"));
@@ -188,6 +210,9 @@ class Reader {
             Fail(Sub(path, "reference"), "expected \"previous+clip\" or \"previous\"");
           }
         }
+        break;
+      case AnimationGoal::Kind::kCollision:
+        Collision(g, path, &out);
         break;
     }
     return out;

@@ -92,6 +92,13 @@ Expected<FigureLimits> ParseBvhLimits(const std::string& json_text, const std::s
         if (!IsComment(ch.value())) return error(path, "expected a string");
         continue;
       }
+      if (ch.key() == "radius") {
+        const json& v = ch.value();
+        const double r = v.is_number() ? v.get<double>() : -1.0;
+        if (!(std::isfinite(r) && r >= 0.0)) return error(path, "expected a number >= 0 (m)");
+        out.bone_radius_m[key] = r;
+        continue;
+      }
       std::optional<MotionChannel> channel;
       for (MotionChannel c :
            {MotionChannel::kXposition, MotionChannel::kYposition, MotionChannel::kZposition,

@@ -9,17 +9,21 @@
 //     "comment": "free text (also \"sources\", \"assumptions\": a string or an array of them)",
 //     "LeftKnee":  {"Xrotation": [-5, 150], "Yrotation": [-30, 30]},
 //     "Hips":      {"Yposition": [0.3, 1.2]},
-//     "LeftElbow": {"Zrotation": [null, 150], "comment": "null: unbounded on that side"}
+//     "LeftElbow": {"Zrotation": [null, 150], "comment": "null: unbounded on that side"},
+//     "Chest":     {"Xrotation": [-25, 40], "radius": 0.11}
 //   }
-// Every other top-level key is a joint of the BVH, every key inside it (but "comment") one of its
-// channels (Xposition ... Zrotation, matched exactly). Rotation limits are in DEGREES, as BVH
+// Every other top-level key is a joint of the BVH, every key inside it (but "comment" and
+// "radius") one of its channels (Xposition ... Zrotation, matched exactly). Rotation limits are in DEGREES, as BVH
 // angles are; position limits in metres (after the reader's length scale). [lower, upper] with
 // lower ≤ upper; null is unbounded. Limits are given in the channel's own terms: the BVH Euler
-// angle as written in the file, not an anatomical angle.
+// angle as written in the file, not an anatomical angle. "radius" (optional, metres after the
+// length scale, ≥ 0; 0: no capsule) is the bone's collision-capsule radius
+// (character/bone_capsules.h), read into FigureLimits::bone_radius_m.
 //
 // Errors are values naming file, line and key: an unknown joint ("limits.json:7: LeftKnie: no
 // joint of that name in the BVH"), an unknown channel name, a channel the joint does not have, a
-// value that is not [lower, upper] numbers, lower > upper; and, as in every JSON file (the layer
+// value that is not [lower, upper] numbers, lower > upper, a radius that is not a number >= 0
+// ("limits.json:9: Chest.radius: expected a number >= 0 (m)"); and, as in every JSON file (the layer
 // io/json_document.h), a duplicate key, a number out of range, nesting beyond 100 levels.
 //
 // Thread-safety: reentrant.
