@@ -13,6 +13,7 @@
 #include "character/bone_capsules.h"
 #include "character/figure_masses.h"
 #include "character/support_polygon.h"
+#include "collision/link_distance.h"
 #include "common/thread_cpu_time.h"
 #include "objectives/aim_goal.h"
 #include "objectives/collision_goal.h"
@@ -80,9 +81,17 @@ struct Compiled {
   Eigen::Vector3d ramp_offset = Eigen::Vector3d::Zero();
   Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
   double ramp_scale = 1.0;
-  // collision: the goal over the figure's bone capsules, built once (immutable).
+  // collision: the goal over the figure's bone capsules with every checked pair, built once
+  // (immutable), its allowed-pair matrix and options (for the per-frame near-pair goal).
   std::shared_ptr<const CollisionGoal> collision;
+  AllowedCollisionMatrix collision_allowed;
 };
+
+// Pairs of the collision goal farther apart than margin + band + kCollisionLookahead (m) at a
+// frame's warm start are left out of that frame's problem (their residual is 0 there and stays
+// 0 unless a bone moves that far within the frame); the answer is then checked against every
+// pair, and the frame is solved again with all of them if one is inside the margin.
+constexpr double kCollisionLookahead = 0.05;
 
 // The DOF that move some mass: those driving a segment whose subtree (itself and everything
 // below it) carries mass, ascending. The centre-of-mass Jacobian (Kinematics::
@@ -440,9 +449,9 @@ class Animator {
       if (model.Find(p.first) && model.Find(p.second)) opt.ignore_pairs.push_back(p);
     }
     try {
-      const AllowedCollisionMatrix allowed =
+      c->collision_allowed =
           BoneCapsuleAllowedPairs(sk, model, qc_[first_], g.margin + g.smoothing);
-      c->collision = std::make_shared<CollisionGoal>(sk, caps.model, allowed, opt);
+      c->collision = std::make_shared<CollisionGoal>(sk, caps.model, c->collision_allowed, opt);
     } catch (const std::exception& e) {
       return where + ": " + e.what() + " (" + std::to_string(model.num_links()) +
              " bones with capsules; pairs of adjacent bones and pairs touching in frame " +
@@ -456,6 +465,32 @@ class Animator {
       if (moves[d]) c->dofs.push_back(d);
     }
     return "";
+  }
+
+  // The collision goal over the pairs within margin + band + kCollisionLookahead at q (null if
+  // none; the full goal if all are).
+  std::shared_ptr<const CollisionGoal> NearCollisionGoal(const Compiled& c,
+                                                         const Eigen::VectorXd& q) const {
+    const Skeleton& sk = *figure_.skeleton;
+    const CollisionGoal& full = *c.collision;
+    const CollisionModel& model = full.model();
+    const double cutoff = full.options().margin + full.options().smoothing + kCollisionLookahead;
+    Kinematics kin(sk);
+    kin.Update(q);
+    AllowedCollisionMatrix near = c.collision_allowed;
+    int kept = 0;
+    for (const CollisionPair& p : full.pairs()) {
+      DistanceResult d;
+      if (LinkDistanceBelow(model, p.a, p.b, kin, cutoff, &d)) {
+        ++kept;
+      } else {
+        near.Disable(p.a, p.b, DisableReason::kUser);
+      }
+    }
+    if (kept == 0) return nullptr;
+    if (kept == full.num_residuals()) return c.collision;
+    std::shared_ptr<const CollisionModel> shared(c.collision, &model);  // aliasing: kept alive
+    return std::make_shared<CollisionGoal>(sk, shared, near, full.options());
   }
 
   void ComputeTrajectories() {
@@ -557,8 +592,26 @@ class Animator {
   }
 
   // Smallest scale λ ≥ 1 about the polygon's centre that puts `p` inside it (projected along up).
+  // Solves frame t; with a collision goal first over the pairs near the warm start, and again
+  // over every pair if the answer has one inside the margin.
   std::string SolveFrame(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
                          AnimationFrameStats* st) {
+    bool retry = false;
+    std::string err = SolveFrameOnce(t, q_prev, q_out, st, /*all_pairs=*/false, &retry);
+    if (!err.empty() || !retry) return err;
+    AnimationFrameStats again;
+    again.frame = t;
+    err = SolveFrameOnce(t, q_prev, q_out, &again, /*all_pairs=*/true, &retry);
+    again.solve_us += st->solve_us;
+    again.solve_cpu_us += st->solve_cpu_us;
+    again.iterations += st->iterations;
+    *st = std::move(again);
+    return err;
+  }
+
+  std::string SolveFrameOnce(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
+                             AnimationFrameStats* st, bool all_pairs, bool* retry) {
+    *retry = false;
     const Skeleton& sk = *figure_.skeleton;
     const std::shared_ptr<const Skeleton>& skp = figure_.skeleton;
     // Smoothness reference and warm start.
@@ -603,6 +656,7 @@ class Animator {
         c.target_now = p[t];
       }
     }
+    bool collision_partial = false;  // a collision goal left pairs out of this problem
     std::vector<int> term_goal;  // term index → goal index
     std::vector<bool> judged;    // term index → tested against its tolerance
     std::vector<std::pair<int, Eigen::VectorXd>> pref_refs;  // preference goal, its reference
@@ -689,7 +743,8 @@ class Animator {
             break;
           }
           case Kind::kCollision:
-            obj = c.collision;
+            obj = all_pairs ? c.collision : NearCollisionGoal(c, ref_clip);
+            collision_partial = collision_partial || obj != c.collision;
             break;
           case Kind::kPosture:
           case Kind::kSmoothness: {
@@ -801,18 +856,8 @@ class Animator {
           tol = c.pos_tol;
           text = Millimetres(err) + " (tolerance " + Millimetres(tol) + ")";
           break;
-        case Kind::kCollision:
-          err = e.position;
-          tol = c.pos_tol;
-          text = Millimetres(err) + " inside the margin (tolerance " + Millimetres(tol) + ")";
-          if (err > tol) {
-            Kinematics kin(sk);
-            kin.Update(r.q);
-            const CollisionSummary closest = c.collision->Closest(kin);
-            text += ", " + closest.a + " / " + closest.b + " at " +
-                    Millimetres(closest.distance);
-          }
-          break;
+        case Kind::kCollision:  // judged below, on every pair
+          continue;
         case Kind::kAim:
         case Kind::kDirection:
           err = e.rotation;
@@ -829,6 +874,31 @@ class Animator {
       if (err > tol && excess > worst_excess) {
         worst_excess = excess;
         worst = c.name + ": " + text;
+      }
+    }
+    // Collision goals: judged on every pair at the answer, also those left out of this problem
+    // (NearCollisionGoal); one inside the margin there means: solve again with all pairs.
+    std::optional<Kinematics> kin_answer;
+    for (size_t i = 0; i < goals_.size(); ++i) {
+      const Compiled& c = goals_[i];
+      if (c.spec->kind != Kind::kCollision || c.spec->weight <= 0.0) continue;
+      if (!kin_answer) {
+        kin_answer.emplace(sk);
+        kin_answer->Update(r.q);
+      }
+      Eigen::VectorXd rc(c.collision->num_residuals());
+      c.collision->Evaluate(*kin_answer, rc, nullptr);
+      const double err = c.collision->ErrorOf(rc).position;
+      st->goal_error[i] = err;
+      if (err <= c.pos_tol) continue;
+      if (collision_partial && !all_pairs) *retry = true;
+      const double excess = err / std::max(c.pos_tol, 1e-300);
+      if (excess > worst_excess) {
+        const CollisionSummary closest = c.collision->Closest(*kin_answer);
+        worst_excess = excess;
+        worst = c.name + ": " + Millimetres(err) + " inside the margin (tolerance " +
+                Millimetres(c.pos_tol) + "), " + closest.a + " / " + closest.b + " at " +
+                Millimetres(closest.distance);
       }
     }
     if (worst.empty()) {
