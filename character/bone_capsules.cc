@@ -90,22 +90,28 @@ BoneCapsules MakeBoneCapsules(const Motion& clip, const FigureSkeleton& figure,
 
 AllowedCollisionMatrix BoneCapsuleAllowedPairs(const Skeleton& skeleton,
                                                const CollisionModel& model,
-                                               const Eigen::VectorXd& q_reference,
+                                               const std::vector<Eigen::VectorXd>& q_references,
                                                double clearance,
                                                std::vector<TouchingPair>* touching) {
-  if (q_reference.size() != skeleton.num_dofs() || !q_reference.allFinite()) {
-    throw std::invalid_argument("q_reference: expected " + std::to_string(skeleton.num_dofs()) +
-                                " finite values");
+  for (size_t i = 0; i < q_references.size(); ++i) {
+    if (q_references[i].size() != skeleton.num_dofs() || !q_references[i].allFinite()) {
+      throw std::invalid_argument("q_references[" + std::to_string(i) + "]: expected " +
+                                  std::to_string(skeleton.num_dofs()) + " finite values");
+    }
   }
   if (!std::isfinite(clearance)) throw std::invalid_argument("clearance: must be finite");
   AllowedCollisionMatrix acm = ComputeAllowedCollisions(skeleton, model);
   Kinematics kin(skeleton);
-  kin.Update(q_reference);
-  for (const auto& [a, b] : acm.CheckedPairs()) {
-    const DistanceResult d = LinkDistance(model, a, b, kin);
-    if (d.distance < clearance) {
+  for (size_t i = 0; i < q_references.size(); ++i) {
+    kin.Update(q_references[i]);
+    for (const auto& [a, b] : acm.CheckedPairs()) {
+      DistanceResult d;
+      if (!LinkDistanceBelow(model, a, b, kin, clearance, &d)) continue;
       acm.Disable(a, b, DisableReason::kUser);
-      if (touching) touching->push_back({model.link(a).link, model.link(b).link, d.distance});
+      if (touching) {
+        touching->push_back(
+            {model.link(a).link, model.link(b).link, d.distance, static_cast<int>(i)});
+      }
     }
   }
   return acm;

@@ -18,13 +18,17 @@
 //
 // Pairs (BoneCapsuleAllowedPairs). The pairs not checked are those of
 // ComputeAllowedCollisions (collision/allowed_pairs.h: adjacent bones, rigidly welded ones)
-// plus every pair closer than `clearance` in a reference pose (the source clip's pose at the
-// first edited frame in `ikopt animate`; clearance = the goal's margin + smoothing band, where
-// its residual starts): bones that touch in the figure's own pose — the hips and thighs, the
-// spine segments, collars and neck at the chest, the forearm and the hand across a
-// zero-length wrist bone — are one body there, as MoveIt's setup assistant disables pairs "in
-// collision in the default pose". So the goal never moves a pose the clip already has, and it
-// keeps apart what the clip keeps apart (a hand from the torso).
+// plus every pair closer than `clearance` in any of the reference poses (in `ikopt animate`:
+// the source clip's poses over the edited range; clearance = the goal's margin + smoothing
+// band, where its residual starts). Bones that touch in the figure's own pose — the hips and
+// thighs, the spine segments, collars and neck at the chest, the forearm and the hand across
+// a zero-length wrist bone — are one body there, as MoveIt's setup assistant disables pairs
+// "in collision in the default pose"; and a pair the actor brings that close somewhere in the
+// clip (a shank and the toe of a pointed foot, with capsules this rough) is the actor's own
+// motion, not something the edit must undo. So the goal never moves a frame the edit leaves
+// alone, and it keeps apart what the clip keeps apart (a hand from the torso). Measured on
+// 131_01 (docs/collision.md): with the first frame alone as reference, adding the goal to
+// plain foot locking changed 983 of 994 frames.
 //
 // Names come from the clip (joint names, End Sites "<joint>" + end_suffix); nothing here knows
 // a particular skeleton.
@@ -87,20 +91,21 @@ BoneCapsules MakeBoneCapsules(const Motion& clip, const FigureSkeleton& figure,
                               const BoneCapsuleOptions& options = {},
                               const std::string& end_suffix = "_end");
 
-/// A pair left unchecked because it is closer than the clearance in the reference pose.
+/// A pair left unchecked because it is closer than the clearance in a reference pose.
 struct TouchingPair {
-  std::string a, b;  ///< bone names (link entries of the model)
-  double distance = 0.0;  ///< signed distance in the reference pose, m
+  std::string a, b;       ///< bone names (link entries of the model)
+  double distance = 0.0;  ///< signed distance in the first reference pose below the clearance, m
+  int pose = 0;           ///< index of that pose in q_references
 };
 
 /// The pair rule of the file comment: ComputeAllowedCollisions (adjacent, rigid; no sampling),
-/// then every remaining pair with signed distance < clearance at `q_reference` disabled as
-/// DisableReason::kUser (allowed_pairs.h has no reason of its own for it yet) and listed in
-/// *touching if given. Throws std::invalid_argument if q_reference has the wrong size or is
-/// not finite, or clearance is not finite.
+/// then every remaining pair with signed distance < clearance in some pose of `q_references`
+/// disabled as DisableReason::kUser (allowed_pairs.h has no reason of its own for it yet) and
+/// listed in *touching if given. Throws std::invalid_argument if a pose has the wrong size or
+/// is not finite, or clearance is not finite.
 AllowedCollisionMatrix BoneCapsuleAllowedPairs(const Skeleton& skeleton,
                                                const CollisionModel& model,
-                                               const Eigen::VectorXd& q_reference,
+                                               const std::vector<Eigen::VectorXd>& q_references,
                                                double clearance,
                                                std::vector<TouchingPair>* touching = nullptr);
 

@@ -403,7 +403,7 @@ class Animator {
   }
 
   // The collision goal over bone capsules (character/bone_capsules.h): radii from the limits
-  // file, pairs touching in the source pose of the first edited frame left unchecked.
+  // file, pairs within margin + band in some source frame of the edited range left unchecked.
   std::string CompileCollision(const AnimationGoal& g, const std::string& where, Compiled* c) {
     const Skeleton& sk = *figure_.skeleton;
     if (!(std::isfinite(g.margin) && g.margin >= 0.0)) {
@@ -449,13 +449,13 @@ class Animator {
       if (model.Find(p.first) && model.Find(p.second)) opt.ignore_pairs.push_back(p);
     }
     try {
-      c->collision_allowed =
-          BoneCapsuleAllowedPairs(sk, model, qc_[first_], g.margin + g.smoothing);
+      const std::vector<Eigen::VectorXd> source(qc_.begin() + first_, qc_.begin() + last_ + 1);
+      c->collision_allowed = BoneCapsuleAllowedPairs(sk, model, source, g.margin + g.smoothing);
       c->collision = std::make_shared<CollisionGoal>(sk, caps.model, c->collision_allowed, opt);
     } catch (const std::exception& e) {
       return where + ": " + e.what() + " (" + std::to_string(model.num_links()) +
-             " bones with capsules; pairs of adjacent bones and pairs touching in frame " +
-             std::to_string(first_) + " are not checked)";
+             " bones with capsules; pairs of adjacent bones and pairs within margin + smoothing in "
+             "some source frame of the range are not checked)";
     }
     std::vector<bool> moves(sk.num_dofs(), false);
     for (const LinkGeometry& l : model.links()) {

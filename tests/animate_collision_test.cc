@@ -159,13 +159,14 @@ TEST_F(AnimateCollisionTest, KeepsTheReachingHandOutOfTheTorso) {
   co.radius_m = limits_->bone_radius_m;
   const BoneCapsules caps = MakeBoneCapsules(*clip_, fig, co);
   std::vector<TouchingPair> touching;
+  std::vector<Eigen::VectorXd> source;
+  for (int t = kFirst; t <= kLast; ++t) source.push_back(fig.FrameConfiguration(*clip_, t));
   const AllowedCollisionMatrix acm =
-      BoneCapsuleAllowedPairs(*fig.skeleton, *caps.model, fig.FrameConfiguration(*clip_, kFirst),
-                              kMargin + 0.005, &touching);
+      BoneCapsuleAllowedPairs(*fig.skeleton, *caps.model, source, kMargin + 0.005, &touching);
   const std::vector<std::pair<int, int>> checked = acm.CheckedPairs();
   std::cout << "  " << caps.capsules.size() << " capsules on " << caps.model->num_links()
             << " bones, " << checked.size() << " pairs checked, " << touching.size()
-            << " touching in frame " << kFirst << "\n";
+            << " closer than the margin + band in some source frame\n";
   ASSERT_GT(checked.size(), 10u);
 
   // The hand against the torso.

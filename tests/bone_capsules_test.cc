@@ -7,6 +7,7 @@
 // bad radii; the pair rule (adjacent, touching in the reference pose, the rest checked).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "character/bone_capsules.h"
@@ -183,7 +184,7 @@ TEST(BoneCapsules, BonesRestrictsTheCapsules) {
   }
 }
 
-// Adjacent bones are not checked; bones closer than the clearance in the reference pose are
+// Adjacent bones are not checked; bones closer than the clearance in a reference pose are
 // not checked (listed, with their distance as measured); every other pair is.
 TEST(BoneCapsules, PairRule) {
   const Motion clip = SmallFigure();
@@ -194,7 +195,8 @@ TEST(BoneCapsules, PairRule) {
   const Eigen::VectorXd q0 = fig.FrameConfiguration(clip, 0);
   std::vector<TouchingPair> touching;
   const double clearance = 0.02;
-  const AllowedCollisionMatrix acm = BoneCapsuleAllowedPairs(sk, model, q0, clearance, &touching);
+  const AllowedCollisionMatrix acm =
+      BoneCapsuleAllowedPairs(sk, model, {q0}, clearance, &touching);
   Kinematics kin(sk);
   kin.Update(q0);
   const auto idx = [&model](const std::string& n) { return *model.Find(n); };
@@ -225,8 +227,30 @@ TEST(BoneCapsules, PairRule) {
   EXPECT_EQ(acm.Reason(idx("spine"), idx("leg")), DisableReason::kUser);
   // The chest's End Site bone and the shin are far apart: checked.
   EXPECT_FALSE(acm.IsDisabled(idx("chest"), idx("shin")));
-  EXPECT_THROW(BoneCapsuleAllowedPairs(sk, model, Eigen::VectorXd::Zero(3), clearance),
+  EXPECT_THROW(BoneCapsuleAllowedPairs(sk, model, {q0, Eigen::VectorXd::Zero(3)}, clearance),
                std::invalid_argument);
+
+  // A second reference pose that turns the spine upside down and swings the shin under the
+  // pelvis, into the spine's capsule: that pair is no longer checked either (the rule is the
+  // union over the poses), and every pair checked with both poses was checked with the first.
+  Eigen::VectorXd q1 = q0;
+  q1[*sk.FindDof("spine_Xrotation")] = M_PI;
+  q1[*sk.FindDof("leg_Zrotation")] = std::asin(-0.25);  // shin origin under the root
+  kin.Update(q1);
+  const double d_fold = LinkDistance(model, idx("spine"), idx("shin"), kin).distance;
+  EXPECT_LT(d_fold, 0.0);
+  EXPECT_FALSE(acm.IsDisabled(idx("spine"), idx("shin")));
+  std::vector<TouchingPair> touching2;
+  const AllowedCollisionMatrix acm2 =
+      BoneCapsuleAllowedPairs(sk, model, {q0, q1}, clearance, &touching2);
+  for (const auto& [a, b] : acm2.CheckedPairs()) EXPECT_FALSE(acm.IsDisabled(a, b));
+  EXPECT_EQ(acm2.Reason(idx("spine"), idx("shin")), DisableReason::kUser);
+  bool listed = false;
+  for (const TouchingPair& t : touching2) {
+    listed |= t.a == "spine" && t.b == "shin" && t.pose == 1 && t.distance == d_fold;
+  }
+  EXPECT_TRUE(listed);
+  for (const TouchingPair& t : touching2) EXPECT_LT(t.distance, clearance);
 }
 
 }  // namespace

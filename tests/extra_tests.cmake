@@ -271,6 +271,26 @@ if(TARGET ikopt_cli)
     EXPECT_RC 1
     STDERR_ONE_LINE "^ikopt: --masses .*cli.animate_masses_bad_fraction.input:2: segments\\[0\\]\\.mass_fraction: must be in \\[0, 1\\]\n$"
     ABSENT "${_anim_tmp}/bad5.bvh|${_anim_tmp}/bad5.csv")
+  # The collision goal over bone capsules (issue #12): the reach into the torso runs, and a bad
+  # capsule radius in the limits file or an unknown bone is a one-line error.
+  ikopt_cli_test(cli.animate_collision_reach TIMEOUT 300
+    ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_reach_collision.json|--limits|data/limits/cmu_limits.json|--out|${_anim_tmp}/reach.bvh|--stats|${_anim_tmp}/reach.csv
+    STDOUT_REGEX "edited: +frames 840\\.\\.993 \\(154\\)"
+    WRITTEN "${_anim_tmp}/reach.bvh|${_anim_tmp}/reach.csv"
+    OUT_FILE ${_anim_tmp}/reach.csv
+    OUT_REGEX "^frame,solve_us,solve_cpu_us,iterations,status,solver_status,left_toe,left_ankle,right_toe,right_ankle,chest_stays,reach,posture#6,smoothness#7,bodies,")
+  ikopt_cli_test(cli.animate_collision_bad_radius TIMEOUT 300
+    ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_reach_collision.json|--limits|@INPUT@|--out|${_anim_tmp}/bad6.bvh
+    INPUT_TEXT "{\n  \"Chest\": {\"Xrotation\": [-25, 40],\n    \"radius\": -0.1}\n}\n"
+    EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --limits .*cli.animate_collision_bad_radius.input:3: Chest.radius: expected a number >= 0 \\(m\\)\n$"
+    ABSENT "${_anim_tmp}/bad6.bvh")
+  ikopt_cli_test(cli.animate_collision_unknown_bone TIMEOUT 300
+    ARGS animate|--bvh|${_clip}|--goals|@INPUT@|--out|${_anim_tmp}/bad7.bvh
+    INPUT_TEXT "{\"bvh_scale\": \"cmu\",\n \"goals\": [\n  {\"type\": \"collision\", \"ignore_pairs\": [[\"LeftHand\", \"LeftForeArm\"]]}]}"
+    EXPECT_RC 1
+    STDERR_ONE_LINE "^ikopt: --goals .*cli.animate_collision_unknown_bone.input:3: goals\\[0\\]\\.ignore_pairs\\[0\\]\\[0\\]: 'LeftHand' is not a joint of the BVH\n$"
+    ABSENT "${_anim_tmp}/bad7.bvh")
   ikopt_cli_test(cli.animate_frames_out_of_range TIMEOUT 300
     ARGS animate|--bvh|${_clip}|--goals|examples/character/131_01_foot_lock.json|--out|${_anim_tmp}/bad4.bvh|--svg|${_anim_tmp}/bad4.svg|--frames|0,5000
     EXPECT_RC 1 STDERR_ONE_LINE "^ikopt: --frames: 5000 is outside the edited range \\[0, 993\\]\n$"
