@@ -70,8 +70,8 @@ struct BoneCapsule {
   std::string bone;   ///< joint J (the link carrying the capsule)
   std::string child;  ///< child joint name, or the End Site frame "<J>" + end_suffix
   Eigen::Vector3d p_J1 = Eigen::Vector3d::Zero();  ///< far end of the core, in J, m
-  double length = 0.0;                              ///< m
-  double radius = 0.0;                              ///< m
+  double length = 0.0;                             ///< m
+  double radius = 0.0;                             ///< m
   bool radius_given = false;  ///< from BoneCapsuleOptions::radius_m (else the default)
 };
 

@@ -657,8 +657,8 @@ class Animator {
       }
     }
     bool collision_partial = false;  // a collision goal left pairs out of this problem
-    std::vector<int> term_goal;  // term index → goal index
-    std::vector<bool> judged;    // term index → tested against its tolerance
+    std::vector<int> term_goal;      // term index → goal index
+    std::vector<bool> judged;        // term index → tested against its tolerance
     std::vector<std::pair<int, Eigen::VectorXd>> pref_refs;  // preference goal, its reference
     std::vector<bool> needed(sk.num_dofs(), false);          // DOF some goal term depends on
     Eigen::VectorXd pref_W = Eigen::VectorXd::Zero(sk.num_dofs());

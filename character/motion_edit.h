@@ -37,8 +37,11 @@
 //   collision   the figure's bone capsules (character/bone_capsules.h; radii from the limits'
 //               "radius", else 0.15 × the bone length, at least 1 cm) at least `margin` apart
 //               (objectives/collision_goal.h), in every frame; pairs of adjacent bones and pairs
-//               closer than margin + smoothing in the source pose of the first edited frame are
-//               not checked, nor `ignore_pairs`; `bones` restricts the capsules. With a
+//               closer than margin + smoothing in some source frame of the edited range are
+//               not checked, nor `ignore_pairs`; `bones` restricts the capsules. Each frame's
+//               problem holds the pairs within margin + smoothing + 5 cm of its warm start; the
+//               answer is judged on every pair, and the frame solved again with all of them if
+//               one is inside the margin (solve_us etc. then sum both solves). With a
 //               collision goal (weight > 0) the priority levels are: 0 the locked feet and the
 //               collision goal, 1 the other judged goals (reach, aim, direction, balance), 2
 //               tracking and the preferences — a reach never pulls a bone into another. Without

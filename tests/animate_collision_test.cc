@@ -72,11 +72,11 @@ class AnimateCollisionTest : public ::testing::Test {
     {"type": "foot_lock", "name": "right_toe", "frame": "RightToe"},
     {"type": "foot_lock", "name": "right_ankle", "frame": "RightAnkle"},
     {"type": "position", "name": "chest_stays", "frame": "Chest", "offset": [0, 0, 0],
-     "weight": )" << (reach ? 100 : 0) << R"(},
+     "weight": )"
+      << (reach ? 100 : 0) << R"(},
     {"type": "position", "name": "reach", "frame": "RFingers", "weight": )"
-      << (reach ? 1 : 0) << R"(, "target": [)"
-      << chest.x() << ", " << chest.y() << ", " << chest.z() << "], \"frames\": [" << kReachFrom
-      << R"(, null], "ramp_frames": 30},
+      << (reach ? 1 : 0) << R"(, "target": [)" << chest.x() << ", " << chest.y() << ", "
+      << chest.z() << "], \"frames\": [" << kReachFrom << R"(, null], "ramp_frames": 30},
     {"type": "posture", "weight": 1e-5},
     {"type": "smoothness", "weight": 1e-5})"
       << collision << "]}";
@@ -181,14 +181,14 @@ TEST_F(AnimateCollisionTest, KeepsTheReachingHandOutOfTheTorso) {
   }
   const std::vector<double> d_without = GroupDistance(without.clip, fig, *caps.model, hand, torso);
   const std::vector<double> d_with = GroupDistance(with.clip, fig, *caps.model, hand, torso);
-  const double min_without = *std::min_element(d_without.begin() + kFirst,
-                                               d_without.begin() + kLast + 1);
+  const double min_without =
+      *std::min_element(d_without.begin() + kFirst, d_without.begin() + kLast + 1);
   const double min_with = *std::min_element(d_with.begin() + kFirst, d_with.begin() + kLast + 1);
   std::cout << "  hand–torso distance, smallest over the frames: without the goal "
             << 1e3 * min_without << " mm, with it " << 1e3 * min_with << " mm\n";
-  EXPECT_LT(min_without, 0.0);                   // penetrates
-  EXPECT_LT(d_with[kLast], kMargin + 0.01);      // pressed against the torso at the end
-  const double tol = 1e-4;                       // the spec's position tolerance
+  EXPECT_LT(min_without, 0.0);               // penetrates
+  EXPECT_LT(d_with[kLast], kMargin + 0.01);  // pressed against the torso at the end
+  const double tol = 1e-4;                   // the spec's position tolerance
 
   // Every checked pair keeps the margin in every edited frame of the output.
   Kinematics kin(*fig.skeleton);
@@ -238,8 +238,8 @@ TEST_F(AnimateCollisionTest, KeepsTheReachingHandOutOfTheTorso) {
     std::vector<double> us;
     for (const AnimationFrameStats& f : r->frames) us.push_back(f.solve_cpu_us);
     std::sort(us.begin(), us.end());
-    std::cout << "  median solve CPU time " << us[us.size() / 2] << " us, "
-              << r->num_converged() << " of " << r->frames.size() << " converged\n";
+    std::cout << "  median solve CPU time " << us[us.size() / 2] << " us, " << r->num_converged()
+              << " of " << r->frames.size() << " converged\n";
   }
 }
 

@@ -5,12 +5,13 @@
 // child as forward kinematics places them at random configurations; radii from a limits file
 // ("radius", io/bvh_limits.h) or the default fraction of the length with its minimum; errors for
 // bad radii; the pair rule (adjacent, touching in the reference pose, the rest checked).
+#include "character/bone_capsules.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "character/bone_capsules.h"
 #include "character/figure.h"
 #include "collision/link_distance.h"
 #include "io/bvh_limits.h"
@@ -67,8 +68,7 @@ TEST(BoneCapsules, OneCapsulePerBoneWithDefaultRadius) {
   ASSERT_EQ(caps.capsules.size(), 5u);
   EXPECT_EQ(Find(caps, "pelvis", "spine"), nullptr);
   for (const BoneCapsule& c : caps.capsules) {
-    const double expected =
-        std::max(opt.min_radius_m, opt.default_radius_fraction * c.p_J1.norm());
+    const double expected = std::max(opt.min_radius_m, opt.default_radius_fraction * c.p_J1.norm());
     EXPECT_DOUBLE_EQ(c.radius, expected) << c.bone << " -> " << c.child;
     EXPECT_DOUBLE_EQ(c.length, c.p_J1.norm());
     EXPECT_FALSE(c.radius_given);
@@ -195,8 +195,7 @@ TEST(BoneCapsules, PairRule) {
   const Eigen::VectorXd q0 = fig.FrameConfiguration(clip, 0);
   std::vector<TouchingPair> touching;
   const double clearance = 0.02;
-  const AllowedCollisionMatrix acm =
-      BoneCapsuleAllowedPairs(sk, model, {q0}, clearance, &touching);
+  const AllowedCollisionMatrix acm = BoneCapsuleAllowedPairs(sk, model, {q0}, clearance, &touching);
   Kinematics kin(sk);
   kin.Update(q0);
   const auto idx = [&model](const std::string& n) { return *model.Find(n); };
