@@ -118,6 +118,7 @@ set(IKOPT_PUBLIC_HEADERS
   solver/solver_names.h solver/batch.h solver/local_solver.h solver/problem_evaluator.h
   solver/backends.h
   character/motion.h character/figure.h character/figure_masses.h character/figure_limits.h
+  character/bone_capsules.h
   character/foot_contacts.h character/support_polygon.h character/motion_edit_spec.h
   character/motion_edit.h character/retarget_spec.h character/retarget.h
   render/svg.h render/stick_figure.h render/solve_picture.h render/motion_edit_picture.h

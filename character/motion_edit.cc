@@ -743,6 +743,7 @@ class Animator {
             break;
           }
           case Kind::kCollision:
+            if (g.weight <= 0.0) break;  // switched off
             obj = all_pairs ? c.collision : NearCollisionGoal(c, ref_clip);
             collision_partial = collision_partial || obj != c.collision;
             break;
