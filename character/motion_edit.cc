@@ -85,6 +85,7 @@ struct Compiled {
   // (immutable), its allowed-pair matrix and options (for the per-frame near-pair goal).
   std::shared_ptr<const CollisionGoal> collision;
   AllowedCollisionMatrix collision_allowed;
+  std::vector<std::vector<int>> link_dofs;  // per link entry of its model: the DOF moving it
 };
 
 // Pairs of the collision goal farther apart than margin + band + kCollisionLookahead (m) at a
@@ -459,7 +460,8 @@ class Animator {
     }
     std::vector<bool> moves(sk.num_dofs(), false);
     for (const LinkGeometry& l : model.links()) {
-      for (int d : sk.SupportingDofs(l.frame)) moves[d] = true;
+      c->link_dofs.push_back(sk.SupportingDofs(l.frame));
+      for (int d : c->link_dofs.back()) moves[d] = true;
     }
     for (int d = 0; d < sk.num_dofs(); ++d) {
       if (moves[d]) c->dofs.push_back(d);
@@ -468,27 +470,44 @@ class Animator {
   }
 
   // The collision goal over the pairs within margin + band + kCollisionLookahead at q (null if
-  // none; the full goal if all are).
+  // none; the full goal if all are), and in *dofs the DOF it depends on (those moving the links
+  // of its pairs), ascending.
   std::shared_ptr<const CollisionGoal> NearCollisionGoal(const Compiled& c,
-                                                         const Eigen::VectorXd& q) const {
+                                                         const Eigen::VectorXd& q,
+                                                         std::vector<int>* dofs) const {
     const Skeleton& sk = *figure_.skeleton;
     const CollisionGoal& full = *c.collision;
     const CollisionModel& model = full.model();
     const double cutoff = full.options().margin + full.options().smoothing + kCollisionLookahead;
     Kinematics kin(sk);
     kin.Update(q);
-    AllowedCollisionMatrix near = c.collision_allowed;
+    std::vector<bool> is_near(full.pairs().size(), false);
     int kept = 0;
-    for (const CollisionPair& p : full.pairs()) {
+    for (size_t i = 0; i < full.pairs().size(); ++i) {
+      const CollisionPair& p = full.pairs()[i];
       DistanceResult d;
-      if (LinkDistanceBelow(model, p.a, p.b, kin, cutoff, &d)) {
-        ++kept;
-      } else {
-        near.Disable(p.a, p.b, DisableReason::kUser);
-      }
+      is_near[i] = LinkDistanceBelow(model, p.a, p.b, kin, cutoff, &d);
+      kept += is_near[i] ? 1 : 0;
     }
-    if (kept == 0) return nullptr;
-    if (kept == full.num_residuals()) return c.collision;
+    dofs->clear();
+    if (kept == 0) return nullptr;  // the common case: nothing to copy or build
+    if (kept == full.num_residuals()) {
+      *dofs = c.dofs;
+      return c.collision;
+    }
+    std::vector<bool> moves(sk.num_dofs(), false);
+    for (size_t i = 0; i < full.pairs().size(); ++i) {
+      if (!is_near[i]) continue;
+      for (int d : c.link_dofs[full.pairs()[i].a]) moves[d] = true;
+      for (int d : c.link_dofs[full.pairs()[i].b]) moves[d] = true;
+    }
+    for (int d = 0; d < sk.num_dofs(); ++d) {
+      if (moves[d]) dofs->push_back(d);
+    }
+    AllowedCollisionMatrix near = c.collision_allowed;
+    for (size_t i = 0; i < full.pairs().size(); ++i) {
+      if (!is_near[i]) near.Disable(full.pairs()[i].a, full.pairs()[i].b, DisableReason::kUser);
+    }
     std::shared_ptr<const CollisionModel> shared(c.collision, &model);  // aliasing: kept alive
     return std::make_shared<CollisionGoal>(sk, shared, near, full.options());
   }
@@ -656,9 +675,10 @@ class Animator {
         c.target_now = p[t];
       }
     }
-    bool collision_partial = false;  // a collision goal left pairs out of this problem
-    std::vector<int> term_goal;      // term index → goal index
-    std::vector<bool> judged;        // term index → tested against its tolerance
+    bool collision_partial = false;   // a collision goal left pairs out of this problem
+    std::vector<int> collision_dofs;  // the DOF this frame's collision term depends on
+    std::vector<int> term_goal;       // term index → goal index
+    std::vector<bool> judged;         // term index → tested against its tolerance
     std::vector<std::pair<int, Eigen::VectorXd>> pref_refs;  // preference goal, its reference
     std::vector<bool> needed(sk.num_dofs(), false);          // DOF some goal term depends on
     Eigen::VectorXd pref_W = Eigen::VectorXd::Zero(sk.num_dofs());
@@ -744,7 +764,8 @@ class Animator {
           }
           case Kind::kCollision:
             if (g.weight <= 0.0) break;  // switched off
-            obj = all_pairs ? c.collision : NearCollisionGoal(c, ref_clip);
+            obj = all_pairs ? c.collision : NearCollisionGoal(c, ref_clip, &collision_dofs);
+            if (all_pairs) collision_dofs = c.dofs;
             collision_partial = collision_partial || obj != c.collision;
             break;
           case Kind::kPosture:
@@ -782,7 +803,7 @@ class Animator {
       }
       term_goal.push_back(static_cast<int>(i));
       judged.push_back(!soft_track);
-      for (int d : c.dofs) needed[d] = true;
+      for (int d : g.kind == Kind::kCollision ? collision_dofs : c.dofs) needed[d] = true;
     }
 
     if (!pref_refs.empty() && (pref_W.array() > 0.0).any()) {
