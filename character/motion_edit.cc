@@ -10,10 +10,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "character/bone_capsules.h"
 #include "character/figure_masses.h"
 #include "character/support_polygon.h"
+#include "collision/link_distance.h"
 #include "common/thread_cpu_time.h"
 #include "objectives/aim_goal.h"
+#include "objectives/collision_goal.h"
 #include "objectives/direction_goal.h"
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
@@ -78,7 +81,18 @@ struct Compiled {
   Eigen::Vector3d ramp_offset = Eigen::Vector3d::Zero();
   Eigen::Matrix3d ramp_rotation = Eigen::Matrix3d::Identity();
   double ramp_scale = 1.0;
+  // collision: the goal over the figure's bone capsules with every checked pair, built once
+  // (immutable), its allowed-pair matrix and options (for the per-frame near-pair goal).
+  std::shared_ptr<const CollisionGoal> collision;
+  AllowedCollisionMatrix collision_allowed;
+  std::vector<std::vector<int>> link_dofs;  // per link entry of its model: the DOF moving it
 };
+
+// Pairs of the collision goal farther apart than margin + band + kCollisionLookahead (m) at a
+// frame's warm start are left out of that frame's problem (their residual is 0 there and stays
+// 0 unless a bone moves that far within the frame); the answer is then checked against every
+// pair, and the frame is solved again with all of them if one is inside the margin.
+constexpr double kCollisionLookahead = 0.05;
 
 // The DOF that move some mass: those driving a segment whose subtree (itself and everything
 // below it) carries mass, ascending. The centre-of-mass Jacobian (Kinematics::
@@ -379,9 +393,123 @@ class Animator {
         c.any_k = (c.k.array() > 0.0).any();
         break;
       }
+      case Kind::kCollision: {
+        if (std::string e = CompileCollision(g, where, &c); !e.empty()) return e;
+        if (g.weight > 0.0) has_collision_ = true;
+        break;
+      }
     }
     goals_.push_back(std::move(c));
     return "";
+  }
+
+  // The collision goal over bone capsules (character/bone_capsules.h): radii from the limits
+  // file, pairs within margin + band in some source frame of the edited range left unchecked.
+  std::string CompileCollision(const AnimationGoal& g, const std::string& where, Compiled* c) {
+    const Skeleton& sk = *figure_.skeleton;
+    if (!(std::isfinite(g.margin) && g.margin >= 0.0)) {
+      return where + ".margin: must be finite and >= 0";
+    }
+    if (!(std::isfinite(g.smoothing) && g.smoothing > 0.0)) {
+      return where + ".smoothing: must be finite and > 0";
+    }
+    auto not_a_joint = [&](const std::string& field, const std::string& name) {
+      return where + "." + field + ": '" + name + "' is not a joint of the BVH";
+    };
+    for (size_t k = 0; k < g.bones.size(); ++k) {
+      if (!clip_.FindJoint(g.bones[k])) {
+        return not_a_joint("bones[" + std::to_string(k) + "]", g.bones[k]);
+      }
+    }
+    for (size_t k = 0; k < g.ignore_pairs.size(); ++k) {
+      const std::string names[2] = {g.ignore_pairs[k].first, g.ignore_pairs[k].second};
+      for (int e = 0; e < 2; ++e) {
+        if (!clip_.FindJoint(names[e])) {
+          return not_a_joint("ignore_pairs[" + std::to_string(k) + "][" + std::to_string(e) + "]",
+                             names[e]);
+        }
+      }
+    }
+    BoneCapsuleOptions co;
+    if (options_.limits) co.radius_m = options_.limits->bone_radius_m;
+    co.bones = g.bones;
+    BoneCapsules caps;
+    try {
+      caps = MakeBoneCapsules(clip_, figure_, co);
+    } catch (const std::exception& e) {
+      return where + ": " + e.what();
+    }
+    const CollisionModel& model = *caps.model;
+    CollisionGoalOptions opt;
+    opt.self = true;
+    opt.margin = g.margin;
+    opt.smoothing = g.smoothing;
+    // A pair naming a bone without a capsule (length 0, radius 0, not in `bones`) is unchecked
+    // anyway.
+    for (const auto& p : g.ignore_pairs) {
+      if (model.Find(p.first) && model.Find(p.second)) opt.ignore_pairs.push_back(p);
+    }
+    try {
+      const std::vector<Eigen::VectorXd> source(qc_.begin() + first_, qc_.begin() + last_ + 1);
+      c->collision_allowed = BoneCapsuleAllowedPairs(sk, model, source, g.margin + g.smoothing);
+      c->collision = std::make_shared<CollisionGoal>(sk, caps.model, c->collision_allowed, opt);
+    } catch (const std::exception& e) {
+      return where + ": " + e.what() + " (" + std::to_string(model.num_links()) +
+             " bones with capsules; pairs of adjacent bones and pairs within margin + smoothing in "
+             "some source frame of the range are not checked)";
+    }
+    std::vector<bool> moves(sk.num_dofs(), false);
+    for (const LinkGeometry& l : model.links()) {
+      c->link_dofs.push_back(sk.SupportingDofs(l.frame));
+      for (int d : c->link_dofs.back()) moves[d] = true;
+    }
+    for (int d = 0; d < sk.num_dofs(); ++d) {
+      if (moves[d]) c->dofs.push_back(d);
+    }
+    return "";
+  }
+
+  // The collision goal over the pairs within margin + band + kCollisionLookahead at q (null if
+  // none; the full goal if all are), and in *dofs the DOF it depends on (those moving the links
+  // of its pairs), ascending.
+  std::shared_ptr<const CollisionGoal> NearCollisionGoal(const Compiled& c,
+                                                         const Eigen::VectorXd& q,
+                                                         std::vector<int>* dofs) const {
+    const Skeleton& sk = *figure_.skeleton;
+    const CollisionGoal& full = *c.collision;
+    const CollisionModel& model = full.model();
+    const double cutoff = full.options().margin + full.options().smoothing + kCollisionLookahead;
+    Kinematics kin(sk);
+    kin.Update(q);
+    std::vector<bool> is_near(full.pairs().size(), false);
+    int kept = 0;
+    for (size_t i = 0; i < full.pairs().size(); ++i) {
+      const CollisionPair& p = full.pairs()[i];
+      DistanceResult d;
+      is_near[i] = LinkDistanceBelow(model, p.a, p.b, kin, cutoff, &d);
+      kept += is_near[i] ? 1 : 0;
+    }
+    dofs->clear();
+    if (kept == 0) return nullptr;  // the common case: nothing to copy or build
+    if (kept == full.num_residuals()) {
+      *dofs = c.dofs;
+      return c.collision;
+    }
+    std::vector<bool> moves(sk.num_dofs(), false);
+    for (size_t i = 0; i < full.pairs().size(); ++i) {
+      if (!is_near[i]) continue;
+      for (int d : c.link_dofs[full.pairs()[i].a]) moves[d] = true;
+      for (int d : c.link_dofs[full.pairs()[i].b]) moves[d] = true;
+    }
+    for (int d = 0; d < sk.num_dofs(); ++d) {
+      if (moves[d]) dofs->push_back(d);
+    }
+    AllowedCollisionMatrix near = c.collision_allowed;
+    for (size_t i = 0; i < full.pairs().size(); ++i) {
+      if (!is_near[i]) near.Disable(full.pairs()[i].a, full.pairs()[i].b, DisableReason::kUser);
+    }
+    std::shared_ptr<const CollisionModel> shared(c.collision, &model);  // aliasing: kept alive
+    return std::make_shared<CollisionGoal>(sk, shared, near, full.options());
   }
 
   void ComputeTrajectories() {
@@ -483,8 +611,26 @@ class Animator {
   }
 
   // Smallest scale λ ≥ 1 about the polygon's centre that puts `p` inside it (projected along up).
+  // Solves frame t; with a collision goal first over the pairs near the warm start, and again
+  // over every pair if the answer has one inside the margin.
   std::string SolveFrame(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
                          AnimationFrameStats* st) {
+    bool retry = false;
+    std::string err = SolveFrameOnce(t, q_prev, q_out, st, /*all_pairs=*/false, &retry);
+    if (!err.empty() || !retry) return err;
+    AnimationFrameStats again;
+    again.frame = t;
+    err = SolveFrameOnce(t, q_prev, q_out, &again, /*all_pairs=*/true, &retry);
+    again.solve_us += st->solve_us;
+    again.solve_cpu_us += st->solve_cpu_us;
+    again.iterations += st->iterations;
+    *st = std::move(again);
+    return err;
+  }
+
+  std::string SolveFrameOnce(int t, const Eigen::VectorXd& q_prev, Eigen::VectorXd* q_out,
+                             AnimationFrameStats* st, bool all_pairs, bool* retry) {
+    *retry = false;
     const Skeleton& sk = *figure_.skeleton;
     const std::shared_ptr<const Skeleton>& skp = figure_.skeleton;
     // Smoothness reference and warm start.
@@ -529,8 +675,10 @@ class Animator {
         c.target_now = p[t];
       }
     }
-    std::vector<int> term_goal;  // term index → goal index
-    std::vector<bool> judged;    // term index → tested against its tolerance
+    bool collision_partial = false;   // a collision goal left pairs out of this problem
+    std::vector<int> collision_dofs;  // the DOF this frame's collision term depends on
+    std::vector<int> term_goal;       // term index → goal index
+    std::vector<bool> judged;         // term index → tested against its tolerance
     std::vector<std::pair<int, Eigen::VectorXd>> pref_refs;  // preference goal, its reference
     std::vector<bool> needed(sk.num_dofs(), false);          // DOF some goal term depends on
     Eigen::VectorXd pref_W = Eigen::VectorXd::Zero(sk.num_dofs());
@@ -614,6 +762,12 @@ class Animator {
             obj = std::make_shared<SupportPolygonGoal>(sk, poly, std::nullopt, up_);
             break;
           }
+          case Kind::kCollision:
+            if (g.weight <= 0.0) break;  // switched off
+            obj = all_pairs ? c.collision : NearCollisionGoal(c, ref_clip, &collision_dofs);
+            if (all_pairs) collision_dofs = c.dofs;
+            collision_partial = collision_partial || obj != c.collision;
+            break;
           case Kind::kPosture:
           case Kind::kSmoothness: {
             // Folded into one term below: Σ w_i k_i (θ − ref_i)² = Σ W (θ − c)² + const with
@@ -640,9 +794,16 @@ class Animator {
       // it never bends a lock or a reach.
       Term& term = problem.AddGoal(obj, w, c.name);
       if (soft_track) term.priority = 1;
+      if (has_collision_) {
+        // With a collision goal: the locks and the collision goal at level 0, the other judged
+        // goals (reaches, aims, balance) at 1 — a reach never pulls a bone into another —,
+        // tracking and preferences at 2.
+        const bool first_level = g.kind == Kind::kCollision || g.kind == Kind::kFootLock;
+        term.priority = soft_track ? 2 : first_level ? 0 : 1;
+      }
       term_goal.push_back(static_cast<int>(i));
       judged.push_back(!soft_track);
-      for (int d : c.dofs) needed[d] = true;
+      for (int d : g.kind == Kind::kCollision ? collision_dofs : c.dofs) needed[d] = true;
     }
 
     if (!pref_refs.empty() && (pref_W.array() > 0.0).any()) {
@@ -662,7 +823,9 @@ class Animator {
         W[d] = 0.0;
       }
       if ((W.array() > 0.0).any()) {
-        problem.AddGoal(std::make_shared<PostureGoal>(sk, rest, W), 1.0, "preferences");
+        Term& term =
+            problem.AddGoal(std::make_shared<PostureGoal>(sk, rest, W), 1.0, "preferences");
+        if (has_collision_) term.priority = 2;
         term_goal.push_back(-1);
         judged.push_back(false);
       }
@@ -715,6 +878,8 @@ class Animator {
           tol = c.pos_tol;
           text = Millimetres(err) + " (tolerance " + Millimetres(tol) + ")";
           break;
+        case Kind::kCollision:  // judged below, on every pair
+          continue;
         case Kind::kAim:
         case Kind::kDirection:
           err = e.rotation;
@@ -731,6 +896,31 @@ class Animator {
       if (err > tol && excess > worst_excess) {
         worst_excess = excess;
         worst = c.name + ": " + text;
+      }
+    }
+    // Collision goals: judged on every pair at the answer, also those left out of this problem
+    // (NearCollisionGoal); one inside the margin there means: solve again with all pairs.
+    std::optional<Kinematics> kin_answer;
+    for (size_t i = 0; i < goals_.size(); ++i) {
+      const Compiled& c = goals_[i];
+      if (c.spec->kind != Kind::kCollision || c.spec->weight <= 0.0) continue;
+      if (!kin_answer) {
+        kin_answer.emplace(sk);
+        kin_answer->Update(r.q);
+      }
+      Eigen::VectorXd rc(c.collision->num_residuals());
+      c.collision->Evaluate(*kin_answer, rc, nullptr);
+      const double err = c.collision->ErrorOf(rc).position;
+      st->goal_error[i] = err;
+      if (err <= c.pos_tol) continue;
+      if (collision_partial && !all_pairs) *retry = true;
+      const double excess = err / std::max(c.pos_tol, 1e-300);
+      if (excess > worst_excess) {
+        const CollisionSummary closest = c.collision->Closest(*kin_answer);
+        worst_excess = excess;
+        worst = c.name + ": " + Millimetres(err) + " inside the margin (tolerance " +
+                Millimetres(c.pos_tol) + "), " + closest.a + " / " + closest.b + " at " +
+                Millimetres(closest.distance);
       }
     }
     if (worst.empty()) {
@@ -754,6 +944,7 @@ class Animator {
   std::vector<bool> locked_;
   std::vector<Compiled> goals_;
   std::vector<Trajectory> trajectories_;
+  bool has_collision_ = false;  // a collision goal with weight > 0: three priority levels
 };
 
 }  // namespace
