@@ -100,7 +100,11 @@ AllowedCollisionMatrix BoneCapsuleAllowedPairs(const Skeleton& skeleton,
     }
   }
   if (!std::isfinite(clearance)) throw std::invalid_argument("clearance: must be finite");
-  AllowedCollisionMatrix acm = ComputeAllowedCollisions(skeleton, model);
+  // Topology only: the reference poses below take the place of the default-pose rule (a BVH
+  // figure's all-zero pose need not be one the clip ever shows).
+  AllowedPairOptions topology;
+  topology.default_pose = false;
+  AllowedCollisionMatrix acm = ComputeAllowedCollisions(skeleton, model, topology);
   Kinematics kin(skeleton);
   for (size_t i = 0; i < q_references.size(); ++i) {
     kin.Update(q_references[i]);

@@ -98,7 +98,8 @@ struct TouchingPair {
   int pose = 0;           ///< index of that pose in q_references
 };
 
-/// The pair rule of the file comment: ComputeAllowedCollisions (adjacent, rigid; no sampling),
+/// The pair rule of the file comment: ComputeAllowedCollisions (adjacent, rigid; no sampling,
+/// no default-pose rule),
 /// then every remaining pair with signed distance < clearance in some pose of `q_references`
 /// disabled as DisableReason::kUser (allowed_pairs.h has no reason of its own for it yet) and
 /// listed in *touching if given. Throws std::invalid_argument if a pose has the wrong size or
