@@ -25,34 +25,17 @@
 #include "io/bvh.h"
 #include "io/bvh_limits.h"
 #include "skeleton/kinematics.h"
+#include "tests/support/cmu_clip_test.h"
 #include "tests/support/test_support.h"
 
 namespace ikopt {
 namespace {
 
-constexpr char kClip[] = "bvh_cmu/131_01.bvh";
 constexpr int kFirst = 840, kLast = 960, kReachFrom = 850;
 constexpr double kMargin = 0.02;
 
-std::string SourcePath(const std::string& rel) { return std::string(IKOPT_SOURCE_DIR) + "/" + rel; }
-
-class AnimateCollisionTest : public ::testing::Test {
+class AnimateCollisionTest : public testing::CmuClipTest {
  protected:
-  static void SetUpTestSuite() {
-    if (!testing::MissingModels({kClip}).empty()) return;  // every test skips in SetUp()
-    auto c = ReadBvhFile(testing::ModelPath(kClip), BvhReadOptions::Cmu());
-    ASSERT_TRUE(c.ok()) << c.error();
-    clip_ = new Motion(c.value());
-    auto l = ReadBvhLimitsFile(SourcePath("data/limits/cmu_limits.json"), *clip_);
-    ASSERT_TRUE(l.ok()) << l.error();
-    limits_ = new FigureLimits(l.value());
-  }
-  static void TearDownTestSuite() {
-    delete clip_;
-    delete limits_;
-  }
-  void SetUp() override { IKOPT_SKIP_WITHOUT_MODELS(kClip); }
-
   // The goal file: foot locks, the reach into the chest, optionally the collision goal.
   // reach = false switches the reach and the chest goal off (weight 0): foot locking only.
   static std::string GoalText(const std::string& collision, bool reach = true) {
@@ -101,12 +84,7 @@ class AnimateCollisionTest : public ::testing::Test {
     auto r = AnimateClip(*clip_, spec.value(), opt);
     return r.ok() ? "" : r.error();
   }
-
-  static Motion* clip_;
-  static FigureLimits* limits_;
 };
-Motion* AnimateCollisionTest::clip_ = nullptr;
-FigureLimits* AnimateCollisionTest::limits_ = nullptr;
 
 // The smallest distance between a capsule of one group and one of the other, per frame.
 std::vector<double> GroupDistance(const Motion& clip, const FigureSkeleton& fig,

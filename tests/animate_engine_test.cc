@@ -29,6 +29,7 @@
 #include "render/motion_edit_picture.h"
 #include "render/stick_figure.h"
 #include "skeleton/kinematics.h"
+#include "tests/support/cmu_clip_test.h"
 #include "tests/support/test_support.h"
 
 namespace ikopt {
@@ -38,24 +39,9 @@ namespace fs = std::filesystem;
 
 std::string SourcePath(const std::string& rel) { return std::string(IKOPT_SOURCE_DIR) + "/" + rel; }
 
-constexpr char kClip[] = "bvh_cmu/131_01.bvh";  // in the shared models folder
 
-class Clip131Test : public ::testing::Test {
+class Clip131Test : public testing::CmuClipTest {
  protected:
-  static void SetUpTestSuite() {
-    if (!testing::MissingModels({kClip}).empty()) return;  // every test skips in SetUp()
-    auto c = ReadBvhFile(testing::ModelPath(kClip), BvhReadOptions::Cmu());
-    ASSERT_TRUE(c.ok()) << c.error();
-    clip_ = new Motion(c.value());
-    auto l = ReadBvhLimitsFile(SourcePath("data/limits/cmu_limits.json"), *clip_);
-    ASSERT_TRUE(l.ok()) << l.error();
-    limits_ = new FigureLimits(l.value());
-  }
-  static void TearDownTestSuite() {
-    delete clip_;
-    delete limits_;
-  }
-  void SetUp() override { IKOPT_SKIP_WITHOUT_MODELS(kClip); }
   static AnimationSpec Spec(const std::string& example) {
     auto s = ReadAnimationSpecFile(SourcePath("examples/character/" + example));
     EXPECT_TRUE(s.ok()) << s.error();
@@ -68,12 +54,7 @@ class Clip131Test : public ::testing::Test {
     fs::create_directories(dir);
     return dir.string();
   }
-
-  static Motion* clip_;
-  static FigureLimits* limits_;
 };
-Motion* Clip131Test::clip_ = nullptr;
-FigureLimits* Clip131Test::limits_ = nullptr;
 
 // World positions of a frame's origin over every frame of a clip.
 std::vector<Eigen::Vector3d> Trajectory(const Motion& clip, const std::string& frame) {
