@@ -14,6 +14,8 @@
 //      trial point is feasible by construction, nothing is clamped after acceptance);
 //   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ |J d|²), d = x' − x; accept if ρ > 0 and
 //      update μ as Nielsen (μ ← μ max(⅓, 1 − (2ρ − 1)³)); else μ ← μ ν, ν ← 2ν.
+//      Start: μ₀ = 0.1 · clamp(½|r₀|², 1e-6, 1) · max diag(H) — cautious far from the goal,
+//      Gauss–Newton-like for a warm start (lm_solver.cc has the measurements).
 // Stops when every goal is within tolerance, when stalled (SolverOptions::stall_ratio/steps: a
 // local minimum with goals unmet is left early so that a restart can find the global one), (projected gradient or
 // step below tolerance, or μ beyond 1e12 relative: no descent possible), or at the budget.
