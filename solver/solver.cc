@@ -118,6 +118,31 @@ void ReportCollision(const Problem& problem, SolveResult* r) {
   if (r->collision) r->collision->num_pairs = num_pairs;
 }
 
+// An attempt whose point cannot be used: a numerical failure or a non-finite / missized x.
+bool Unusable(const LocalOutcome& lo, const ProblemEvaluator& ev) {
+  return lo.stop == LocalOutcome::Stop::kNumerical || lo.x.size() != ev.num_variables() ||
+         !lo.x.allFinite();
+}
+
+// With SolverOptions::max_evaluations set, gives the next attempt the evaluations left; false
+// when none are.
+bool LimitEvaluations(const SolverOptions& options, const ProblemEvaluator& ev,
+                      LocalBudget* budget) {
+  if (options.max_evaluations <= 0) return true;
+  const int left = options.max_evaluations - ev.evaluations();
+  if (left <= 0) return false;
+  budget->max_evaluations = left;
+  return true;
+}
+
+// Moves a report made at the answer (a feasibility check's) into the result.
+void TakeReport(SolveResult* report, SolveResult* result) {
+  result->terms.swap(report->terms);
+  result->levels.swap(report->levels);
+  result->cost = report->cost;
+  result->max_constraint_violation = report->max_constraint_violation;
+}
+
 // A result without a report (invalid input, an internal error): no term, level or solution.
 void ClearReports(SolveResult* r) {
   r->terms.clear();
@@ -253,21 +278,16 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
       time_up = true;
       break;
     }
-    if (options.max_evaluations > 0) {
-      const int left = options.max_evaluations - ev.evaluations();
-      if (left <= 0) {
-        out_of_evals = true;
-        break;
-      }
-      budget.max_evaluations = left;
+    if (!LimitEvaluations(options, ev, &budget)) {
+      out_of_evals = true;
+      break;
     }
     if (a > 0) RandomStart(ev, x_seed, rng(), &x0_);
     ls->MinimizeInto(ev, a == 0 ? x_seed : x0_, budget, &lo);
     ++attempts;
     result.iterations += lo.iterations;
     last_stop = lo.stop;
-    if (lo.stop == LocalOutcome::Stop::kNumerical || lo.x.size() != ev.num_variables() ||
-        !lo.x.allFinite()) {
+    if (Unusable(lo, ev)) {
       ++numerical;
       if (best_any.message.empty()) best_any.message = lo.message;
       continue;
@@ -431,20 +451,14 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
       if (level0_feasible && reported && !ref.time_up && !ev.Satisfies(result.q, result)) {
         int more = 0;
         for (; attempts <= options.max_restarts; ++attempts) {
-          if (budget.TimeUp()) break;
-          if (options.max_evaluations > 0) {
-            const int left = options.max_evaluations - ev.evaluations();
-            if (left <= 0) break;
-            budget.max_evaluations = left;
-          }
+          if (budget.TimeUp() || !LimitEvaluations(options, ev, &budget)) break;
           ++more;
           ev.set_active_levels(1);
           RandomStart(ev, x_seed, rng(), &x0_);
           ls->MinimizeInto(ev, x0_, budget, &lo);
           result.iterations += lo.iterations;
           level_iterations[0] += lo.iterations;
-          if (lo.stop == LocalOutcome::Stop::kNumerical || lo.x.size() != ev.num_variables() ||
-              !lo.x.allFinite()) {
+          if (Unusable(lo, ev)) {
             ev.set_active_levels(num_levels);
             continue;
           }
@@ -457,10 +471,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
           for (int l = 1; l < num_levels; ++l) result.iterations += again.iterations[l];
           if (!ev.Feasible(c.q, &probe_)) continue;
           result.q = c.q;
-          result.terms.swap(probe_.terms);
-          result.levels.swap(probe_.levels);
-          result.cost = probe_.cost;
-          result.max_constraint_violation = probe_.max_constraint_violation;
+          TakeReport(&probe_, &result);
           for (int l = 1; l < num_levels; ++l) {
             level_iterations[l] = again.iterations[l];
             level_stationary[l] = again.stationary[l];
@@ -482,10 +493,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
     // probe_ holds Report(c.q) once a feasibility check ran; the answer is usually that point
     // (speed mode stops at the first solution): take its report instead of making it again.
     if (have_probe && SameBits(c.q, result.q)) {
-      result.terms.swap(probe_.terms);
-      result.levels.swap(probe_.levels);
-      result.cost = probe_.cost;
-      result.max_constraint_violation = probe_.max_constraint_violation;
+      TakeReport(&probe_, &result);
     } else {
       ev.Report(result.q, &result);
     }
