@@ -6,9 +6,6 @@
 #include <set>
 #include <stdexcept>
 
-#include "collision/link_distance.h"
-#include "skeleton/kinematics.h"
-
 namespace ikopt {
 namespace {
 
@@ -105,17 +102,11 @@ AllowedCollisionMatrix BoneCapsuleAllowedPairs(const Skeleton& skeleton,
   AllowedPairOptions topology;
   topology.default_pose = false;
   AllowedCollisionMatrix acm = ComputeAllowedCollisions(skeleton, model, topology);
-  Kinematics kin(skeleton);
-  for (size_t i = 0; i < q_references.size(); ++i) {
-    kin.Update(q_references[i]);
-    for (const auto& [a, b] : acm.CheckedPairs()) {
-      DistanceResult d;
-      if (!LinkDistanceBelow(model, a, b, kin, clearance, &d)) continue;
-      acm.Disable(a, b, DisableReason::kUser);
-      if (touching) {
-        touching->push_back(
-            {model.link(a).link, model.link(b).link, d.distance, static_cast<int>(i)});
-      }
+  const std::vector<ClosePair> close =
+      DisableClosePairs(skeleton, model, q_references, clearance, DisableReason::kUser, &acm);
+  if (touching) {
+    for (const ClosePair& c : close) {
+      touching->push_back({model.link(c.a).link, model.link(c.b).link, c.distance, c.pose});
     }
   }
   return acm;

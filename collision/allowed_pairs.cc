@@ -67,6 +67,24 @@ Eigen::VectorXd DefaultConfiguration(const Skeleton& skeleton) {
   return q;
 }
 
+std::vector<ClosePair> DisableClosePairs(const Skeleton& skeleton, const CollisionModel& model,
+                                         const std::vector<Eigen::VectorXd>& poses,
+                                         double clearance, DisableReason reason,
+                                         AllowedCollisionMatrix* acm) {
+  std::vector<ClosePair> disabled;
+  Kinematics kin(skeleton);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    kin.Update(poses[i]);
+    for (const auto& [a, b] : acm->CheckedPairs()) {
+      DistanceResult d;
+      if (!LinkDistanceBelow(model, a, b, kin, clearance, &d)) continue;
+      acm->Disable(a, b, reason);
+      disabled.push_back({a, b, d.distance, static_cast<int>(i)});
+    }
+  }
+  return disabled;
+}
+
 AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
                                                 const CollisionModel& model,
                                                 const AllowedPairOptions& options) {
@@ -106,11 +124,8 @@ AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
     }
   }
   if (options.default_pose && n > 1) {
-    Kinematics kin(skeleton);
-    kin.Update(DefaultConfiguration(skeleton));
-    for (const auto& [a, b] : acm.CheckedPairs()) {
-      if (LinkDistance(model, a, b, kin).distance < 0.0) acm.Disable(a, b, DisableReason::kDefault);
-    }
+    DisableClosePairs(skeleton, model, {DefaultConfiguration(skeleton)}, 0.0,
+                      DisableReason::kDefault, &acm);
   }
   if (options.samples > 0) {
     const auto pairs = acm.CheckedPairs();

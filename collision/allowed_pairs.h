@@ -82,6 +82,23 @@ struct AllowedPairOptions {
 /// The default configuration above (size num_dofs; SI units, radians).
 Eigen::VectorXd DefaultConfiguration(const Skeleton& skeleton);
 
+/// A pair disabled by DisableClosePairs: link entries a < b, its signed distance (m) in the
+/// first pose where it was below the clearance, and that pose's index.
+struct ClosePair {
+  int a = -1, b = -1;
+  double distance = 0.0;
+  int pose = 0;
+};
+
+/// Disables, with `reason`, every pair `acm` still checks whose signed distance is below
+/// `clearance` (m) in some configuration of `poses` (each of size num_dofs), poses in order.
+/// Returns the pairs it disabled. The default-pose rule is this with the default configuration
+/// and clearance 0; bone capsules use it with a clip's poses (character/bone_capsules.h).
+std::vector<ClosePair> DisableClosePairs(const Skeleton& skeleton, const CollisionModel& model,
+                                         const std::vector<Eigen::VectorXd>& poses,
+                                         double clearance, DisableReason reason,
+                                         AllowedCollisionMatrix* acm);
+
 /// The topology, default-pose and sampling rules above, for a model bound to `skeleton`.
 AllowedCollisionMatrix ComputeAllowedCollisions(const Skeleton& skeleton,
                                                 const CollisionModel& model,
