@@ -12,16 +12,19 @@
 //   level step   Δ   = argmin ½|J_l Δ + r_l + J_l δ_h|² + ½ μ |Δ|²   subject to  M Δ = 0
 //                    = −(u + Y λ),  u = H⁻¹ J_lᵀ b,  Y = H⁻¹ Mᵀ,  (M Y) λ = −M u,
 //                      H = J_lᵀ J_l + μ I          (a null-space step through its KKT system)
-//   trial        x⁺ = clamp(x + δ_h + Δ); if the held rows grew, up to three second-order
-//                corrections x⁺ ← clamp(x⁺ − M⁺ᵀ(M⁺M⁺ᵀ + εI)⁻¹ h(x⁺)) with M⁺ = ∂h/∂x at x⁺.
+//   trial        x⁺ = clamp(x + δ_h + Δ); if the held rows grew, second-order corrections
+//                x⁺ ← clamp(x⁺ − M⁺ᵀ(M⁺M⁺ᵀ + εI)⁻¹ h(x⁺)) with M⁺ = ∂h/∂x at x⁺: up to three,
+//                and up to eight while each quarters |h| (Newton's method converging from a
+//                long step is worth finishing; rejecting the step would cost a new one).
 //   accept       when every held level is still held (a level whose goals were met at the
 //                start stays within its tolerances; any held level keeps
 //                |h_j| ≤ |h_j*|(1 + 1e-6) + 1e-9, * = at the start of the refinement), hard terms
 //                and linear constraints still hold, and ½|r_l|² decreased. μ follows the gain
 //                ratio of level l as in the lean LM (solver/lm_solver.h).
 // A level stops when its goals are met (goal levels), when its gradient projected on the
-// null space of M is below 1e-9 of its first value or the step is negligible (stationary:
-// "converged" for a preference level), or after SolverOptions::max_refine_iterations.
+// null space of M is below 1e-6 of its first value, the step is negligible or its predicted
+// gain is below 1e-8 of the level's cost (stationary: "converged" for a preference level), or
+// after SolverOptions::max_refine_iterations.
 //
 // The departure from Zhao–Badler's single weighted sum is described in docs/architecture.md.
 // Thread-safety: a function of its arguments; the evaluator is the caller's (one per thread).
