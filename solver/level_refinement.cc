@@ -81,13 +81,6 @@ double LevelNorm(const ProblemEvaluator& ev, const Eigen::VectorXd& r, int j) {
   return r.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
 }
 
-// Columns of F, as a matrix.
-Eigen::MatrixXd Columns(const Eigen::MatrixXd& A, const std::vector<int>& F) {
-  Eigen::MatrixXd out(A.rows(), F.size());
-  for (size_t a = 0; a < F.size(); ++a) out.col(a) = A.col(F[a]);
-  return out;
-}
-
 // The block of a square matrix on the rows and columns of F.
 Eigen::MatrixXd Block(const Eigen::MatrixXd& A, const std::vector<int>& F) {
   Eigen::MatrixXd out(F.size(), F.size());
@@ -478,48 +471,84 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
     for (int i = 0; i < nf; ++i) z[i] += lq[a] * W[a][i];
   }
   BackSolve(L, nf, z);
-  Step st;
-  st.delta.resize(nf);
-  for (int i = 0; i < nf; ++i) st.delta[i] = dh[i] - z[i];
-  st.lambda = Eigen::VectorXd::Zero(p);
-  for (int a = 0; a < q; ++a) st.lambda[rows[a]] = lq[a];
+  double delta[kSmall];
+  for (int i = 0; i < nf; ++i) delta[i] = dh[i] - z[i];
+  for (int i = 0; i < nf; ++i) {
+    if (!std::isfinite(delta[i])) return false;
+  }
+  for (int a = 0; a < q; ++a) {
+    if (!std::isfinite(lq[a])) return false;
+  }
   // The gradient projected on the null space of Mq: g − Mqᵀ A⁻¹ Mq g.
   double mg[kSmall], pg[kSmall];
   for (int a = 0; a < q; ++a) mg[a] = Dot(Mq[a], g, nf);
   MinimumNorm(Mq, LA, q, nf, mg, pg);
   double pg_max = 0.0;
   for (int i = 0; i < nf; ++i) pg_max = std::max(pg_max, std::abs(g[i] + pg[i]));
-  st.projected_gradient = pg_max;
-  st.ok = st.delta.allFinite() && st.lambda.allFinite();
-  if (!st.ok) return false;
-  *out = std::move(st);
+  // Into *out's storage (no allocation once it has held a step of these sizes).
+  out->delta.resize(nf);
+  std::copy(delta, delta + nf, out->delta.data());
+  out->lambda.setZero(p);
+  for (int a = 0; a < q; ++a) out->lambda[rows[a]] = lq[a];
+  out->projected_gradient = pg_max;
+  out->ok = true;
   return true;
 }
 
 }  // namespace small
 
-// −Mᵀ(MMᵀ + εI)⁻¹ h, ε = 1e-14 max(1, max diag MMᵀ): on arms by the small kernels (a Cholesky
-// of the Gram matrix; should a pivot vanish in rounding, the pivoting LDLT below takes over).
-Eigen::VectorXd Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h) {
+// *out = −Mᵀ(MMᵀ + εI)⁻¹ h, ε = 1e-14 max(1, max diag MMᵀ): on arms by the small kernels (a
+// Cholesky of the Gram matrix, no allocation once *out has the size; should a pivot vanish in
+// rounding, the pivoting LDLT below takes over).
+void Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, Eigen::VectorXd* out) {
   const int q = static_cast<int>(M.rows()), n = static_cast<int>(M.cols());
   if (q <= kSmall && n <= kSmall) {
-    if (q == 0) return Eigen::VectorXd::Zero(n);
+    if (q == 0) {
+      out->setZero(n);
+      return;
+    }
     int rows[kSmall];
     for (int a = 0; a < q; ++a) rows[a] = a;
     small::Square A, G;
     small::CopyRows(M, rows, q, A);
     if (small::FactorRowGram(A, q, n, G)) {
-      Eigen::VectorXd out(n);
-      small::MinimumNorm(A, G, q, n, h.data(), out.data());
-      return out;
+      out->resize(n);
+      small::MinimumNorm(A, G, q, n, h.data(), out->data());
+      return;
     }
   }
-  return MinimumNormSolver(M).Correction(h);
+  *out = MinimumNormSolver(M).Correction(h);
+}
+
+// The columns F of A into *out (resized only when its shape differs).
+void ColumnsInto(const Eigen::MatrixXd& A, const std::vector<int>& F, Eigen::MatrixXd* out) {
+  out->resize(A.rows(), static_cast<Eigen::Index>(F.size()));
+  for (size_t a = 0; a < F.size(); ++a) out->col(a) = A.col(F[a]);
 }
 
 // *range_space: whether the dense range-space form may be tried on a big problem (it is
 // switched off for the rest of a refinement the first time it fails, so a problem it does not
 // suit pays once; on arms a failed try costs little and is made every time).
+Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+               const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
+               double mu, bool* range_space);
+
+// The same into *st: the arm path's range-space step fills st's storage without allocating;
+// the other forms assign their result.
+void LevelStepInto(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+                   const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
+                   double mu, bool* range_space, Step* st) {
+  const int nf = static_cast<int>(Jl.cols());
+  const int p = static_cast<int>(M.rows());
+  static_assert(kSmall < kRangeSpaceMinVariables, "arms never take the diagonal form");
+  if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {  // LevelStep's arm path
+    if (p > 0 && p < nf && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
+    *st = NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
+    return;
+  }
+  *st = LevelStep(Jl, C, use_c, rl, h, M, mu, range_space);
+}
+
 Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
                const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
                double mu, bool* range_space) {
@@ -628,21 +657,25 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     F.reserve(k);
     keep.reserve(k);
     Fc.reserve(k);
-    // x moved by the Gauss–Newton correction of the held rows built at x, on the variables
-    // strictly inside their bounds, then clamped.
-    auto corrected = [&](const Eigen::VectorXd& xv, const HeldRows& at) {
+    // Work vectors and matrices of the iterations below, sized on first use and reused, so
+    // that an iteration on an arm allocates (almost) nothing.
+    Eigen::VectorXd x = out.x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, gL_old,
+        gL_new, y, v, Cd;
+    Eigen::MatrixXd J_try, Mc, M, Jl, Jl_new;
+    Step st;
+    // *xc = x moved by the Gauss–Newton correction of the held rows built at x, on the
+    // variables strictly inside their bounds, then clamped.
+    auto corrected = [&](const Eigen::VectorXd& xv, const HeldRows& at, Eigen::VectorXd* xcv) {
       Fc.clear();
       for (int i = 0; i < k; ++i) {
         if (xv[i] > lo[i] && xv[i] < hi[i]) Fc.push_back(i);
       }
-      const Eigen::VectorXd dc = Correction(Columns(at.M(), Fc), at.h());
-      Eigen::VectorXd xc = xv;
-      for (size_t a = 0; a < Fc.size(); ++a) xc[Fc[a]] += dc[a];
-      clamp(&xc);
-      return xc;
+      ColumnsInto(at.M(), Fc, &Mc);
+      Correction(Mc, at.h(), &dc);
+      *xcv = xv;
+      for (size_t a = 0; a < Fc.size(); ++a) (*xcv)[Fc[a]] += dc[a];
+      clamp(xcv);
     };
-    Eigen::VectorXd x = out.x, r_try, x_try;
-    Eigen::MatrixXd J_try;
     // (r, J) at x over levels ≤ l. With two levels the evaluation of the references (all
     // levels, at out.x) is exactly that.
     const bool fresh = L == 2;
@@ -686,7 +719,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // symmetric rank-one secant update (a structured quasi-Newton method; without it the
     // iterations converge only linearly).
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(k, k);
-    Eigen::VectorXd lambda_full;  // multipliers of the last step, on the held rows
+    // lambda_full (above): multipliers of the last step, on the held rows
     bool c_used = false;          // C holds an update
     bool stationary = false;
     int it = 0;
@@ -705,15 +738,13 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       // Free set: everything, less the variables at a bound that the step pushes out of it.
       F.resize(k);
       for (int i = 0; i < k; ++i) F[i] = i;
-      Eigen::VectorXd delta;
       bool ok = false;
-      Eigen::MatrixXd M, Jl;
       double pg = 0.0;
       for (int pass = 0; pass < 4; ++pass) {
         const bool all_free = static_cast<int>(F.size()) == k;
         if (!all_free) {
-          M = Columns(rows.M(), F);
-          Jl = Columns(Jl_all, F);
+          ColumnsInto(rows.M(), F, &M);
+          ColumnsInto(Jl_all, F, &Jl);
         }
         const Eigen::MatrixXd& Mf = all_free ? rows.M() : M;
         const Eigen::MatrixXd& Jf = all_free ? Jl_all : Jl;
@@ -722,12 +753,12 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
           for (int a = 0; a < Jf.cols(); ++a) md = std::max(md, Jf.col(a).squaredNorm());
           mu = 1e-3 * std::max(md, 1e-300);
         }
-        Step st = LevelStep(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu,
-                            &range_space);
+        LevelStepInto(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu,
+                      &range_space, &st);
         if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
           C.setZero();
           c_used = false;
-          st = LevelStep(Jf, C, false, rl, rows.h(), Mf, mu, &range_space);
+          LevelStepInto(Jf, C, false, rl, rows.h(), Mf, mu, &range_space, &st);
         }
         ok = st.ok;
         if (!ok) break;
@@ -766,7 +797,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       x_try = x;
       for (size_t a = 0; a < F.size(); ++a) x_try[F[a]] += delta[a];
       clamp(&x_try);
-      const Eigen::VectorXd d = x_try - x;
+      d = x_try - x;
       if (d.norm() <= opt.step_tolerance * (x.norm() + opt.step_tolerance)) {
         stationary = true;
         break;
@@ -777,7 +808,8 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       // Measured (callgrind, ikopt bench --posture 1, 300 targets): 1e-8 against the former
       // 1e-14 saves 2-3 % of the instructions on Panda and iiwa14; the posture costs change by
       // less than 1e-6 relative.
-      const double pred_d = -(g_all.dot(d) + 0.5 * (Jl_all * d).squaredNorm());
+      Jd.noalias() = Jl_all * d;
+      const double pred_d = -(g_all.dot(d) + 0.5 * Jd.squaredNorm());
       if (pred_d <= kPredictedGain * cost) {
         stationary = true;
         break;
@@ -797,20 +829,21 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         // converging (each correction at least quartering the held rows).
         if (c >= kCorrections && !(h_now <= 0.25 * h_prev)) break;
         h_prev = h_now;
-        Eigen::VectorXd xc = corrected(x_try, at_try);
+        corrected(x_try, at_try, &xc);
         if (!evaluate(xc, &r_try, &J_try)) break;
-        x_try = xc;
+        x_try.swap(xc);
         is_held = held(r_try, x_try, l);
       }
       const double cost_try = 0.5 * r_try.segment(b0, ml).squaredNorm();
-      const Eigen::VectorXd dd = x_try - x;
-      const double pred = -(g_all.dot(dd) + 0.5 * (Jl_all * dd).squaredNorm());
+      dd = x_try - x;
+      Jd.noalias() = Jl_all * dd;
+      const double pred = -(g_all.dot(dd) + 0.5 * Jd.squaredNorm());
       if (is_held && r_try.allFinite() && cost_try < cost) {
         const double rho = pred > 0.0 ? (cost - cost_try) / pred : 0.0;
         const bool tiny = cost - cost_try <= 1e-12 * cost;
         // Lagrangian gradient g_L = J_lᵀ r_l + Mᵀ λ at x (λ from this step's KKT system).
         const int p_old = static_cast<int>(rows.h().size());
-        Eigen::VectorXd gL_old = g_all;
+        gL_old = g_all;
         const bool have_lambda = lambda_full.size() == p_old;
         if (have_lambda && p_old > 0) {
           // λ lives on the free columns' rows, which are all held rows: Mᵀλ over all columns.
@@ -826,14 +859,20 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         }
         if (have_lambda && k < kRangeSpaceMinVariables &&
             static_cast<int>(rows.h().size()) == p_old) {
-          const Eigen::MatrixXd Jl_new = J.middleRows(b0, ml);
-          Eigen::VectorXd gL_new = Jl_new.transpose() * r.segment(b0, ml);
+          Jl_new = J.middleRows(b0, ml);
+          gL_new.noalias() = Jl_new.transpose() * r.segment(b0, ml);
           if (p_old > 0) gL_new.noalias() += rows.M().transpose() * lambda_full;
-          const Eigen::VectorXd y = gL_new - gL_old;
-          const Eigen::VectorXd v = y - Jl_new.transpose() * (Jl_new * dd) - C * dd;
+          y = gL_new - gL_old;
+          Jd.noalias() = Jl_new * dd;
+          Cd.noalias() = C * dd;
+          v = y;
+          v.noalias() -= Jl_new.transpose() * Jd;
+          v -= Cd;
           const double vs = v.dot(dd);
           if (std::abs(vs) > 1e-8 * v.norm() * dd.norm() && std::isfinite(vs)) {
-            C.noalias() += (v * v.transpose()) / vs;
+            for (int j = 0; j < k; ++j) {  // C += v vᵀ / vs, without a temporary
+              for (int i = 0; i < k; ++i) C(i, j) += (v[i] * v[j]) / vs;
+            }
             c_used = true;
           }
         }
@@ -866,7 +905,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     };
     for (int c = 0; c < 3 && !out.numerical && drifted(r); ++c) {
       const double hn = rows.h().norm();
-      Eigen::VectorXd xc = corrected(x, rows);
+      corrected(x, rows, &xc);
       if (!evaluate(xc, &r_try, &J_try)) break;
       if (!at_try.Build(xc, r_try, J_try) || !(at_try.h().norm() < 0.5 * hn)) break;
       if (!lin.empty() && lin.MaxViolation(ev.Full(xc)) > lin_ref) break;
