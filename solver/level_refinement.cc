@@ -396,12 +396,91 @@ void CopyRows(const Eigen::MatrixXd& M, const int* rows, int q, Square& A) {
   }
 }
 
+// Writes a step of the small paths into *out's storage (no allocation once it has held a step
+// of these sizes). False, leaving *out alone, if a value is not finite.
+bool Emit(const double* delta, int nf, const double* lq, const int* rows, int q, int p,
+          double projected_gradient, Step* out) {
+  for (int i = 0; i < nf; ++i) {
+    if (!std::isfinite(delta[i])) return false;
+  }
+  for (int a = 0; a < q; ++a) {
+    if (!std::isfinite(lq[a])) return false;
+  }
+  out->delta.resize(nf);
+  std::copy(delta, delta + nf, out->delta.data());
+  out->lambda.setZero(p);
+  for (int a = 0; a < q; ++a) out->lambda[rows[a]] = lq[a];
+  out->projected_gradient = projected_gradient;
+  out->ok = true;
+  return true;
+}
+
+// The step of RangeSpaceStep (below) when the held rows leave one free direction: q = n − 1
+// independent rows (a 7-DOF arm under a 6-D pose goal, the commonest redundant case). The null
+// space of Mq is then spanned by one unit vector z, and the level step is
+//   Δ = −(zᵀg / zᵀHz) z,   Mqᵀλ = −(H Δ + g)  (λ = −A⁻¹ Mq (HΔ + g), A = Mq Mqᵀ),
+// with no n × n factorisation (about half the arithmetic of the general form). z = P e_j / |P e_j|
+// for the column j with the largest P_jj, P = I − WᵀW the projector on the null space,
+// W = L_A⁻¹ Mq (L_A: the Cholesky factor of A, given). False (the caller takes the general form)
+// when zᵀHz ≤ 0 (H is then indefinite on the null space: the general form's retries would fail
+// too) or P_jj is below 1e-12 (Mq not of full rank to rounding).
+bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+                          const Square& Mq, const Square& LA, const int* rows, int q, int p,
+                          const double* g, const double* dh, double mu, Step* out) {
+  const int nf = q + 1, ml = static_cast<int>(Jl.rows());
+  double Wt[kSmall][kSmall];  // Wt[i] = L_A⁻¹ (column i of Mq)
+  int jmax = 0;
+  double pmax = -1.0;
+  for (int i = 0; i < nf; ++i) {
+    for (int a = 0; a < q; ++a) Wt[i][a] = Mq[a][i];
+    ForwardSolve(LA, q, Wt[i]);
+    const double pii = 1.0 - Dot(Wt[i], Wt[i], q);
+    if (pii > pmax) {
+      pmax = pii;
+      jmax = i;
+    }
+  }
+  if (!(pmax > 1e-12)) return false;
+  double z[kSmall];
+  for (int i = 0; i < nf; ++i) z[i] = (i == jmax ? 1.0 : 0.0) - Dot(Wt[i], Wt[jmax], q);
+  const double zn = std::sqrt(Dot(z, z, nf));
+  for (int i = 0; i < nf; ++i) z[i] /= zn;
+  // Hz = J_lᵀ(J_l z) + C z + μ z.
+  double jz[kSmall], hz[kSmall];
+  for (int k = 0; k < ml; ++k) {
+    double v = 0.0;
+    for (int i = 0; i < nf; ++i) v += Jl(k, i) * z[i];
+    jz[k] = v;
+  }
+  for (int i = 0; i < nf; ++i) {
+    double v = Dot(Jl.col(i).data(), jz, ml) + mu * z[i];
+    if (use_c) {
+      for (int j = 0; j < nf; ++j) v += C(i, j) * z[j];
+    }
+    hz[i] = v;
+  }
+  const double zhz = Dot(z, hz, nf), zg = Dot(z, g, nf);
+  if (!(zhz > 0.0)) return false;
+  const double t = -zg / zhz;
+  double delta[kSmall], rhs[kSmall], lq[kSmall];
+  for (int i = 0; i < nf; ++i) {
+    delta[i] = dh[i] + t * z[i];
+    rhs[i] = t * hz[i] + g[i];
+  }
+  for (int a = 0; a < q; ++a) lq[a] = -Dot(Mq[a], rhs, nf);
+  CholeskySolve(LA, q, lq);
+  double zmax = 0.0;
+  for (int i = 0; i < nf; ++i) zmax = std::max(zmax, std::abs(z[i]));
+  return Emit(delta, nf, lq, rows, q, p, std::abs(zg) * zmax, out);
+}
+
 // The range-space step of RangeSpaceStep (below) on n ≤ kSmall variables and p ≤ kSmall held
 // rows, with the same results and the same refusals. An H that is not positive definite (the
 // learnt curvature C is indefinite) is tried again as H + ρ MᵀM, ρ = 10², 10⁴, 10⁶ times
 // max diag H / max diag MᵀM: on the null space of M, where the step lives, the added term is
 // zero, so Δ and λ are the same (MΔ = 0 removes it from the step's conditions), and H + ρMᵀM
-// is positive definite for ρ large enough when ZᵀHZ is.
+// is positive definite for ρ large enough when ZᵀHZ is. One free direction (q = n − 1): see
+// OneFreeDirectionStep.
 bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
                     const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
                     double mu, Step* out) {
@@ -412,6 +491,20 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   if (q <= 0) return false;
   Square Mq, LA, L, W, LS;
   CopyRows(M, rows, q, Mq);
+  if (!FactorRowGram(Mq, q, nf, LA)) return false;
+  // δ_h = −Mqᵀ A⁻¹ h_q;  g = J_lᵀ(r_l + J_l δ_h).
+  double hq[kSmall], dh[kSmall], g[kSmall], res[kSmall];
+  for (int a = 0; a < q; ++a) hq[a] = h[rows[a]];
+  MinimumNorm(Mq, LA, q, nf, hq, dh);
+  for (int k = 0; k < ml; ++k) {
+    double v = rl[k];
+    for (int i = 0; i < nf; ++i) v += Jl(k, i) * dh[i];
+    res[k] = v;
+  }
+  for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
+  if (q == nf - 1 && OneFreeDirectionStep(Jl, C, use_c, Mq, LA, rows, q, p, g, dh, mu, out)) {
+    return true;
+  }
   // H = J_lᵀJ_l (+ C) + μI (+ ρ MᵀM), lower triangle; columns of J_l and M are contiguous.
   double H0[kSmall][kSmall];
   double hmax = 0.0, mmax = 0.0;
@@ -437,17 +530,6 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
     factored = Cholesky(L, nf, &dmin, &dmax);
   }
   if (!factored) return false;
-  if (!FactorRowGram(Mq, q, nf, LA)) return false;
-  // δ_h = −Mqᵀ A⁻¹ h_q;  g = J_lᵀ(r_l + J_l δ_h).
-  double hq[kSmall], dh[kSmall], g[kSmall], res[kSmall];
-  for (int a = 0; a < q; ++a) hq[a] = h[rows[a]];
-  MinimumNorm(Mq, LA, q, nf, hq, dh);
-  for (int k = 0; k < ml; ++k) {
-    double v = rl[k];
-    for (int i = 0; i < nf; ++i) v += Jl(k, i) * dh[i];
-    res[k] = v;
-  }
-  for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
   // W = L⁻¹ Mqᵀ (row a of W here: column a, L⁻¹ of row a of Mq);  S = Wᵀ W = Mq H⁻¹ Mqᵀ.
   for (int a = 0; a < q; ++a) {
     std::copy(Mq[a], Mq[a] + nf, W[a]);
@@ -473,26 +555,13 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   BackSolve(L, nf, z);
   double delta[kSmall];
   for (int i = 0; i < nf; ++i) delta[i] = dh[i] - z[i];
-  for (int i = 0; i < nf; ++i) {
-    if (!std::isfinite(delta[i])) return false;
-  }
-  for (int a = 0; a < q; ++a) {
-    if (!std::isfinite(lq[a])) return false;
-  }
   // The gradient projected on the null space of Mq: g − Mqᵀ A⁻¹ Mq g.
   double mg[kSmall], pg[kSmall];
   for (int a = 0; a < q; ++a) mg[a] = Dot(Mq[a], g, nf);
   MinimumNorm(Mq, LA, q, nf, mg, pg);
   double pg_max = 0.0;
   for (int i = 0; i < nf; ++i) pg_max = std::max(pg_max, std::abs(g[i] + pg[i]));
-  // Into *out's storage (no allocation once it has held a step of these sizes).
-  out->delta.resize(nf);
-  std::copy(delta, delta + nf, out->delta.data());
-  out->lambda.setZero(p);
-  for (int a = 0; a < q; ++a) out->lambda[rows[a]] = lq[a];
-  out->projected_gradient = pg_max;
-  out->ok = true;
-  return true;
+  return Emit(delta, nf, lq, rows, q, p, pg_max, out);
 }
 
 }  // namespace small
