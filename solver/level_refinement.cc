@@ -332,8 +332,10 @@ inline double Dot(const double* a, const double* b, int n) {
   return s;
 }
 
-// A = L Lᵀ in place on the lower triangle of the leading n × n block. False unless every pivot
-// L_ii² is positive and finite; *dmin, *dmax: the smallest and largest pivot.
+// A = L Lᵀ in place on the lower triangle of the leading n × n block, with the diagonal held as
+// 1 / L_ii (the solves below then multiply: a division's latency, on the dependency chain of
+// every substitution, costs several multiplications). False unless every pivot L_ii² is
+// positive and finite; *dmin, *dmax: the smallest and largest pivot.
 bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
   *dmin = std::numeric_limits<double>::infinity();
   *dmax = 0.0;
@@ -342,22 +344,22 @@ bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     *dmin = std::min(*dmin, d);
     *dmax = std::max(*dmax, d);
-    const double ljj = std::sqrt(d);
-    L[j][j] = ljj;
-    for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) / ljj;
+    const double inv = 1.0 / std::sqrt(d);
+    L[j][j] = inv;
+    for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) * inv;
   }
   return true;
 }
 
-// v ← L⁻¹ v and v ← L⁻ᵀ v (L from Cholesky), and v ← (L Lᵀ)⁻¹ v.
+// v ← L⁻¹ v and v ← L⁻ᵀ v (L from Cholesky: diagonal as 1 / L_ii), and v ← (L Lᵀ)⁻¹ v.
 void ForwardSolve(const Square& L, int n, double* v) {
-  for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) / L[i][i];
+  for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) * L[i][i];
 }
 void BackSolve(const Square& L, int n, double* v) {
   for (int i = n - 1; i >= 0; --i) {
     double x = v[i];
     for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
-    v[i] = x / L[i][i];
+    v[i] = x * L[i][i];
   }
 }
 void CholeskySolve(const Square& L, int n, double* v) {
@@ -443,8 +445,8 @@ bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, b
   if (!(pmax > 1e-12)) return false;
   double z[kSmall];
   for (int i = 0; i < nf; ++i) z[i] = (i == jmax ? 1.0 : 0.0) - Dot(Wt[i], Wt[jmax], q);
-  const double zn = std::sqrt(Dot(z, z, nf));
-  for (int i = 0; i < nf; ++i) z[i] /= zn;
+  const double zn = 1.0 / std::sqrt(Dot(z, z, nf));
+  for (int i = 0; i < nf; ++i) z[i] *= zn;
   // Hz = J_lᵀ(J_l z) + C z + μ z.
   double jz[kSmall], hz[kSmall];
   for (int k = 0; k < ml; ++k) {
