@@ -784,7 +784,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     };
     apply_scale(&r, &J);
     double cost = 0.5 * r.segment(b0, ml).squaredNorm();
-    double mu = -1.0, nu = 2.0, pg_first = -1.0;
+    double mu = -1.0, nu = 2.0, pg_first = -1.0, mu_level = 0.0;
     // Curvature the Gauss–Newton matrix J_lᵀJ_l misses (the held rows' curvature times their
     // multipliers, and the level's own second derivatives), learnt from the steps by a
     // symmetric rank-one secant update (a structured quasi-Newton method; without it the
@@ -823,6 +823,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
           double md = 0.0;
           for (int a = 0; a < Jf.cols(); ++a) md = std::max(md, Jf.col(a).squaredNorm());
           mu = 1e-3 * std::max(md, 1e-300);
+          mu_level = std::max(md, 1e-300);
         }
         LevelStepInto(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu,
                       &range_space, &st);
@@ -896,9 +897,10 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         // Second-order correction from the trial point, on its non-bound variables.
         if (!at_try.Build(x_try, r_try, J_try)) break;
         const double h_now = at_try.h().norm();
-        // Past the first kCorrections, correct on only while Newton's method is visibly
-        // converging (each correction at least quartering the held rows).
-        if (c >= kCorrections && !(h_now <= 0.25 * h_prev)) break;
+        // Correct on only while Newton's method converges: past the first kCorrections each
+        // correction must at least quarter the held rows, and any must at least halve them (a
+        // correction that stalls, e.g. against a bound, will not hold the levels above).
+        if (c > 0 && !(h_now <= (c >= kCorrections ? 0.25 : 0.5) * h_prev)) break;
         h_prev = h_now;
         corrected(x_try, at_try, &xc);
         if (!evaluate(xc, &r_try, &J_try)) break;
@@ -958,6 +960,11 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       } else {
         mu *= nu;
         nu *= 2.0;
+        // A trial the corrections could not bring back onto the levels above was too long:
+        // damp at least to the level's own curvature scale, which roughly halves the step
+        // (doubling from μ₀ = 1e-3 of it would take ten rejections, each of a trial and its
+        // corrections).
+        if (!is_held) mu = std::max(mu, mu_level);
         if (mu > 1e12 * std::max(1.0, Jl_all.cwiseAbs2().colwise().sum().maxCoeff())) {
           stationary = true;  // no step of the level keeps the levels above: it is done
           ++it;
