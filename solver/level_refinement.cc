@@ -731,8 +731,8 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // Work vectors and matrices of the iterations below, sized on first use and reused, so
     // that an iteration on an arm allocates (almost) nothing.
     Eigen::VectorXd x = out.x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, gL_old,
-        gL_new, y, v, Cd;
-    Eigen::MatrixXd J_try, Mc, M, Jl, Jl_new;
+        gL_new, y, v, Cd, rl, g_all;
+    Eigen::MatrixXd J_try, Mc, M, Jl, Jl_new, Jl_all;
     Step st;
     // *xc = x moved by the Gauss–Newton correction of the held rows built at x, on the
     // variables strictly inside their bounds, then clamped.
@@ -741,8 +741,12 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       for (int i = 0; i < k; ++i) {
         if (xv[i] > lo[i] && xv[i] < hi[i]) Fc.push_back(i);
       }
-      ColumnsInto(at.M(), Fc, &Mc);
-      Correction(Mc, at.h(), &dc);
+      if (static_cast<int>(Fc.size()) == k) {  // every variable inside its bounds
+        Correction(at.M(), at.h(), &dc);
+      } else {
+        ColumnsInto(at.M(), Fc, &Mc);
+        Correction(Mc, at.h(), &dc);
+      }
       *xcv = xv;
       for (size_t a = 0; a < Fc.size(); ++a) (*xcv)[Fc[a]] += dc[a];
       clamp(xcv);
@@ -803,9 +807,9 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         stationary = true;
         break;
       }
-      const Eigen::MatrixXd Jl_all = J.middleRows(b0, ml);
-      const Eigen::VectorXd rl = r.segment(b0, ml);
-      const Eigen::VectorXd g_all = Jl_all.transpose() * rl;
+      Jl_all = J.middleRows(b0, ml);
+      rl = r.segment(b0, ml);
+      g_all.noalias() = Jl_all.transpose() * rl;
       // Free set: everything, less the variables at a bound that the step pushes out of it.
       F.resize(k);
       for (int i = 0; i < k; ++i) F[i] = i;
