@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "solver/small_dense.h"
+
 namespace ikopt {
 namespace {
 
@@ -315,57 +317,17 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, b
   return true;
 }
 
-// Small dense kernels for the arm path (n ≤ kSmall): the range-space step and the minimum-norm
-// correction. Written out because Eigen, at sizes known only at run time, sends 7 × 7 products
-// and triangular solves with matrix right-hand sides through its blocked GEMM / TRSM code (with
-// a heap workspace), which costs several times the arithmetic at these sizes (callgrind, the
-// Panda bench with a level-1 posture: 19 600 instructions per step with Eigen's LLT, LDLT and
-// products, as many as the null-space QR). Row-major arrays, so that every inner loop is a dot
-// product of two contiguous rows.
+// The arm path (n ≤ kSmall): the range-space step and the minimum-norm correction on the small
+// dense kernels (solver/small_dense.h says why they are written out).
 namespace small {
 
-using Square = double[kSmall][kSmall];
-
-inline double Dot(const double* a, const double* b, int n) {
-  double s = 0.0;
-  for (int k = 0; k < n; ++k) s += a[k] * b[k];
-  return s;
-}
-
-// A = L Lᵀ in place on the lower triangle of the leading n × n block, with the diagonal held as
-// 1 / L_ii (the solves below then multiply: a division's latency, on the dependency chain of
-// every substitution, costs several multiplications). False unless every pivot L_ii² is
-// positive and finite; *dmin, *dmax: the smallest and largest pivot.
-bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
-  *dmin = std::numeric_limits<double>::infinity();
-  *dmax = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double d = L[j][j] - Dot(L[j], L[j], j);
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
-    *dmin = std::min(*dmin, d);
-    *dmax = std::max(*dmax, d);
-    const double inv = 1.0 / std::sqrt(d);
-    L[j][j] = inv;
-    for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) * inv;
-  }
-  return true;
-}
-
-// v ← L⁻¹ v and v ← L⁻ᵀ v (L from Cholesky: diagonal as 1 / L_ii), and v ← (L Lᵀ)⁻¹ v.
-void ForwardSolve(const Square& L, int n, double* v) {
-  for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) * L[i][i];
-}
-void BackSolve(const Square& L, int n, double* v) {
-  for (int i = n - 1; i >= 0; --i) {
-    double x = v[i];
-    for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
-    v[i] = x * L[i][i];
-  }
-}
-void CholeskySolve(const Square& L, int n, double* v) {
-  ForwardSolve(L, n, v);
-  BackSolve(L, n, v);
-}
+using small_dense::BackSolve;
+using small_dense::Cholesky;
+using small_dense::CholeskySolve;
+using small_dense::Dot;
+using small_dense::ForwardSolve;
+using small_dense::Square;
+static_assert(small_dense::kSmallDense == kSmall, "one size for the arm path");
 
 // The Gram matrix of the q rows of A (n columns) plus ε I, ε = 1e-14 max(1, max diagonal)
 // (as MinimumNormSolver), factored. False if a pivot vanished in rounding.

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/small_dense.h"
+
 namespace ikopt {
 namespace {
 
@@ -135,6 +137,19 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         llt.solveInPlace(y_);
         delta.noalias() = -JF.transpose() * y_;
       }
+    } else if (nf <= small_dense::kSmallDense) {
+      // Arms: the same system on the small dense kernels (solver/small_dense.h), about a third
+      // of the instructions of Eigen's LLT at a run-time 7 × 7 size.
+      small_dense::Square A;
+      for (int a = 0; a < nf; ++a) {
+        const double* ca = J_.col(free_idx[a]).data();
+        for (int b = 0; b <= a; ++b) A[a][b] = small_dense::Dot(ca, J_.col(free_idx[b]).data(), m);
+        A[a][a] += mu;
+        delta[a] = -g_[free_idx[a]];
+      }
+      double dmin, dmax;
+      factored = small_dense::Cholesky(A, nf, &dmin, &dmax);
+      if (factored) small_dense::CholeskySolve(A, nf, delta.data());
     } else {
       Eigen::Map<Eigen::MatrixXd> A(A_.data(), nf, nf);
       for (int a = 0; a < nf; ++a) {

@@ -1,0 +1,71 @@
+// Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
+//
+// Small dense kernels: Cholesky factorisation and triangular solves of symmetric positive
+// definite systems of at most kSmallDense = 16 unknowns, on row-major stack arrays.
+//
+// Written out because Eigen, at sizes known only at run time, sends 7 × 7 factorisations,
+// products and triangular solves through its general (blocked, GEMM / TRSM) code paths, which
+// cost several times the arithmetic at these sizes (callgrind: the level refinement's step on
+// Panda, 19 600 instructions with Eigen's LLT, LDLT and products; the lean LM's 7 × 7 LLT,
+// ~1.6k instructions per iteration). Every inner loop is a dot product of two contiguous rows.
+// Used by the lean LM (solver/lm_solver.cc) and the level refinement's arm path
+// (solver/level_refinement.cc); nothing else of this kind exists in the libraries we use.
+//
+//   Cholesky(L, n):  A = L Lᵀ in place on the lower triangle of the leading n × n block; the
+//                    diagonal is stored as 1 / L_ii so that the substitutions multiply (a
+//                    division's latency sits on the dependency chain of every substitution).
+//   ForwardSolve:    v ← L⁻¹ v;   BackSolve: v ← L⁻ᵀ v;   CholeskySolve: v ← (L Lᵀ)⁻¹ v.
+//
+// Thread-safety: pure functions of their arguments.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ikopt {
+namespace small_dense {
+
+constexpr int kSmallDense = 16;
+using Square = double[kSmallDense][kSmallDense];
+
+inline double Dot(const double* a, const double* b, int n) {
+  double s = 0.0;
+  for (int k = 0; k < n; ++k) s += a[k] * b[k];
+  return s;
+}
+
+/// False unless every pivot L_ii² is positive and finite; *dmin, *dmax: the smallest and the
+/// largest pivot L_ii².
+inline bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
+  *dmin = std::numeric_limits<double>::infinity();
+  *dmax = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double d = L[j][j] - Dot(L[j], L[j], j);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    *dmin = std::min(*dmin, d);
+    *dmax = std::max(*dmax, d);
+    const double inv = 1.0 / std::sqrt(d);
+    L[j][j] = inv;
+    for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) * inv;
+  }
+  return true;
+}
+
+inline void ForwardSolve(const Square& L, int n, double* v) {
+  for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) * L[i][i];
+}
+inline void BackSolve(const Square& L, int n, double* v) {
+  for (int i = n - 1; i >= 0; --i) {
+    double x = v[i];
+    for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
+    v[i] = x * L[i][i];
+  }
+}
+inline void CholeskySolve(const Square& L, int n, double* v) {
+  ForwardSolve(L, n, v);
+  BackSolve(L, n, v);
+}
+
+}  // namespace small_dense
+}  // namespace ikopt
