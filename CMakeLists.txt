@@ -116,7 +116,7 @@ set(IKOPT_PUBLIC_HEADERS
   constraints/joint_bounds.h constraints/linear_constraints.h
   solver/problem.h solver/solver_options.h solver/solve_result.h solver/solver.h
   solver/solver_names.h solver/batch.h solver/local_solver.h solver/problem_evaluator.h
-  solver/backends.h
+  solver/backends.h solver/level_refinement.h
   character/motion.h character/figure.h character/figure_masses.h character/figure_limits.h
   character/bone_capsules.h
   character/foot_contacts.h character/support_polygon.h character/motion_edit_spec.h

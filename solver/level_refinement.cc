@@ -25,7 +25,10 @@ constexpr double kPredictedGain = 1e-8;  // a step predicted to gain less is not
 // linear equalities and the linear inequalities that are active (or nearly so).
 class HeldRows {
  public:
-  HeldRows(ProblemEvaluator& ev, int level) : ev_(ev), soft_rows_(ev.level_begin(level)) {
+  // For the rows above `level` of ev's problem (storage reused from an earlier use).
+  void Reset(ProblemEvaluator& ev, int level) {
+    ev_ = &ev;
+    soft_rows_ = ev.level_begin(level);
     const std::vector<int>& free = ev.free_dofs();
     column_of_.assign(ev.skeleton().num_dofs(), -1);
     for (size_t k = 0; k < free.size(); ++k) column_of_[free[k]] = static_cast<int>(k);
@@ -34,11 +37,11 @@ class HeldRows {
   // From an evaluation (r, J at x over levels ≤ l): fills h, M.
   bool Build(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::MatrixXd& J) {
     const int k = static_cast<int>(x.size());
-    const int mh = ev_.num_hard_residuals();
-    if (mh > 0 && !ev_.EvaluateHard(x, &c_, &Jc_)) return false;
-    const auto& lin = ev_.problem().linear_constraints().all();
+    const int mh = ev_->num_hard_residuals();
+    if (mh > 0 && !ev_->EvaluateHard(x, &c_, &Jc_)) return false;
+    const auto& lin = ev_->problem().linear_constraints().all();
     Eigen::VectorXd q;
-    if (!lin.empty()) q = ev_.Full(x);
+    if (!lin.empty()) q = ev_->Full(x);
     active_.clear();
     for (size_t i = 0; i < lin.size(); ++i) {
       const double v = lin[i].Value(q);
@@ -70,8 +73,8 @@ class HeldRows {
   const Eigen::MatrixXd& M() const { return M_; }
 
  private:
-  ProblemEvaluator& ev_;
-  int soft_rows_;
+  ProblemEvaluator* ev_ = nullptr;
+  int soft_rows_ = 0;
   std::vector<int> column_of_;
   Eigen::VectorXd c_, h_;
   Eigen::MatrixXd Jc_, M_;
@@ -331,7 +334,9 @@ static_assert(small_dense::kSmallDense == kSmall, "one size for the arm path");
 
 // The Gram matrix of the q rows of A (n columns) plus ε I, ε = 1e-14 max(1, max diagonal)
 // (as MinimumNormSolver), factored. False if a pivot vanished in rounding.
-bool FactorRowGram(const Square& A, int q, int n, Square& G) {
+// *conditioned (if given): the smallest pivot is above 1e-10 of the largest (A of full row rank
+// to rounding).
+bool FactorRowGram(const Square& A, int q, int n, Square& G, bool* conditioned = nullptr) {
   double gmax = 1.0;
   for (int i = 0; i < q; ++i) {
     for (int j = 0; j <= i; ++j) G[i][j] = Dot(A[i], A[j], n);
@@ -339,7 +344,9 @@ bool FactorRowGram(const Square& A, int q, int n, Square& G) {
   }
   for (int i = 0; i < q; ++i) G[i][i] += 1e-14 * gmax;
   double dmin, dmax;
-  return Cholesky(G, q, &dmin, &dmax);
+  const bool ok = Cholesky(G, q, &dmin, &dmax);
+  if (conditioned) *conditioned = ok && dmin > 1e-10 * dmax;
+  return ok;
 }
 
 // out = −Aᵀ (A Aᵀ + εI)⁻¹ b (A: q rows of n, G: FactorRowGram of A), b of size q.
@@ -455,7 +462,10 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   if (q <= 0) return false;
   Square Mq, LA, L, W, LS;
   CopyRows(M, rows, q, Mq);
-  if (!FactorRowGram(Mq, q, nf, LA)) return false;
+  if (q > nf) return false;  // more rows than variables: the rank-revealing form decides
+  bool conditioned = false;
+  if (!FactorRowGram(Mq, q, nf, LA, &conditioned)) return false;
+  if (q == nf && !conditioned) return false;
   // δ_h = −Mqᵀ A⁻¹ h_q;  g = J_lᵀ(r_l + J_l δ_h).
   double hq[kSmall], dh[kSmall], g[kSmall], res[kSmall];
   for (int a = 0; a < q; ++a) hq[a] = h[rows[a]];
@@ -468,6 +478,15 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
   if (q == nf - 1 && OneFreeDirectionStep(Jl, C, use_c, Mq, LA, rows, q, p, g, dh, mu, out)) {
     return true;
+  }
+  if (q == nf) {
+    // No freedom left (a variable at its bound took the free direction): the step is the
+    // correction δ_h = −Mq⁻¹ h alone, and Mqᵀλ = −g, λ = −A⁻¹ Mq g (the null-space form's
+    // answer when nz = 0, without its QR).
+    double lq[kSmall];
+    for (int a = 0; a < q; ++a) lq[a] = -Dot(Mq[a], g, nf);
+    CholeskySolve(LA, q, lq);
+    return Emit(dh, nf, lq, rows, q, p, 0.0, out);
   }
   // H = J_lᵀJ_l (+ C) + μI (+ ρ MᵀM), lower triangle; columns of J_l and M are contiguous.
   double H0[kSmall][kSmall];
@@ -575,7 +594,7 @@ void LevelStepInto(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use
   const int p = static_cast<int>(M.rows());
   static_assert(kSmall < kRangeSpaceMinVariables, "arms never take the diagonal form");
   if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {  // LevelStep's arm path
-    if (p > 0 && p < nf && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
+    if (p > 0 && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
     *st = NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
     return;
   }
@@ -625,14 +644,42 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
 
 }  // namespace
 
+// Everything a refinement works on, kept between calls (RefineLevels below binds its names).
+struct RefinementWorkspace::Scratch {
+  Eigen::VectorXd r, x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, gL_old, gL_new, y, v,
+      Cd, rl, g_all, unscaled, hard;
+  Eigen::MatrixXd J, J_try, Mc, M, Jl, Jl_new, Jl_all, C;
+  std::vector<double> ref_norm;
+  std::vector<char> ref_met;
+  std::vector<int> F, keep, Fc;  // free sets
+  HeldRows rows, at_try;
+  Step st;
+};
+
+RefinementWorkspace::RefinementWorkspace() : s_(std::make_unique<Scratch>()) {}
+RefinementWorkspace::~RefinementWorkspace() = default;
+RefinementWorkspace::RefinementWorkspace(RefinementWorkspace&&) noexcept = default;
+RefinementWorkspace& RefinementWorkspace::operator=(RefinementWorkspace&&) noexcept = default;
+
 LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
                              const LocalBudget& budget) {
+  RefinementWorkspace ws;
+  LevelRefinement out;
+  RefineLevels(ev, x0, budget, &ws, &out);
+  return out;
+}
+
+void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBudget& budget,
+                  RefinementWorkspace* ws, LevelRefinement* out_ptr) {
+  RefinementWorkspace::Scratch& ss = *ws->s_;
+  LevelRefinement& out = *out_ptr;
   const int L = ev.num_levels();
   bool range_space = true;  // LevelStep: the dense range-space form until it fails once
-  LevelRefinement out;
   out.x = x0;
   out.iterations.assign(L, 0);
   out.stationary.assign(L, true);
+  out.time_up = false;
+  out.numerical = false;
   const SolverOptions& opt = ev.options();
   const Eigen::VectorXd& lo = ev.lower();
   const Eigen::VectorXd& hi = ev.upper();
@@ -642,24 +689,27 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   // Reference of the held levels: their state at the level-0 answer, before any refinement,
   // so that refining level l cannot drift the levels above over many small steps.
   ev.set_active_levels(L);
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
+  Eigen::VectorXd& r = ss.r;
+  Eigen::MatrixXd& J = ss.J;
   if (!ev.Evaluate(out.x, &r, &J)) {
     out.numerical = true;
-    return out;
+    return;
   }
-  std::vector<double> ref_norm(L);
-  std::vector<bool> ref_met(L);
+  std::vector<double>& ref_norm = ss.ref_norm;
+  std::vector<char>& ref_met = ss.ref_met;
+  ref_norm.assign(L, 0.0);
+  ref_met.assign(L, 0);
   for (int j = 0; j < L; ++j) {
     ref_norm[j] = LevelNorm(ev, r, j);
     ref_met[j] = ev.level_has_goals(j) && ev.LevelGoalsMet(r, j);
   }
   double hard_ref = 0.0;
   if (ev.num_hard_residuals() > 0) {
-    Eigen::VectorXd c;
-    if (ev.EvaluateHard(out.x, &c, nullptr)) hard_ref = c.norm();
+    if (ev.EvaluateHard(out.x, &ss.hard, nullptr)) hard_ref = ss.hard.norm();
   }
-  const double lin_ref = std::max(opt.constraint_tolerance, lin.MaxViolation(ev.Full(out.x)));
+  const double lin_ref =
+      lin.empty() ? opt.constraint_tolerance
+                  : std::max(opt.constraint_tolerance, lin.MaxViolation(ev.Full(out.x)));
 
   // Level j of rt grew beyond its reference by more than kHeldRelative / kHeldAbsolute.
   auto grew = [&](const Eigen::VectorXd& rt, int j) {
@@ -673,9 +723,8 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       if (ref_met[j] ? !ev.LevelGoalsMet(rt, j) : grew(rt, j)) return false;
     }
     if (ev.num_hard_residuals() > 0) {
-      Eigen::VectorXd c;
-      if (!ev.EvaluateHard(xt, &c, nullptr)) return false;
-      if (c.norm() > hard_ref * (1.0 + kHeldRelative) + kHeldAbsolute) return false;
+      if (!ev.EvaluateHard(xt, &ss.hard, nullptr)) return false;
+      if (ss.hard.norm() > hard_ref * (1.0 + kHeldRelative) + kHeldAbsolute) return false;
     }
     if (!lin.empty() && lin.MaxViolation(ev.Full(xt)) > lin_ref) return false;
     return true;
@@ -685,17 +734,27 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   for (int l = 1; l < L; ++l) {
     ev.set_active_levels(l + 1);
     const int b0 = ev.level_begin(l), ml = ev.level_begin(l + 1) - b0;
-    HeldRows rows(ev, l), at_try(ev, l);
-    std::vector<int> F, keep, Fc;  // free sets (reused: no allocation per iteration)
+    HeldRows& rows = ss.rows;
+    HeldRows& at_try = ss.at_try;
+    rows.Reset(ev, l);
+    at_try.Reset(ev, l);
+    std::vector<int>& F = ss.F;  // free sets
+    std::vector<int>& keep = ss.keep;
+    std::vector<int>& Fc = ss.Fc;
     F.reserve(k);
     keep.reserve(k);
     Fc.reserve(k);
-    // Work vectors and matrices of the iterations below, sized on first use and reused, so
-    // that an iteration on an arm allocates (almost) nothing.
-    Eigen::VectorXd x = out.x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, gL_old,
-        gL_new, y, v, Cd, rl, g_all;
-    Eigen::MatrixXd J_try, Mc, M, Jl, Jl_new, Jl_all;
-    Step st;
+    // Work vectors and matrices of the iterations below, from the workspace: sized on first
+    // use and reused, so that a refinement on an arm allocates nothing in steady state.
+    Eigen::VectorXd &x = ss.x, &r_try = ss.r_try, &x_try = ss.x_try, &xc = ss.xc, &dc = ss.dc,
+                    &delta = ss.delta, &lambda_full = ss.lambda_full, &d = ss.d, &dd = ss.dd,
+                    &Jd = ss.Jd, &gL_old = ss.gL_old, &gL_new = ss.gL_new, &y = ss.y, &v = ss.v,
+                    &Cd = ss.Cd, &rl = ss.rl, &g_all = ss.g_all;
+    Eigen::MatrixXd &J_try = ss.J_try, &Mc = ss.Mc, &M = ss.M, &Jl = ss.Jl, &Jl_new = ss.Jl_new,
+                    &Jl_all = ss.Jl_all;
+    Step& st = ss.st;
+    x = out.x;
+    bool have_multipliers = false;  // lambda_full holds this level's last step's
     // *xc = x moved by the Gauss–Newton correction of the held rows built at x, on the
     // variables strictly inside their bounds, then clamped.
     auto corrected = [&](const Eigen::VectorXd& xv, const HeldRows& at, Eigen::VectorXd* xcv) {
@@ -742,7 +801,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       apply_scale(rv, Jv);
       return true;
     };
-    Eigen::VectorXd unscaled;
+    Eigen::VectorXd& unscaled = ss.unscaled;
     auto level_met = [&](const Eigen::VectorXd& rv) {  // the goal tolerances, on true residuals
       unscaled = rv;
       unscaled.segment(b0, ml) /= scale;
@@ -755,7 +814,8 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // multipliers, and the level's own second derivatives), learnt from the steps by a
     // symmetric rank-one secant update (a structured quasi-Newton method; without it the
     // iterations converge only linearly).
-    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(k, k);
+    Eigen::MatrixXd& C = ss.C;
+    C.setZero(k, k);
     // lambda_full (above): multipliers of the last step, on the held rows
     bool c_used = false;          // C holds an update
     bool stationary = false;
@@ -802,6 +862,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         if (!ok) break;
         delta = st.delta;
         lambda_full = st.lambda;
+        have_multipliers = true;
         pg = st.projected_gradient;
         keep.clear();
         for (size_t a = 0; a < F.size(); ++a) {
@@ -883,7 +944,7 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         // Lagrangian gradient g_L = J_lᵀ r_l + Mᵀ λ at x (λ from this step's KKT system).
         const int p_old = static_cast<int>(rows.h().size());
         gL_old = g_all;
-        const bool have_lambda = lambda_full.size() == p_old;
+        const bool have_lambda = have_multipliers && lambda_full.size() == p_old;
         if (have_lambda && p_old > 0) {
           // λ lives on the free columns' rows, which are all held rows: Mᵀλ over all columns.
           gL_old.noalias() += rows.M().transpose() * lambda_full;
@@ -967,7 +1028,6 @@ LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     if (out.numerical || out.time_up) break;
   }
   ev.set_active_levels(L);
-  return out;
 }
 
 }  // namespace ikopt

@@ -31,6 +31,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,9 +48,29 @@ struct LevelRefinement {
   bool numerical = false;        ///< a non-finite residual: x is the last good point
 };
 
+/// The storage a refinement works on, kept between calls (the Solver keeps one): once it has
+/// served a problem of these sizes, a refinement on an arm (≤ 16 variables) allocates nothing.
+/// One per thread.
+class RefinementWorkspace {
+ public:
+  RefinementWorkspace();
+  ~RefinementWorkspace();
+  RefinementWorkspace(RefinementWorkspace&&) noexcept;
+  RefinementWorkspace& operator=(RefinementWorkspace&&) noexcept;
+  struct Scratch;  // solver/level_refinement.cc
+
+ private:
+  friend void RefineLevels(ProblemEvaluator&, const Eigen::VectorXd&, const LocalBudget&,
+                           RefinementWorkspace*, LevelRefinement*);
+  std::unique_ptr<Scratch> s_;
+};
+
 /// Refines x0 (the level-0 answer) on levels 1 … L−1 of `ev`. Leaves ev with all levels
 /// active. Never throws; returns x0 itself when L = 1.
 LevelRefinement RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
                              const LocalBudget& budget);
+/// The same into *out, on the storage of *ws and *out (x0 must not alias out->x).
+void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBudget& budget,
+                  RefinementWorkspace* ws, LevelRefinement* out);
 
 }  // namespace ikopt

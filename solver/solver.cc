@@ -421,11 +421,14 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
                             result.status == SolveStatus::kBestEffort ||
                             result.status == SolveStatus::kIterationLimit;
     if (have_point) {
-      const Eigen::VectorXd q_level0 = result.q;
+      Eigen::VectorXd& q_level0 = q_level0_;
+      q_level0 = result.q;
       // Converged: level 0 (with the hard terms and constraints) holds at q_level0.
       const bool level0_feasible = result.status == SolveStatus::kConverged;
-      const LevelRefinement ref = RefineLevels(ev, ev.Reduce(result.q), budget);
-      result.q = ev.Full(ref.x);
+      ev.ReduceInto(result.q, &x_refine_);
+      LevelRefinement& ref = refined_;
+      RefineLevels(ev, x_refine_, budget, &refine_ws_, &ref);
+      ev.FullInto(ref.x, &result.q);
       ev.Report(result.q, &result);
       reported = true;
       // The refinement holds the levels above by construction; should it ever fail to (a
@@ -466,7 +469,9 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
           const bool feasible = ev.Feasible(c.q, &probe_, judged);
           ev.set_active_levels(num_levels);
           if (!feasible) continue;
-          const LevelRefinement again = RefineLevels(ev, ev.Reduce(c.q), budget);
+          ev.ReduceInto(c.q, &x_refine_);
+          LevelRefinement& again = refined_again_;
+          RefineLevels(ev, x_refine_, budget, &refine_ws_, &again);
           ev.FullInto(again.x, &c.q);
           for (int l = 1; l < num_levels; ++l) result.iterations += again.iterations[l];
           if (!ev.Feasible(c.q, &probe_)) continue;

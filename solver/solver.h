@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/level_refinement.h"
 #include "solver/local_solver.h"
 #include "solver/problem.h"
 #include "solver/solve_result.h"
@@ -67,6 +68,9 @@ class Solver {
   LocalOutcome outcome_;
   Eigen::VectorXd x_raw_, x_seed_, x0_;
   std::vector<int> level_iterations_;
+  RefinementWorkspace refine_ws_;  // the lower levels' refinement (solver/level_refinement.h)
+  LevelRefinement refined_, refined_again_;
+  Eigen::VectorXd x_refine_, q_level0_;
   std::vector<char> level_stationary_;
   std::string notes_;
   SolverOptions polish_;
