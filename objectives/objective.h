@@ -62,6 +62,11 @@ class Objective {
   /// default) means the term may read any frame (e.g. the centre of mass). The solvers use it
   /// to run forward kinematics only over the segments that some term needs.
   virtual bool AppendFrames(std::vector<FrameId>* /*frames*/) const { return false; }
+  /// Sparsity of the Jacobian, for evaluators that skip its zeros: a term whose row i has no
+  /// non-zero outside column d_i (joint-space terms: posture, smoothness, joint-limit
+  /// avoidance) appends d_0 … d_{m−1} (m = num_residuals()) and returns true; Evaluate then
+  /// writes no other entry. False (the default): the rows may have any pattern.
+  virtual bool AppendRowDofs(std::vector<int>* /*dofs*/) const { return false; }
 };
 
 using ObjectivePtr = std::shared_ptr<const Objective>;

@@ -43,6 +43,11 @@ class PostureGoal final : public Objective {
   bool is_preference() const override { return true; }
   /// Reads θ only, no frame pose.
   bool AppendFrames(std::vector<FrameId>* /*frames*/) const override { return true; }
+  /// Row i depends on DOF dofs()[i] only.
+  bool AppendRowDofs(std::vector<int>* dofs) const override {
+    dofs->insert(dofs->end(), dofs_.begin(), dofs_.end());
+    return true;
+  }
 
   /// DOF indices with a residual, ascending.
   const std::vector<int>& dofs() const { return dofs_; }

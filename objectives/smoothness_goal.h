@@ -34,6 +34,11 @@ class SmoothnessGoal final : public Objective {
   bool is_preference() const override { return true; }
   /// Reads θ only, no frame pose.
   bool AppendFrames(std::vector<FrameId>* /*frames*/) const override { return true; }
+  /// Row i depends on DOF i of its residual list only (one entry per row).
+  bool AppendRowDofs(std::vector<int>* dofs) const override {
+    dofs->insert(dofs->end(), dofs_.begin(), dofs_.end());
+    return true;
+  }
 
  private:
   std::vector<int> dofs_;

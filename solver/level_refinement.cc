@@ -155,20 +155,28 @@ struct Step {
 // system instead of a factorisation of the null space. No learnt curvature on this path.
 constexpr int kRangeSpaceMinVariables = 24;
 
-bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag) {
-  diag->setZero(Jl.cols());
-  std::vector<int> owner(Jl.cols(), -1);
-  for (int i = 0; i < Jl.rows(); ++i) {
-    int col = -1;
-    for (int j = 0; j < Jl.cols(); ++j) {
-      if (Jl(i, j) == 0.0) continue;
-      if (col >= 0 || (owner[j] >= 0 && owner[j] != i)) return false;
-      col = j;
-    }
-    if (col >= 0) {
-      owner[col] = i;
-      (*diag)[col] += Jl(i, col) * Jl(i, col);
-    }
+// True if every row and every column of Jl holds at most one non-zero (NaN counts as one);
+// then diag = the squared entries by column (J_lᵀJ_l) and row_of[j] = the row of column j's
+// entry, −1 for an empty column. Column by column (the storage order), one vectorisable count
+// per column and a search only in the columns with an entry.
+bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag,
+                          std::vector<int>* row_of) {
+  const int rows = static_cast<int>(Jl.rows()), cols = static_cast<int>(Jl.cols());
+  diag->setZero(cols);
+  row_of->assign(cols, -1);
+  std::vector<char> taken(rows, 0);
+  for (int j = 0; j < cols; ++j) {
+    const double* col = Jl.data() + static_cast<Eigen::Index>(j) * rows;
+    int count = 0;
+    for (int i = 0; i < rows; ++i) count += col[i] != 0.0;
+    if (count == 0) continue;
+    if (count > 1) return false;
+    int i = 0;
+    while (!(col[i] != 0.0)) ++i;
+    if (taken[i]) return false;
+    taken[i] = 1;
+    (*row_of)[j] = i;
+    (*diag)[j] = col[i] * col[i];
   }
   return true;
 }
@@ -525,12 +533,25 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
   const int nf = static_cast<int>(Jl.cols());
   const int p = static_cast<int>(M.rows());
   Eigen::VectorXd d;
-  if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d)) {
+  std::vector<int> row_of;
+  if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d, &row_of)) {
     // One factorisation of M Mᵀ serves the correction δ_h = −Mᵀ(MMᵀ)⁻¹h and the projection
     // g − Mᵀ(MMᵀ)⁻¹M g (both as Correction computes them).
     const MinimumNormSolver mm(M);
     const Eigen::VectorXd dh = mm.Correction(h);
-    const Eigen::VectorXd g = Jl.transpose() * (rl + Jl * dh);
+    // g = J_lᵀ(r_l + J_l δ_h) on the one entry of each column: the dense products' sums of one
+    // non-zero term (0.0 + … as they start from zero, so that −0 becomes +0 as there).
+    Eigen::VectorXd g(nf);
+    for (int j = 0; j < nf; ++j) {
+      const int i = row_of[j];
+      if (i < 0) {
+        g[j] = 0.0;
+        continue;
+      }
+      const double a = Jl(i, j);
+      const double v = rl[i] + (0.0 + a * dh[j]);
+      g[j] = 0.0 + a * v;
+    }
     const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
     out.projected_gradient =
         p > 0 ? (g + mm.Correction(M * g)).cwiseAbs().maxCoeff() : g.cwiseAbs().maxCoeff();

@@ -140,6 +140,7 @@ void ProblemEvaluator::Compile() {
     return c;
   };
   // Soft rows level by level, each level in problem order (one level: the problem's order).
+  row_dof_.clear();
   for (int l = 0; l < L; ++l) {
     level_begin_[l] = m_;
     for (size_t i = 0; i < terms.size(); ++i) {
@@ -147,6 +148,15 @@ void ProblemEvaluator::Compile() {
       if (t.hard || term_level_[i] != l) continue;
       Compiled c = compile(t, m_);
       c.level = l;
+      const size_t first = row_dof_.size();
+      if (t.objective->AppendRowDofs(&row_dof_) &&
+          row_dof_.size() - first == static_cast<size_t>(c.size) &&
+          std::all_of(row_dof_.begin() + first, row_dof_.end(),
+                      [n](int d) { return d >= 0 && d < n; })) {
+        c.row_dofs = static_cast<int>(first);
+      } else {
+        row_dof_.resize(first);  // not a usable pattern: the rows are treated as dense
+      }
       m_ += c.size;
       soft_.push_back(c);
       if (!t.objective->is_preference() && t.weight > 0.0) level_goals_[l] = true;
@@ -160,7 +170,9 @@ void ProblemEvaluator::Compile() {
     m_hard_ += c.size;
     hard_.push_back(c);
   }
-  if (!all_free_) J_full_.resize(m_, n);
+  if (!all_free_) J_full_.setZero(m_, n);  // kept zero outside what the terms write
+  column_of_.assign(n, -1);
+  for (size_t k = 0; k < free_.size(); ++k) column_of_[free_[k]] = static_cast<int>(k);
   // Forward kinematics only over the segments some term reads (all if any term needs more).
   std::vector<FrameId>& frames = frames_;
   frames.clear();
@@ -230,30 +242,51 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
   }
   const int m = num_residuals();
   r->resize(m);
-  Eigen::MatrixXd* Jt = nullptr;
-  if (J) {
-    Jt = all_free_ ? J : &J_full_;
-    Jt->setZero(m, skeleton().num_dofs());
+  if (J && all_free_) {
+    J->setZero(m, skeleton().num_dofs());
+  } else if (J) {
+    J->resize(m, static_cast<Eigen::Index>(free_.size()));
   }
+  bool finite = true;
+  const int k = static_cast<int>(free_.size());
   for (const Compiled& c : soft_) {
     if (c.level >= active_levels_) break;  // rows are ordered by level
     auto rs = r->segment(c.row, c.size);
-    if (Jt) {
-      Eigen::Ref<Eigen::MatrixXd> Jb = Jt->middleRows(c.row, c.size);
+    if (!J) {
+      c.term->objective->Evaluate(kin_, rs, nullptr);
+    } else if (all_free_) {
+      Eigen::Ref<Eigen::MatrixXd> Jb = J->middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
       if (c.sqrt_w != 1.0) Jb *= c.sqrt_w;
+    } else if (c.row_dofs >= 0) {
+      // One entry per row: clear it, evaluate, scale and move it into J (rows zeroed).
+      const int* d = row_dof_.data() + c.row_dofs;
+      for (int i = 0; i < c.size; ++i) J_full_(c.row + i, d[i]) = 0.0;
+      Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
+      c.term->objective->Evaluate(kin_, rs, &Jb);
+      auto Jr = J->middleRows(c.row, c.size);
+      Jr.setZero();
+      for (int i = 0; i < c.size; ++i) {
+        double& v = J_full_(c.row + i, d[i]);
+        if (c.sqrt_w != 1.0) v *= c.sqrt_w;
+        const int col = column_of_[d[i]];
+        if (col >= 0) Jr(i, col) = v;
+        finite = finite && std::isfinite(v);
+      }
     } else {
-      c.term->objective->Evaluate(kin_, rs, nullptr);
+      Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
+      Jb.setZero();
+      c.term->objective->Evaluate(kin_, rs, &Jb);
+      if (c.sqrt_w != 1.0) Jb *= c.sqrt_w;
+      auto Jr = J->middleRows(c.row, c.size);
+      for (int a = 0; a < k; ++a) Jr.col(a) = Jb.col(free_[a]);
+      finite = finite && Jr.allFinite();
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
-  if (J && !all_free_) {
-    J->resize(m, free_.size());
-    for (size_t k = 0; k < free_.size(); ++k) J->col(k) = J_full_.col(free_[k]);
-  }
   if (!r->allFinite()) return false;
-  if (J && !J->allFinite()) return false;
-  return true;
+  if (J && all_free_) return J->allFinite();
+  return finite;
 }
 
 bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -15,6 +15,13 @@
 // restart attempts run with a = 1; the refinement of solver/level_refinement.h with a = L).
 // With SolverOptions::priorities = kWeighted every term is at level 0 (L = 1).
 //
+// Jacobian storage. With locked DOF the terms write into an m × n scratch (n = every DOF) whose
+// free columns make J. Only what the terms wrote is cleared and copied: the rows of a term
+// with any pattern, and for a joint-space term (Objective::AppendRowDofs: row i has its one
+// entry in column d_i — posture, smoothness, joint-limit avoidance) that entry alone, so that
+// the one-entry-per-row block of a big figure's preferences costs O(rows), not O(rows × n),
+// apart from zeroing its rows of J. The values are the same, bit for bit, as a dense scratch's.
+//
 // Thread-safety: one evaluator per thread (it owns a Kinematics workspace and scratch).
 #pragma once
 
@@ -120,6 +127,7 @@ class ProblemEvaluator {
     double sqrt_w;
     double pos_tol, rot_tol;
     int level = 0;  // internal level (soft terms)
+    int row_dofs = -1;  // soft terms with AppendRowDofs: the first of their d_i in row_dof_
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
   void Compile();
@@ -147,7 +155,9 @@ class ProblemEvaluator {
   std::vector<bool> level_goals_ = {false};
   std::vector<int> term_level_;    // internal level of each problem term
   int active_levels_ = 1;
-  Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked
+  Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked (zero where unwritten)
+  std::vector<int> row_dof_;    // d_i of the soft terms with AppendRowDofs, term after term
+  std::vector<int> column_of_;  // free column of each DOF, −1 if locked
   int evaluations_ = 0;
   mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)
   // Scratch kept so that Reset() and the evaluations allocate nothing in steady state.
