@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""scripts/make-finger-rig: its rigs load in `ikopt animate` with the expected channel count.
+"""scripts/make-finger-rig: its rigs load in `ikopt animate` with the expected channel count;
+its mass table (--masses-out) gives the fingers mass and loads with `ikopt animate --masses`.
 
 Usage: finger_rig_test.py SCRIPT IKOPT CLIP.bvh LIMITS.json GOALS.json TMPDIR
 Prints "SKIPPED: models not found: CLIP" (CTest: skipped) when the CMU clip is absent.
@@ -68,6 +69,34 @@ for args, channels, joints in ((["--fingers", "5", "--joints", "3"], 186, 61),
         gen = open(bvh).read().split("Frame Time:")[1].split("\n")[1].split()
         check(gen[:6] == src[:6], "%s: root channels of frame 0 changed" % name)
         check(len(gen) == channels, "%s: %d values in a motion row" % (name, len(gen)))
+
+# --masses-in/--masses-out: the table without the hand rows, read by animate --masses (the
+# hands' mass then goes to the hand and finger bones by length: balance frames solve with it).
+table = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(limits))), "masses",
+                     "de_leva_cmu.json")
+bvh = os.path.join(tmp, "rig_mass.bvh")
+lim = os.path.join(tmp, "rig_mass.limits.json")
+mass = os.path.join(tmp, "rig_mass.masses.json")
+rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", bvh, "--limits-in", limits,
+                    "--limits-out", lim, "--masses-in", table, "--masses-out", mass,
+                    "--joints", "2"])
+check(rc == 0, "masses: exit %d (%s)" % (rc, err.strip()))
+rows = json.load(open(mass))["segments"] if rc == 0 else []
+joints_in = [r["joint"] for r in rows]
+check(len(rows) == 29 and "lhand" not in joints_in and "rhand" not in joints_in and
+      "LeftHip" in joints_in, "masses: rows %r" % joints_in)
+spec = json.load(open(goals.replace("foot_lock", "whole_figure")))
+spec["range"] = [800, 803]  # balance frames
+bal = os.path.join(tmp, "whole_figure_balance.json")
+json.dump(spec, open(bal, "w"))
+rc, out, err = run([ikopt, "animate", "--bvh", bvh, "--goals", bal, "--limits", lim,
+                    "--masses", mass, "--out", os.path.join(tmp, "rig_mass.out.bvh")])
+check(rc == 0 and "masses:      " + mass in out and "4 converged" in out,
+      "masses: animate exit %d:\n%s%s" % (rc, out[:600], err.strip()))
+rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", os.path.join(tmp, "z.bvh"),
+                    "--masses-in", table])
+check(rc == 1 and "--masses-in and --masses-out go together" in err,
+      "lone --masses-in: exit %d, %r" % (rc, err))
 
 # Bad input: one line naming the field.
 rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", os.path.join(tmp, "x.bvh"),
