@@ -535,10 +535,47 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
   Eigen::VectorXd d;
   std::vector<int> row_of;
   if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d, &row_of)) {
-    // One factorisation of M Mᵀ serves the correction δ_h = −Mᵀ(MMᵀ)⁻¹h and the projection
-    // g − Mᵀ(MMᵀ)⁻¹M g (both as Correction computes them).
-    const MinimumNormSolver mm(M);
-    const Eigen::VectorXd dh = mm.Correction(h);
+    const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
+    // G = M Mᵀ and S = M H⁻¹ Mᵀ, lower triangles (the LDLTs read only them), each entry summed
+    // over the non-zeros of the sparser of its two rows: the held rows of a figure are mostly
+    // chains (a foot, an arm) over a few of its columns. The non-zeros row by row (CSR).
+    std::vector<int> start(p + 1, 0), cols;
+    for (int j = 0; j < nf; ++j) {
+      for (int a = 0; a < p; ++a) start[a + 1] += M(a, j) != 0.0;
+    }
+    for (int a = 0; a < p; ++a) start[a + 1] += start[a];
+    cols.resize(start[p]);
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int j = 0; j < nf; ++j) {
+      for (int a = 0; a < p; ++a) {
+        if (M(a, j) != 0.0) cols[fill[a]++] = j;
+      }
+    }
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p), S = Eigen::MatrixXd::Zero(p, p);
+    for (int a = 0; a < p; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        const int s = start[a + 1] - start[a] <= start[b + 1] - start[b] ? a : b;
+        const int o = s == a ? b : a;
+        double sg = 0.0, ss = 0.0;
+        for (int t = start[s]; t < start[s + 1]; ++t) {
+          const int j = cols[t];
+          const double prod = M(s, j) * M(o, j);
+          sg += prod;
+          ss += prod * hinv[j];
+        }
+        G(a, b) = sg;
+        S(a, b) = ss;
+      }
+    }
+    // One factorisation of M Mᵀ (+ εI, as MinimumNormSolver) serves the correction
+    // δ_h = −Mᵀ(MMᵀ)⁻¹h and the projection g − Mᵀ(MMᵀ)⁻¹M g.
+    Eigen::LDLT<Eigen::MatrixXd> mm;
+    Eigen::VectorXd dh = Eigen::VectorXd::Zero(nf);
+    if (p > 0) {
+      G.diagonal().array() += 1e-14 * std::max(1.0, G.diagonal().maxCoeff());
+      mm.compute(G);
+      dh = -(M.transpose() * mm.solve(h));
+    }
     // g = J_lᵀ(r_l + J_l δ_h) on the one entry of each column: the dense products' sums of one
     // non-zero term (0.0 + … as they start from zero, so that −0 becomes +0 as there).
     Eigen::VectorXd g(nf);
@@ -552,12 +589,9 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
       const double v = rl[i] + (0.0 + a * dh[j]);
       g[j] = 0.0 + a * v;
     }
-    const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
-    out.projected_gradient =
-        p > 0 ? (g + mm.Correction(M * g)).cwiseAbs().maxCoeff() : g.cwiseAbs().maxCoeff();
+    out.projected_gradient = p > 0 ? (g - M.transpose() * mm.solve(M * g)).cwiseAbs().maxCoeff()
+                                   : g.cwiseAbs().maxCoeff();
     if (p > 0) {
-      const Eigen::MatrixXd Y = hinv.asDiagonal() * M.transpose();
-      Eigen::MatrixXd S = M * Y;
       S.diagonal().array() += 1e-14 * std::max(1e-300, S.diagonal().cwiseAbs().maxCoeff());
       Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
       out.lambda = -ldlt.solve(M * hinv.cwiseProduct(g));
