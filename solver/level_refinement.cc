@@ -86,13 +86,12 @@ double LevelNorm(const ProblemEvaluator& ev, const Eigen::VectorXd& r, int j) {
   return r.segment(ev.level_begin(j), ev.level_begin(j + 1) - ev.level_begin(j)).norm();
 }
 
-// The block of a square matrix on the rows and columns of F.
-Eigen::MatrixXd Block(const Eigen::MatrixXd& A, const std::vector<int>& F) {
-  Eigen::MatrixXd out(F.size(), F.size());
+// The block of a square matrix on the rows and columns of F, into *out.
+void BlockInto(const Eigen::MatrixXd& A, const std::vector<int>& F, Eigen::MatrixXd* out) {
+  out->resize(static_cast<Eigen::Index>(F.size()), static_cast<Eigen::Index>(F.size()));
   for (size_t a = 0; a < F.size(); ++a) {
-    for (size_t b = 0; b < F.size(); ++b) out(a, b) = A(F[a], F[b]);
+    for (size_t b = 0; b < F.size(); ++b) (*out)(a, b) = A(F[a], F[b]);
   }
-  return out;
 }
 
 // Arms (≤ kSmall variables and rows) take the small paths: the null-space form on Eigen
@@ -144,7 +143,8 @@ class MinimumNormSolver {
 // and least-squares multipliers λ (Mᵀλ = −(B Δ + g) on the row space; zero on dependent rows)
 // for the secant update.
 struct Step {
-  Eigen::VectorXd delta, lambda;  // δ_h + Δ; λ
+  // δ_h + Δ on the free columns (its first n entries: the small path only grows it); λ
+  Eigen::VectorXd delta, lambda;
   double projected_gradient = 0.0;
   bool ok = false;
 };
@@ -385,7 +385,7 @@ bool Emit(const double* delta, int nf, const double* lq, const int* rows, int q,
   for (int a = 0; a < q; ++a) {
     if (!std::isfinite(lq[a])) return false;
   }
-  out->delta.resize(nf);
+  if (out->delta.size() < nf) out->delta.resize(nf);  // grown only: the first nf entries count
   std::copy(delta, delta + nf, out->delta.data());
   out->lambda.setZero(p);
   for (int a = 0; a < q; ++a) out->lambda[rows[a]] = lq[a];
@@ -558,13 +558,14 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
 }  // namespace small
 
 // *out = −Mᵀ(MMᵀ + εI)⁻¹ h, ε = 1e-14 max(1, max diag MMᵀ): on arms by the small kernels (a
-// Cholesky of the Gram matrix, no allocation once *out has the size; should a pivot vanish in
-// rounding, the pivoting LDLT below takes over).
+// Cholesky of the Gram matrix into the first n entries of *out, which is only grown; should a
+// pivot vanish in rounding, the pivoting LDLT below takes over, with *out of size n).
 void Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, Eigen::VectorXd* out) {
   const int q = static_cast<int>(M.rows()), n = static_cast<int>(M.cols());
   if (q <= kSmall && n <= kSmall) {
+    if (out->size() < n) out->resize(n);  // grown only: the first n entries count
     if (q == 0) {
-      out->setZero(n);
+      out->head(n).setZero();
       return;
     }
     int rows[kSmall];
@@ -572,7 +573,6 @@ void Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, Eigen::Vecto
     small::Square A, G;
     small::CopyRows(M, rows, q, A);
     if (small::FactorRowGram(A, q, n, G)) {
-      out->resize(n);
       small::MinimumNorm(A, G, q, n, h.data(), out->data());
       return;
     }
@@ -703,7 +703,7 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
 struct RefinementWorkspace::Scratch {
   Eigen::VectorXd r, x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, gL_old, gL_new, y, v,
       Cd, rl, g_all, unscaled, hard;
-  Eigen::MatrixXd J, J_try, Mc, M, Jl, Jl_new, Jl_all, C;
+  Eigen::MatrixXd J, J_try, Mc, M, Jl, Jl_new, Jl_all, C, C_free;
   std::vector<double> ref_norm;
   std::vector<char> ref_met;
   std::vector<int> F, keep, Fc;  // free sets
@@ -906,8 +906,12 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
           mu = 1e-3 * std::max(md, 1e-300);
           mu_level = std::max(md, 1e-300);
         }
-        LevelStepInto(Jf, all_free || !c_used ? C : Block(C, F), c_used, rl, rows.h(), Mf, mu,
-                      &range_space, &st);
+        const Eigen::MatrixXd* Cf = &C;  // the learnt curvature on the free set
+        if (!all_free && c_used) {
+          BlockInto(C, F, &ss.C_free);
+          Cf = &ss.C_free;
+        }
+        LevelStepInto(Jf, *Cf, c_used, rl, rows.h(), Mf, mu, &range_space, &st);
         if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
           C.setZero();
           c_used = false;
@@ -915,7 +919,8 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         }
         ok = st.ok;
         if (!ok) break;
-        delta = st.delta;
+        if (delta.size() < st.delta.size()) delta.resize(st.delta.size());  // grown only
+        delta.head(st.delta.size()) = st.delta;
         lambda_full = st.lambda;
         have_multipliers = true;
         pg = st.projected_gradient;
