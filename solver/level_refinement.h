@@ -49,8 +49,9 @@ struct LevelRefinement {
 };
 
 /// The storage a refinement works on, kept between calls (the Solver keeps one): once it has
-/// served a problem of these sizes, a refinement on an arm (≤ 16 variables) allocates nothing.
-/// One per thread.
+/// served a problem of these sizes, a refinement on an arm (≤ 16 variables) allocates only
+/// when a step falls back to the rank-revealing QR or a buffer must grow (8–18 allocations
+/// over 60 Panda or iiwa14 posture solves; docs/benchmarks.md). One per thread.
 class RefinementWorkspace {
  public:
   RefinementWorkspace();

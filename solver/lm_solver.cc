@@ -143,7 +143,9 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       small_dense::Square A;
       for (int a = 0; a < nf; ++a) {
         const double* ca = J_.col(free_idx[a]).data();
-        for (int b = 0; b <= a; ++b) A[a][b] = small_dense::Dot(ca, J_.col(free_idx[b]).data(), m);
+        for (int b = 0; b <= a; ++b) {
+          A[a][b] = small_dense::Dot(ca, J_.col(free_idx[b]).data(), m);
+        }
         A[a][a] += mu;
         delta[a] = -g_[free_idx[a]];
       }
