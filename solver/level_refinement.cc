@@ -468,9 +468,9 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   int rows[kSmall];
   const int q = ConstrainingRows(M, h, rows);
   if (q <= 0) return false;
+  if (q > nf) return false;  // more rows than variables: the rank-revealing form decides
   Square Mq, LA, L, W, LS;
   CopyRows(M, rows, q, Mq);
-  if (q > nf) return false;  // more rows than variables: the rank-revealing form decides
   bool conditioned = false;
   if (!FactorRowGram(Mq, q, nf, LA, &conditioned)) return false;
   if (q == nf && !conditioned) return false;
@@ -589,30 +589,12 @@ void ColumnsInto(const Eigen::MatrixXd& A, const std::vector<int>& F, Eigen::Mat
 // *range_space: whether the dense range-space form may be tried on a big problem (it is
 // switched off for the rest of a refinement the first time it fails, so a problem it does not
 // suit pays once; on arms a failed try costs little and is made every time).
-Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
-               const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
-               double mu, bool* range_space);
-
-// The same into *st: the arm path's range-space step fills st's storage without allocating;
+// Into *st, reusing its storage: the arm path's range-space step fills it without allocating,
 // the other forms assign their result.
-void LevelStepInto(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
-                   const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
-                   double mu, bool* range_space, Step* st) {
-  const int nf = static_cast<int>(Jl.cols());
-  const int p = static_cast<int>(M.rows());
-  static_assert(kSmall < kRangeSpaceMinVariables, "arms never take the diagonal form");
-  if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {  // LevelStep's arm path
-    if (p > 0 && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
-    *st = NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
-    return;
-  }
-  *st = LevelStep(Jl, C, use_c, rl, h, M, mu, range_space);
-}
-
-Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+void LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
                const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
-               double mu, bool* range_space) {
-  Step out;
+               double mu, bool* range_space, Step* st) {
+  Step& out = *st;
   const int nf = static_cast<int>(Jl.cols());
   const int p = static_cast<int>(M.rows());
   Eigen::VectorXd d;
@@ -684,17 +666,19 @@ Step LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
       out.delta = -hinv.cwiseProduct(g);
     }
     out.ok = out.delta.allFinite() && out.lambda.allFinite();
-    return out;
+    return;
   }
+  static_assert(kSmall < kRangeSpaceMinVariables, "arms never take the diagonal form");
   if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {
-    if (p > 0 && p < nf && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, &out)) return out;
-    return NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
+    if (p > 0 && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
+    out = NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
+    return;
   }
   if (*range_space && p > 0 && p < nf) {
-    if (RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, &out)) return out;
+    if (RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
     *range_space = false;
   }
-  return NullSpaceStep<Eigen::Dynamic>(Jl, C, use_c, rl, h, M, mu);
+  out = NullSpaceStep<Eigen::Dynamic>(Jl, C, use_c, rl, h, M, mu);
 }
 
 }  // namespace
@@ -911,11 +895,11 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
           BlockInto(C, F, &ss.C_free);
           Cf = &ss.C_free;
         }
-        LevelStepInto(Jf, *Cf, c_used, rl, rows.h(), Mf, mu, &range_space, &st);
+        LevelStep(Jf, *Cf, c_used, rl, rows.h(), Mf, mu, &range_space, &st);
         if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
           C.setZero();
           c_used = false;
-          LevelStepInto(Jf, C, false, rl, rows.h(), Mf, mu, &range_space, &st);
+          LevelStep(Jf, C, false, rl, rows.h(), Mf, mu, &range_space, &st);
         }
         ok = st.ok;
         if (!ok) break;

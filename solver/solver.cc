@@ -470,7 +470,7 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
           ev.set_active_levels(num_levels);
           if (!feasible) continue;
           ev.ReduceInto(c.q, &x_refine_);
-          LevelRefinement& again = refined_again_;
+          LevelRefinement& again = refined_;  // the first refinement's report is read already
           RefineLevels(ev, x_refine_, budget, &refine_ws_, &again);
           ev.FullInto(again.x, &c.q);
           for (int l = 1; l < num_levels; ++l) result.iterations += again.iterations[l];

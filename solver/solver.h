@@ -69,7 +69,7 @@ class Solver {
   Eigen::VectorXd x_raw_, x_seed_, x0_;
   std::vector<int> level_iterations_;
   RefinementWorkspace refine_ws_;  // the lower levels' refinement (solver/level_refinement.h)
-  LevelRefinement refined_, refined_again_;
+  LevelRefinement refined_;
   Eigen::VectorXd x_refine_, q_level0_;
   std::vector<char> level_stationary_;
   std::string notes_;
