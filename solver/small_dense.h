@@ -29,7 +29,30 @@ namespace small_dense {
 constexpr int kSmallDense = 16;
 using Square = double[kSmallDense][kSmallDense];
 
+// Dot products of up to 8 terms are unrolled at compile time: the same sums in the same order
+// (bit-identical answers), without the loop's counter and branch on every term, which at these
+// lengths cost about as much as the arithmetic (callgrind, `ikopt bench --posture 1`, 300
+// targets: Panda 302.2k -> 291.2k instructions a solve, iiwa14 209.1k -> 200.6k; without the
+// posture 158.5k -> 151.8k and 99.4k -> 94.4k).
+template <int N>
+inline double DotN(const double* a, const double* b) {
+  double s = 0.0;
+  for (int k = 0; k < N; ++k) s += a[k] * b[k];
+  return s;
+}
 inline double Dot(const double* a, const double* b, int n) {
+  switch (n) {
+    case 0: return 0.0;
+    case 1: return DotN<1>(a, b);
+    case 2: return DotN<2>(a, b);
+    case 3: return DotN<3>(a, b);
+    case 4: return DotN<4>(a, b);
+    case 5: return DotN<5>(a, b);
+    case 6: return DotN<6>(a, b);
+    case 7: return DotN<7>(a, b);
+    case 8: return DotN<8>(a, b);
+    default: break;
+  }
   double s = 0.0;
   for (int k = 0; k < n; ++k) s += a[k] * b[k];
   return s;
