@@ -58,9 +58,12 @@ inline double Dot(const double* a, const double* b, int n) {
   return s;
 }
 
-/// False unless every pivot L_ii² is positive and finite; *dmin, *dmax: the smallest and the
-/// largest pivot L_ii².
-inline bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
+// The factorisation and the substitutions below are templates on the size: N > 0 fixes it at
+// compile time (the loops are then unrolled, with the same operations in the same order as
+// the run-time form, N = 0), and the entry points dispatch n ≤ 8 to those forms.
+template <int N>
+inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
+  const int n = N > 0 ? N : n_rt;
   *dmin = std::numeric_limits<double>::infinity();
   *dmax = 0.0;
   for (int j = 0; j < n; ++j) {
@@ -74,17 +77,46 @@ inline bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
   }
   return true;
 }
-
-inline void ForwardSolve(const Square& L, int n, double* v) {
+template <int N>
+inline void ForwardSolveN(const Square& L, int n_rt, double* v) {
+  const int n = N > 0 ? N : n_rt;
   for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) * L[i][i];
 }
-inline void BackSolve(const Square& L, int n, double* v) {
+template <int N>
+inline void BackSolveN(const Square& L, int n_rt, double* v) {
+  const int n = N > 0 ? N : n_rt;
   for (int i = n - 1; i >= 0; --i) {
     double x = v[i];
     for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
     v[i] = x * L[i][i];
   }
 }
+
+#define IKOPT_SMALL_DENSE_DISPATCH(F, ...) \
+  switch (n) {                             \
+    case 1: return F<1>(__VA_ARGS__);      \
+    case 2: return F<2>(__VA_ARGS__);      \
+    case 3: return F<3>(__VA_ARGS__);      \
+    case 4: return F<4>(__VA_ARGS__);      \
+    case 5: return F<5>(__VA_ARGS__);      \
+    case 6: return F<6>(__VA_ARGS__);      \
+    case 7: return F<7>(__VA_ARGS__);      \
+    case 8: return F<8>(__VA_ARGS__);      \
+    default: return F<0>(__VA_ARGS__);     \
+  }
+
+/// False unless every pivot L_ii² is positive and finite; *dmin, *dmax: the smallest and the
+/// largest pivot L_ii².
+inline bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
+  IKOPT_SMALL_DENSE_DISPATCH(CholeskyN, L, n, dmin, dmax)
+}
+inline void ForwardSolve(const Square& L, int n, double* v) {
+  IKOPT_SMALL_DENSE_DISPATCH(ForwardSolveN, L, n, v)
+}
+inline void BackSolve(const Square& L, int n, double* v) {
+  IKOPT_SMALL_DENSE_DISPATCH(BackSolveN, L, n, v)
+}
+#undef IKOPT_SMALL_DENSE_DISPATCH
 inline void CholeskySolve(const Square& L, int n, double* v) {
   ForwardSolve(L, n, v);
   BackSolve(L, n, v);
