@@ -273,11 +273,44 @@ int ConstrainingRows(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, int* ro
 // instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the null-space
 // form's cost on 25–66 variables):
 //   δ_h = −Mᵀ(MMᵀ)⁻¹h,  g = J_lᵀ(r_l + J_l δ_h),  (M H⁻¹ Mᵀ) λ = −M H⁻¹ g,  Δ = −H⁻¹(g + Mᵀλ).
-// Equal to the null-space step when M has full row rank. Returns false (and leaves *out
-// alone) when H is not positive definite or M H⁻¹ Mᵀ is singular to 1e-10 of its largest
-// pivot (rank-deficient M): the caller then takes the null-space form. Rows of M that are zero
-// (a one-sided goal away from its bound) constrain nothing and are left out; their h must be
-// 0 too, or the correction could not reach them (then: false).
+// Equal to the null-space step when M has full row rank. Rows that depend on others (M H⁻¹ Mᵀ
+// singular: two goals on one chain, a row whose DOFs are all held elsewhere) are found by a
+// Cholesky of M H⁻¹ Mᵀ with diagonal pivoting (IndependentRows) and get λ = 0, as the
+// null-space form's rank-revealing QR gives them; the step is the same, since M Δ = −h on the
+// independent rows holds on the others. Measured (callgrind, the 246-channel finger rig with
+// mass, the whole clip): 3 108 steps on 48 variables fell back to the null-space form after a
+// singular M H⁻¹ Mᵀ (q = 6–9 rows of rank one less), 39 % of the clip's instructions.
+// Returns false (and leaves *out alone) when H is not positive definite or no row is
+// independent: the caller then takes the null-space form. Rows of M that are zero (a one-sided
+// goal away from its bound) constrain nothing and are left out; their h must be 0 too, or the
+// correction could not reach them (then: false).
+// The rows of a positive semi-definite S (q × q) kept by a Cholesky with diagonal pivoting: at
+// each step the largest remaining pivot, until it is at most 1e-10 of S's largest diagonal
+// entry (the rest are combinations of the kept rows to that precision). In pivot order.
+std::vector<int> IndependentRows(const Eigen::MatrixXd& S) {
+  const int q = static_cast<int>(S.rows());
+  Eigen::MatrixXd R = S;
+  std::vector<int> left(q), kept;
+  for (int i = 0; i < q; ++i) left[i] = i;
+  const double tol = 1e-10 * S.diagonal().cwiseAbs().maxCoeff();
+  while (!left.empty()) {
+    size_t best = 0;
+    for (size_t a = 1; a < left.size(); ++a) {
+      if (R(left[a], left[a]) > R(left[best], left[best])) best = a;
+    }
+    const int piv = left[best];
+    const double d = R(piv, piv);
+    if (!(d > tol)) break;
+    kept.push_back(piv);
+    left.erase(left.begin() + static_cast<long>(best));
+    for (int i : left) {  // Schur complement on the rows and columns left
+      const double f = R(i, piv) / d;
+      for (int j : left) R(i, j) -= f * R(piv, j);
+    }
+  }
+  return kept;
+}
+
 bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bool use_c,
                     const Eigen::VectorXd& rl_in, const Eigen::VectorXd& h_in,
                     const Eigen::MatrixXd& M_in, double mu, Step* out) {
@@ -311,16 +344,39 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, b
   const Vec g = Jl_in.transpose() * (rl + Jl_in * dh);
   const Mat Y = llt.solve(Mq.transpose());  // H⁻¹ Mᵀ
   const Mat S = Mq * Y;
-  Eigen::LDLT<Mat> ldlt(S);
   const Vec Hg = llt.solve(g);
-  const double smax = S.diagonal().cwiseAbs().maxCoeff();
-  const double smin = ldlt.vectorD().cwiseAbs().minCoeff();
-  if (ldlt.info() != Eigen::Success || !(smax > 0.0) || !(smin > 1e-10 * smax)) return false;
-  const Vec lq = -ldlt.solve(Mq * Hg);
+  const Vec MHg = Mq * Hg;
+  Eigen::LDLT<Mat> ldlt(S);
+  double smax = S.diagonal().cwiseAbs().maxCoeff();
+  double smin = ldlt.vectorD().cwiseAbs().minCoeff();
   Step st;
-  st.delta = dh - Hg - Y * lq;
   st.lambda = Eigen::VectorXd::Zero(p);
-  for (int a = 0; a < q; ++a) st.lambda[row_of[a]] = lq[a];
+  if (ldlt.info() == Eigen::Success && smax > 0.0 && smin > 1e-10 * smax) {
+    const Vec lq = -ldlt.solve(MHg);
+    st.delta = dh - Hg - Y * lq;
+    for (int a = 0; a < q; ++a) st.lambda[row_of[a]] = lq[a];
+  } else {
+    // Dependent rows: the system on the independent ones (S's block on them: no new products).
+    const std::vector<int> kept = IndependentRows(S);
+    const int nk = static_cast<int>(kept.size());
+    if (nk == 0) return false;
+    Mat Sk(nk, nk);
+    Vec bk(nk);
+    for (int a = 0; a < nk; ++a) {
+      for (int b = 0; b < nk; ++b) Sk(a, b) = S(kept[a], kept[b]);
+      bk[a] = MHg[kept[a]];
+    }
+    ldlt.compute(Sk);
+    smax = Sk.diagonal().cwiseAbs().maxCoeff();
+    smin = ldlt.vectorD().cwiseAbs().minCoeff();
+    if (ldlt.info() != Eigen::Success || !(smax > 0.0) || !(smin > 1e-10 * smax)) return false;
+    const Vec lk = -ldlt.solve(bk);
+    st.delta = dh - Hg;
+    for (int a = 0; a < nk; ++a) {
+      st.delta -= Y.col(kept[a]) * lk[a];
+      st.lambda[row_of[kept[a]]] = lk[a];
+    }
+  }
   st.projected_gradient = (g + mm.Correction(Mq * g)).cwiseAbs().maxCoeff();
   st.ok = st.delta.allFinite() && st.lambda.allFinite();
   if (!st.ok) return false;

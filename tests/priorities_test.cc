@@ -221,6 +221,58 @@ TEST(Priorities, AtlasFeetStayExactWhateverTheHandWeights) {
   }
 }
 
+// Held rows that depend on each other (the same foot goal twice at level 0) on a problem with
+// more variables than the arm path takes (Atlas, 36): the refinement's range-space step keeps
+// the independent rows (multipliers 0 on the others) and answers as for the single goal of the
+// summed weight (the same cost, ½ w |r|² twice), whose held rows are independent.
+TEST(Priorities, DependentHeldRowsOnAFigureGiveTheAnswerOfTheSingleGoal) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
+  const auto sk = std::make_shared<const Skeleton>(
+      testing::LoadModel("atlas/atlas_minimal_contact.urdf", /*floating_base=*/true));
+  ASSERT_GT(sk->num_dofs(), 16);
+  Kinematics kin(*sk);
+  const Eigen::VectorXd seed = sk->MidConfiguration();
+  kin.Update(seed);
+  const FrameId lf = sk->GetFrame("l_foot"), rf = sk->GetFrame("r_foot");
+  const FrameId lh = sk->GetFrame("l_hand");
+  ASSERT_TRUE(lf.valid() && rf.valid() && lh.valid());
+  const Eigen::Isometry3d lf_pose = kin.FramePose(lf), rf_pose = kin.FramePose(rf);
+  // Out of reach with the feet held: level 1 (the hand and a posture) is refined to
+  // stationarity, with J_l not diagonal (the hand's rows), so the dense range-space step runs.
+  const Eigen::Vector3d lh_target = kin.FramePose(lh).translation() + Eigen::Vector3d(0.3, 2, 0.5);
+  auto solve = [&](bool duplicated) {
+    Problem p(sk);
+    p.AddGoal(std::make_shared<PoseGoal>(*sk, lf, lf_pose), duplicated ? 1.0 : 2.0, "left foot")
+        .priority = 0;
+    if (duplicated) {
+      p.AddGoal(std::make_shared<PoseGoal>(*sk, lf, lf_pose), 1.0, "left foot again").priority = 0;
+    }
+    p.AddGoal(std::make_shared<PoseGoal>(*sk, rf, rf_pose), 1.0, "right foot").priority = 0;
+    p.AddGoal(std::make_shared<PositionGoal>(*sk, lh, lh_target), 1.0, "left hand").priority = 1;
+    p.AddGoal(std::make_shared<PostureGoal>(*sk, seed, Eigen::VectorXd::Ones(sk->num_dofs())),
+              1e-3, "posture")
+        .priority = 1;
+    p.set_seed(seed);
+    SolverOptions o;
+    o.max_restarts = 0;
+    return MakeSolver("default")->Solve(p, o);
+  };
+  const SolveResult once = solve(false), twice = solve(true);
+  for (const SolveResult* r : {&once, &twice}) {
+    ASSERT_NE(r->status, SolveStatus::kInvalidInput) << r->message;
+    ASSERT_EQ(r->levels.size(), 2u);
+    EXPECT_TRUE(r->levels[0].converged);
+    EXPECT_GT(r->levels[1].iterations, 0);
+    for (const char* foot : {"left foot", "right foot"}) {
+      EXPECT_LE(TermNamed(*r, foot).error.position, 1e-6) << foot;
+      EXPECT_LE(TermNamed(*r, foot).error.rotation, 1e-6) << foot;
+    }
+  }
+  EXPECT_LT(once.levels[1].cost, 0.9 * (lh_target - kin.FramePose(lh).translation()).squaredNorm());
+  EXPECT_NEAR(twice.levels[1].cost, once.levels[1].cost, 1e-6 * once.levels[1].cost);
+  EXPECT_LE((twice.q - once.q).cwiseAbs().maxCoeff(), 1e-4);
+}
+
 TEST(Priorities, LinearConstraintsAndLockedJointsHoldAtEveryLevel) {
   GoalFile g = PandaReach(1.0);
   const Skeleton& sk = *DefaultPanda();
