@@ -181,6 +181,150 @@ bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag,
   return true;
 }
 
+// Lower triangles of G = M Mᵀ and S = M diag(hinv) Mᵀ (p × p, p = M's rows), each entry summed
+// over the non-zeros of the sparser of its two rows, in column order: the held rows of a figure
+// are mostly chains (a foot, an arm) over a few of its columns. The non-zeros are collected row
+// by row (CSR) in one pass over M's columns.
+void SparseGrams(const Eigen::MatrixXd& M, const Eigen::VectorXd& hinv, Eigen::MatrixXd* G,
+                 Eigen::MatrixXd* S) {
+  const int p = static_cast<int>(M.rows()), n = static_cast<int>(M.cols());
+  std::vector<int> start(p + 1, 0), cols;
+  for (int j = 0; j < n; ++j) {
+    for (int a = 0; a < p; ++a) start[a + 1] += M(a, j) != 0.0;
+  }
+  for (int a = 0; a < p; ++a) start[a + 1] += start[a];
+  cols.resize(start[p]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int j = 0; j < n; ++j) {
+    for (int a = 0; a < p; ++a) {
+      if (M(a, j) != 0.0) cols[fill[a]++] = j;
+    }
+  }
+  G->setZero(p, p);
+  S->setZero(p, p);
+  for (int a = 0; a < p; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      const int sr = start[a + 1] - start[a] <= start[b + 1] - start[b] ? a : b;
+      const int o = sr == a ? b : a;
+      double sg = 0.0, ss = 0.0;
+      for (int t = start[sr]; t < start[sr + 1]; ++t) {
+        const int j = cols[t];
+        const double prod = M(sr, j) * M(o, j);
+        sg += prod;
+        ss += prod * hinv[j];
+      }
+      (*G)(a, b) = sg;
+      (*S)(a, b) = ss;
+    }
+  }
+}
+
+// Big problems whose level is a diagonal part plus a few other rows (posture and smoothness
+// rows, one non-zero each, with a tracked foot's or a ramped goal's rows): H = E + RᵀR with
+// E = D + μI diagonal (D: the squares of the one-entry rows, by column) and R the r ≤
+// kLowRankRows other rows, so H⁻¹ v = E⁻¹v − E⁻¹Rᵀ K⁻¹ R E⁻¹ v with K = I + R E⁻¹ Rᵀ (r × r,
+// Sherman–Morrison–Woodbury): the range-space step costs O(n r (r + p)) instead of the n × n
+// Cholesky of the dense form (n³/3: 3.4 M multiply–adds at n = 216).
+constexpr int kLowRankRows = 24;
+
+// True if all rows of Jl but at most kLowRankRows hold at most one non-zero, and every column
+// has D_j ≥ 1e-8 of the largest squared column of R (the other rows)
+// (H⁻¹ by the Woodbury form then loses at most ~1e8 ε to cancellation; a level of a hand goal
+// alone, D = 0, takes the dense form); then e = D (the squares of the one-entry rows' entries,
+// summed by column) and *dense = the other rows.
+bool DiagonalPlusFewRows(const Eigen::MatrixXd& Jl, Eigen::VectorXd* e, std::vector<int>* dense) {
+  const int rows = static_cast<int>(Jl.rows()), cols = static_cast<int>(Jl.cols());
+  std::vector<int> count(rows, 0);
+  for (int j = 0; j < cols; ++j) {
+    const double* col = Jl.data() + static_cast<Eigen::Index>(j) * rows;
+    for (int i = 0; i < rows; ++i) count[i] += col[i] != 0.0;
+  }
+  dense->clear();
+  for (int i = 0; i < rows; ++i) {
+    if (count[i] > 1) dense->push_back(i);
+  }
+  if (static_cast<int>(dense->size()) > kLowRankRows) return false;
+  e->setZero(cols);
+  double rmax = 0.0;
+  for (int j = 0; j < cols; ++j) {
+    const double* col = Jl.data() + static_cast<Eigen::Index>(j) * rows;
+    double rj = 0.0;
+    for (int i = 0; i < rows; ++i) {
+      if (count[i] == 1 && col[i] != 0.0) (*e)[j] += col[i] * col[i];
+      if (count[i] > 1) rj += col[i] * col[i];
+    }
+    rmax = std::max(rmax, rj);
+  }
+  for (int j = 0; j < cols; ++j) {
+    if (!((*e)[j] >= 1e-8 * rmax)) return false;
+  }
+  return true;
+}
+
+// The range-space step (RangeSpaceStep's, without learnt curvature) with H⁻¹ applied by the
+// Woodbury form above. False (nothing written) if K or M H⁻¹ Mᵀ cannot be factored or a value
+// is not finite: the caller takes the dense form.
+bool DiagonalPlusLowRankStep(const Eigen::MatrixXd& Jl, const Eigen::VectorXd& e,
+                             const std::vector<int>& dense, const Eigen::VectorXd& rl,
+                             const Eigen::VectorXd& h, const Eigen::MatrixXd& M, double mu,
+                             Step* out) {
+  using Mat = Eigen::MatrixXd;
+  using Vec = Eigen::VectorXd;
+  const int nf = static_cast<int>(Jl.cols()), p = static_cast<int>(M.rows());
+  const int r = static_cast<int>(dense.size());
+  const Vec einv = (e.array() + mu).inverse().matrix();
+  Mat R(r, nf);
+  for (int a = 0; a < r; ++a) R.row(a) = Jl.row(dense[a]);
+  const Mat ERt = einv.asDiagonal() * R.transpose();  // E⁻¹Rᵀ, n × r
+  Mat K = Mat::Identity(r, r);
+  K.noalias() += R * ERt;
+  Eigen::LLT<Mat> kllt(K);
+  if (r > 0 && kllt.info() != Eigen::Success) return false;
+  auto hinv = [&](const Vec& v) {  // H⁻¹ v
+    Vec out_v = einv.cwiseProduct(v);
+    if (r > 0) out_v.noalias() -= ERt * kllt.solve(R * out_v);
+    return out_v;
+  };
+  // δ_h and the projection as the diagonal form (M Mᵀ over the sparser rows, one LDLT).
+  Mat G, S;
+  SparseGrams(M, einv, &G, &S);
+  Eigen::LDLT<Mat> mm;
+  Vec dh = Vec::Zero(nf);
+  if (p > 0) {
+    G.diagonal().array() += 1e-14 * std::max(1.0, G.diagonal().maxCoeff());
+    mm.compute(G);
+    dh = -(M.transpose() * mm.solve(h));
+  }
+  Vec w = rl;
+  w.noalias() += Jl * dh;
+  const Vec g = Jl.transpose() * w;
+  const Vec Hg = hinv(g);
+  Step st;
+  st.projected_gradient = p > 0 ? (g - M.transpose() * mm.solve(M * g)).cwiseAbs().maxCoeff()
+                                : g.cwiseAbs().maxCoeff();
+  if (p > 0) {
+    // S = M E⁻¹ Mᵀ − B K⁻¹ Bᵀ, B = M E⁻¹ Rᵀ (lower triangle of the first term from
+    // SparseGrams, made full here).
+    S.triangularView<Eigen::StrictlyUpper>() = S.transpose().triangularView<Eigen::StrictlyUpper>();
+    if (r > 0) {
+      const Mat B = M * ERt;
+      S.noalias() -= B * kllt.solve(B.transpose());
+    }
+    S.diagonal().array() += 1e-14 * std::max(1e-300, S.diagonal().cwiseAbs().maxCoeff());
+    Eigen::LDLT<Mat> ldlt(S);
+    if (ldlt.info() != Eigen::Success) return false;
+    st.lambda = -ldlt.solve(M * Hg);
+    st.delta = dh - hinv(g + M.transpose() * st.lambda);
+  } else {
+    st.lambda.resize(0);
+    st.delta = -Hg;
+  }
+  st.ok = st.delta.allFinite() && st.lambda.allFinite();
+  if (!st.ok) return false;
+  *out = std::move(st);
+  return true;
+}
+
 // The null-space form (see SmallMat for N).
 template <int N>
 Step NullSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bool use_c,
@@ -657,37 +801,9 @@ void LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
   std::vector<int> row_of;
   if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d, &row_of)) {
     const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
-    // G = M Mᵀ and S = M H⁻¹ Mᵀ, lower triangles (the LDLTs read only them), each entry summed
-    // over the non-zeros of the sparser of its two rows: the held rows of a figure are mostly
-    // chains (a foot, an arm) over a few of its columns. The non-zeros row by row (CSR).
-    std::vector<int> start(p + 1, 0), cols;
-    for (int j = 0; j < nf; ++j) {
-      for (int a = 0; a < p; ++a) start[a + 1] += M(a, j) != 0.0;
-    }
-    for (int a = 0; a < p; ++a) start[a + 1] += start[a];
-    cols.resize(start[p]);
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int j = 0; j < nf; ++j) {
-      for (int a = 0; a < p; ++a) {
-        if (M(a, j) != 0.0) cols[fill[a]++] = j;
-      }
-    }
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p), S = Eigen::MatrixXd::Zero(p, p);
-    for (int a = 0; a < p; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        const int s = start[a + 1] - start[a] <= start[b + 1] - start[b] ? a : b;
-        const int o = s == a ? b : a;
-        double sg = 0.0, ss = 0.0;
-        for (int t = start[s]; t < start[s + 1]; ++t) {
-          const int j = cols[t];
-          const double prod = M(s, j) * M(o, j);
-          sg += prod;
-          ss += prod * hinv[j];
-        }
-        G(a, b) = sg;
-        S(a, b) = ss;
-      }
-    }
+    // G = M Mᵀ and S = M H⁻¹ Mᵀ, lower triangles (the LDLTs read only them).
+    Eigen::MatrixXd G, S;
+    SparseGrams(M, hinv, &G, &S);
     // One factorisation of M Mᵀ (+ εI, as MinimumNormSolver) serves the correction
     // δ_h = −Mᵀ(MMᵀ)⁻¹h and the projection g − Mᵀ(MMᵀ)⁻¹M g.
     Eigen::LDLT<Eigen::MatrixXd> mm;
@@ -725,6 +841,13 @@ void LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     return;
   }
   static_assert(kSmall < kRangeSpaceMinVariables, "arms never take the diagonal form");
+  if (!use_c && nf >= kRangeSpaceMinVariables) {
+    std::vector<int> dense;
+    if (DiagonalPlusFewRows(Jl, &d, &dense) &&
+        DiagonalPlusLowRankStep(Jl, d, dense, rl, h, M, mu, st)) {
+      return;
+    }
+  }
   if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {
     if (p > 0 && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
     out = NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);

@@ -237,8 +237,8 @@ TEST(Priorities, DependentHeldRowsOnAFigureGiveTheAnswerOfTheSingleGoal) {
   const FrameId lh = sk->GetFrame("l_hand");
   ASSERT_TRUE(lf.valid() && rf.valid() && lh.valid());
   const Eigen::Isometry3d lf_pose = kin.FramePose(lf), rf_pose = kin.FramePose(rf);
-  // Out of reach with the feet held: level 1 (the hand and a posture) is refined to
-  // stationarity, with J_l not diagonal (the hand's rows), so the dense range-space step runs.
+  // Out of reach with the feet held: level 1 (the hand alone, no diagonal rows) is refined to
+  // stationarity by the dense range-space step.
   const Eigen::Vector3d lh_target = kin.FramePose(lh).translation() + Eigen::Vector3d(0.3, 2, 0.5);
   auto solve = [&](bool duplicated) {
     Problem p(sk);
@@ -249,9 +249,6 @@ TEST(Priorities, DependentHeldRowsOnAFigureGiveTheAnswerOfTheSingleGoal) {
     }
     p.AddGoal(std::make_shared<PoseGoal>(*sk, rf, rf_pose), 1.0, "right foot").priority = 0;
     p.AddGoal(std::make_shared<PositionGoal>(*sk, lh, lh_target), 1.0, "left hand").priority = 1;
-    p.AddGoal(std::make_shared<PostureGoal>(*sk, seed, Eigen::VectorXd::Ones(sk->num_dofs())),
-              1e-3, "posture")
-        .priority = 1;
     p.set_seed(seed);
     SolverOptions o;
     o.max_restarts = 0;
