@@ -59,13 +59,20 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   };
   x_ = x0;
   out.x = x_;
-  if (!ev.Evaluate(x_, &r_, &J_)) {
-    out.stop = LocalOutcome::Stop::kNumerical;
-    out.message = "lm: non-finite residual or Jacobian at the start point";
+  // The goal test on the residual alone first: a start point that already meets the goals (a
+  // solve at the goal, a tracking frame whose target has not moved) needs no Jacobian.
+  // Measured (callgrind, solver_benchmark BM_SolveInto, Panda): at the goal 10.2k → 8.0k
+  // instructions per solve; any other start pays its residual twice, ~0.8k (near 43.3k →
+  // 44.2k, mid 144.8k → 146.0k). Testing every trial point this way too was measured and
+  // dropped: near 43.7k, but mid 149.9k (most trials are accepted and need J).
+  bool finite = ev.Evaluate(x_, &r_, nullptr);
+  if (finite && (k == 0 || ev.GoalsMet(r_))) {
+    out.stop = k == 0 ? LocalOutcome::Stop::kStationary : LocalOutcome::Stop::kGoalsMet;
     return;
   }
-  if (k == 0 || ev.GoalsMet(r_)) {
-    out.stop = k == 0 ? LocalOutcome::Stop::kStationary : LocalOutcome::Stop::kGoalsMet;
+  if (!finite || !ev.CompleteJacobian(x_, &r_, &J_)) {
+    out.stop = LocalOutcome::Stop::kNumerical;
+    out.message = "lm: non-finite residual or Jacobian at the start point";
     return;
   }
   double cost = 0.5 * r_.squaredNorm();

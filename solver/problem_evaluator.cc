@@ -29,6 +29,7 @@ void ProblemEvaluator::UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
   if (kin_valid_ && SameBits(kin_.q(), q)) return;
   kin_.Update(q);
   kin_valid_ = true;
+  plain_levels_ = 0;
 }
 
 void ProblemEvaluator::Compile() {
@@ -45,6 +46,7 @@ void ProblemEvaluator::Compile() {
   level_begin_.assign(2, 0);
   level_goals_.assign(1, false);
   term_level_.clear();
+  plain_levels_ = 0;
   active_levels_ = 1;
   evaluations_ = 0;
   const Problem& problem = *problem_;
@@ -164,6 +166,7 @@ void ProblemEvaluator::Compile() {
   }
   level_begin_[L] = m_;
   active_levels_ = L;
+  r_plain_.resize(m_);
   for (const Term& t : terms) {
     if (!t.hard) continue;
     const Compiled c = compile(t, m_hard_);
@@ -234,6 +237,16 @@ void ProblemEvaluator::ReduceInto(const Eigen::Ref<const Eigen::VectorXd>& q,
 bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
                                 Eigen::MatrixXd* J) {
   ++evaluations_;
+  return EvaluateUncounted(x, r, J);
+}
+
+bool ProblemEvaluator::CompleteJacobian(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                        Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  return EvaluateUncounted(x, r, J);
+}
+
+bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                         Eigen::VectorXd* r, Eigen::MatrixXd* J) {
   if (all_free_) {
     UpdateKinematics(x);
   } else {
@@ -254,6 +267,7 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
     auto rs = r->segment(c.row, c.size);
     if (!J) {
       c.term->objective->Evaluate(kin_, rs, nullptr);
+      r_plain_.segment(c.row, c.size) = rs;
     } else if (all_free_) {
       Eigen::Ref<Eigen::MatrixXd> Jb = J->middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
@@ -284,6 +298,7 @@ bool ProblemEvaluator::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
+  if (!J) plain_levels_ = std::max(plain_levels_, active_levels_);
   if (!r->allFinite()) return false;
   if (J && all_free_) return J->allFinite();
   return finite;
@@ -359,6 +374,11 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
     result->levels[l].has_goals = level_goals_[l];
     result->levels[l].converged = true;
   }
+  // The residuals kept by an evaluation without J at this θ (r_plain_), then the others below.
+  for (const Compiled& c : soft_) {
+    if (c.level >= plain_levels_) break;  // rows are ordered by level
+    result->terms[c.term - problem_->terms().data()].residual = r_plain_.segment(c.row, c.size);
+  }
   for (size_t i = 0; i < problem_->terms().size(); ++i) {
     const Term& t = problem_->terms()[i];
     TermReport& rep = result->terms[i];
@@ -367,7 +387,9 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
     rep.weight = t.weight;
     rep.hard = t.hard;
     rep.preference = t.objective->is_preference();
-    EvaluateObjective(*t.objective, kin_, &rep.residual, nullptr);
+    if (t.hard || term_level_[i] >= plain_levels_) {
+      EvaluateObjective(*t.objective, kin_, &rep.residual, nullptr);
+    }
     rep.cost = t.weight * rep.residual.squaredNorm();
     rep.error = t.objective->ErrorOf(rep.residual);
     Compiled c{&t, 0, 0, std::sqrt(t.weight),

@@ -101,6 +101,14 @@ class ProblemEvaluator {
   /// term produced a non-finite value (numerical failure). Counts one evaluation.
   bool Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
                 Eigen::MatrixXd* J);
+  /// The Jacobian that completes an evaluation at x made without it (Evaluate(x, r, nullptr)):
+  /// r and J as Evaluate(x, r, J) returns them, counted as no further evaluation, and without a
+  /// second forward-kinematics pass (the workspace holds θ(x)). For a backend that tests the
+  /// goals at its start point before it pays for J (a seed that already meets them needs none).
+  /// r is evaluated again with J, and that r is the one to go on with: an objective may compute
+  /// its residual differently when J is asked (AutoDiffFrameGoal through Jets), in the last bits.
+  bool CompleteJacobian(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
+                        Eigen::MatrixXd* J);
   /// Hard-term residuals c (size num_hard_residuals) and their Jacobian (× k).
   bool EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* c,
                     Eigen::MatrixXd* Jc);
@@ -130,10 +138,13 @@ class ProblemEvaluator {
     int row_dofs = -1;  // soft terms with AppendRowDofs: the first of their d_i in row_dof_
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
+  /// Evaluate without counting.
+  bool EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
+                         Eigen::MatrixXd* J);
   void Compile();
   /// kin_.Update(q), skipped when the workspace already holds θ = q (bit for bit): Report()
   /// after an evaluation at the same point (the driver's feasibility check and final report)
-  /// does no second forward-kinematics pass.
+  /// does no second forward-kinematics pass. A pass that runs forgets r_plain_.
   void UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q);
 
   std::shared_ptr<const Skeleton> skeleton_;
@@ -159,6 +170,12 @@ class ProblemEvaluator {
   std::vector<int> row_dof_;    // d_i of the soft terms with AppendRowDofs, term after term
   std::vector<int> column_of_;  // free column of each DOF, −1 if locked
   int evaluations_ = 0;
+  // The unweighted residual of the soft terms of levels < plain_levels_ at θ = kin_.q(), rows
+  // as in r, kept by an evaluation without J: the Report() at that θ (the driver's feasibility
+  // check at a seed that meets the goals) takes those terms' residuals from it instead of
+  // evaluating them again. The same bits: the same objective at the same poses, asked alike.
+  Eigen::VectorXd r_plain_;
+  int plain_levels_ = 0;
   mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)
   // Scratch kept so that Reset() and the evaluations allocate nothing in steady state.
   Eigen::VectorXd q_work_;          // θ of the current evaluation
