@@ -83,15 +83,23 @@ void ProblemEvaluator::Compile() {
              "time_limit_s) or num_solutions < 1";
     return;
   }
+  // The free DOF and each DOF's column in one pass, by index into grown-only storage (a
+  // push_back per DOF was ~10 instructions each, not inlined).
   q_fixed_ = problem.seed();
+  free_.resize(n);
+  column_of_.resize(n);
+  int num_free = 0;
   for (int i = 0; i < n; ++i) {
     if (b.is_locked(i)) {
       q_fixed_[i] = b.lower()[i];
       all_free_ = false;
+      column_of_[i] = -1;
     } else {
-      free_.push_back(i);
+      column_of_[i] = num_free;
+      free_[num_free++] = i;
     }
   }
+  free_.resize(num_free);
   lower_.resize(free_.size());
   upper_.resize(free_.size());
   for (size_t k = 0; k < free_.size(); ++k) {
@@ -174,8 +182,6 @@ void ProblemEvaluator::Compile() {
     hard_.push_back(c);
   }
   if (!all_free_) J_full_.setZero(m_, n);  // kept zero outside what the terms write
-  column_of_.assign(n, -1);
-  for (size_t k = 0; k < free_.size(); ++k) column_of_[free_[k]] = static_cast<int>(k);
   // Forward kinematics only over the segments some term reads (all if any term needs more).
   std::vector<FrameId>& frames = frames_;
   frames.clear();
@@ -330,13 +336,17 @@ bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
 bool ProblemEvaluator::Within(const Compiled& c,
                               const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const {
   if (c.term->objective->is_preference()) return true;
-  const GoalError e = c.term->objective->ErrorOf(r_unweighted);
-  if (c.term->hard) {
-    return r_unweighted.size() == 0 ||
-           r_unweighted.cwiseAbs().maxCoeff() <= c.term->hard_tolerance;
+  return Within(*c.term, c.pos_tol, c.rot_tol, c.term->objective->ErrorOf(r_unweighted),
+                r_unweighted);
+}
+
+bool ProblemEvaluator::Within(const Term& t, double pos_tol, double rot_tol, const GoalError& e,
+                              const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const {
+  if (t.objective->is_preference()) return true;
+  if (t.hard) {
+    return r_unweighted.size() == 0 || r_unweighted.cwiseAbs().maxCoeff() <= t.hard_tolerance;
   }
-  return e.position <= c.pos_tol && e.rotation <= c.rot_tol &&
-         e.other <= options_->other_tolerance;
+  return e.position <= pos_tol && e.rotation <= rot_tol && e.other <= options_->other_tolerance;
 }
 
 bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
@@ -364,6 +374,12 @@ bool ProblemEvaluator::LevelGoalsMet(const Eigen::VectorXd& r, int l) const {
 }
 
 void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
+  double bounds_violation, linear_violation;
+  ReportViolations(q, result, &bounds_violation, &linear_violation);
+}
+
+void ProblemEvaluator::ReportViolations(const Eigen::VectorXd& q, SolveResult* result,
+                                        double* bounds_violation, double* linear_violation) {
   UpdateKinematics(q);
   // In place: the reports' strings and vectors keep their storage from an earlier Report.
   result->terms.resize(problem_->terms().size());
@@ -392,10 +408,11 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
     }
     rep.cost = t.weight * rep.residual.squaredNorm();
     rep.error = t.objective->ErrorOf(rep.residual);
-    Compiled c{&t, 0, 0, std::sqrt(t.weight),
-               t.position_tolerance >= 0 ? t.position_tolerance : options_->position_tolerance,
-               t.rotation_tolerance >= 0 ? t.rotation_tolerance : options_->rotation_tolerance};
-    rep.satisfied = (t.weight == 0.0 && !t.hard) || Within(c, rep.residual);
+    rep.satisfied =
+        (t.weight == 0.0 && !t.hard) ||
+        Within(t, t.position_tolerance >= 0 ? t.position_tolerance : options_->position_tolerance,
+               t.rotation_tolerance >= 0 ? t.rotation_tolerance : options_->rotation_tolerance,
+               rep.error, rep.residual);
     rep.level = t.hard ? level_number_[0] : level_number_[term_level_[i]];
     if (!t.hard) {
       result->cost += rep.cost;
@@ -404,21 +421,29 @@ void ProblemEvaluator::Report(const Eigen::VectorXd& q, SolveResult* result) {
       if (!rep.preference && !rep.satisfied) lr.converged = false;
     }
   }
-  result->max_constraint_violation = std::max(problem_->bounds().Violation(q),
-                                              problem_->linear_constraints().MaxViolation(q));
+  *bounds_violation = problem_->bounds().Violation(q);
+  *linear_violation = problem_->linear_constraints().MaxViolation(q);
+  result->max_constraint_violation = std::max(*bounds_violation, *linear_violation);
 }
 
 bool ProblemEvaluator::Feasible(const Eigen::VectorXd& q, SolveResult* report, int levels) {
   SolveResult local;
   SolveResult& tmp = report ? *report : local;
-  Report(q, &tmp);
-  return Satisfies(q, tmp, levels);
+  double bounds_violation, linear_violation;
+  ReportViolations(q, &tmp, &bounds_violation, &linear_violation);
+  return SatisfiesGiven(bounds_violation, linear_violation, tmp, levels);
 }
 
 bool ProblemEvaluator::Satisfies(const Eigen::VectorXd& q, const SolveResult& report,
                                  int levels) const {
-  if (problem_->bounds().Violation(q) > 0.0) return false;
-  if (problem_->linear_constraints().MaxViolation(q) > options_->constraint_tolerance) return false;
+  return SatisfiesGiven(problem_->bounds().Violation(q),
+                        problem_->linear_constraints().MaxViolation(q), report, levels);
+}
+
+bool ProblemEvaluator::SatisfiesGiven(double bounds_violation, double linear_violation,
+                                      const SolveResult& report, int levels) const {
+  if (bounds_violation > 0.0) return false;
+  if (linear_violation > options_->constraint_tolerance) return false;
   for (size_t i = 0; i < report.terms.size(); ++i) {
     const bool judged = levels < 0 || problem_->terms()[i].hard || term_level_[i] < levels;
     if (judged && !report.terms[i].satisfied) return false;

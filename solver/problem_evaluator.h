@@ -138,6 +138,15 @@ class ProblemEvaluator {
     int row_dofs = -1;  // soft terms with AppendRowDofs: the first of their d_i in row_dof_
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
+  /// Within() on an error already taken (e = ErrorOf(r_unweighted)).
+  bool Within(const Term& t, double pos_tol, double rot_tol, const GoalError& e,
+              const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
+  /// Report(q) that also returns the bounds' and the linear constraints' violations at q, and
+  /// Satisfies() on them: Feasible() measures each once.
+  void ReportViolations(const Eigen::VectorXd& q, SolveResult* result, double* bounds_violation,
+                        double* linear_violation);
+  bool SatisfiesGiven(double bounds_violation, double linear_violation, const SolveResult& report,
+                      int levels) const;
   /// Evaluate without counting.
   bool EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
                          Eigen::MatrixXd* J);
