@@ -412,22 +412,6 @@ int ConstrainingRows(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, int* ro
   return q;
 }
 
-// The same step in range-space form (big problems; arms: small::RangeSpaceStep), with
-// H = J_lᵀJ_l (+ C) + μI when H is positive definite: one n × n Cholesky and p × p systems
-// instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the null-space
-// form's cost on 25–66 variables):
-//   δ_h = −Mᵀ(MMᵀ)⁻¹h,  g = J_lᵀ(r_l + J_l δ_h),  (M H⁻¹ Mᵀ) λ = −M H⁻¹ g,  Δ = −H⁻¹(g + Mᵀλ).
-// Equal to the null-space step when M has full row rank. Rows that depend on others (M H⁻¹ Mᵀ
-// singular: two goals on one chain, a row whose DOFs are all held elsewhere) are found by a
-// Cholesky of M H⁻¹ Mᵀ with diagonal pivoting (IndependentRows) and get λ = 0, as the
-// null-space form's rank-revealing QR gives them; the step is the same, since M Δ = −h on the
-// independent rows holds on the others. Measured (callgrind, the 246-channel finger rig with
-// mass, the whole clip): 3 108 steps on 48 variables fell back to the null-space form after a
-// singular M H⁻¹ Mᵀ (q = 6–9 rows of rank one less), 39 % of the clip's instructions.
-// Returns false (and leaves *out alone) when H is not positive definite or no row is
-// independent: the caller then takes the null-space form. Rows of M that are zero (a one-sided
-// goal away from its bound) constrain nothing and are left out; their h must be 0 too, or the
-// correction could not reach them (then: false).
 // The rows of a positive semi-definite S (q × q) kept by a Cholesky with diagonal pivoting: at
 // each step the largest remaining pivot, until it is at most 1e-10 of S's largest diagonal
 // entry (the rest are combinations of the kept rows to that precision). In pivot order.
@@ -455,6 +439,22 @@ std::vector<int> IndependentRows(const Eigen::MatrixXd& S) {
   return kept;
 }
 
+// The same step in range-space form (big problems; arms: small::RangeSpaceStep), with
+// H = J_lᵀJ_l (+ C) + μI when H is positive definite: one n × n Cholesky and p × p systems
+// instead of a rank-revealing QR of Mᵀ, the full Q and the products with Q₂ (the null-space
+// form's cost on 25–66 variables):
+//   δ_h = −Mᵀ(MMᵀ)⁻¹h,  g = J_lᵀ(r_l + J_l δ_h),  (M H⁻¹ Mᵀ) λ = −M H⁻¹ g,  Δ = −H⁻¹(g + Mᵀλ).
+// Equal to the null-space step when M has full row rank. Rows that depend on others (M H⁻¹ Mᵀ
+// singular: two goals on one chain, a row whose DOFs are all held elsewhere) are found by a
+// Cholesky of M H⁻¹ Mᵀ with diagonal pivoting (IndependentRows) and get λ = 0, as the
+// null-space form's rank-revealing QR gives them; the step is the same, since M Δ = −h on the
+// independent rows holds on the others. Measured (callgrind, the 246-channel finger rig with
+// mass, the whole clip): 3 108 steps on 48 variables fell back to the null-space form after a
+// singular M H⁻¹ Mᵀ (q = 6–9 rows of rank one less), 39 % of the clip's instructions.
+// Returns false (and leaves *out alone) when H is not positive definite or no row is
+// independent: the caller then takes the null-space form. Rows of M that are zero (a one-sided
+// goal away from its bound) constrain nothing and are left out; their h must be 0 too, or the
+// correction could not reach them (then: false).
 bool RangeSpaceStep(const Eigen::MatrixXd& Jl_in, const Eigen::MatrixXd& C_in, bool use_c,
                     const Eigen::VectorXd& rl_in, const Eigen::VectorXd& h_in,
                     const Eigen::MatrixXd& M_in, double mu, Step* out) {
