@@ -1117,7 +1117,12 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         break;
       }
       x_try = x;
-      for (size_t a = 0; a < F.size(); ++a) x_try[F[a]] += delta[a];
+      bool clamped = false;  // the bounds cut the step
+      for (size_t a = 0; a < F.size(); ++a) {
+        double& xi = x_try[F[a]];
+        xi += delta[a];
+        clamped = clamped || xi < lo[F[a]] || xi > hi[F[a]];
+      }
       clamp(&x_try);
       d = x_try - x;
       if (d.norm() <= opt.step_tolerance * (x.norm() + opt.step_tolerance)) {
@@ -1130,11 +1135,33 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
       // Measured (callgrind, ikopt bench --posture 1, 300 targets): 1e-8 against the former
       // 1e-14 saves 2-3 % of the instructions on Panda and iiwa14; the posture costs change by
       // less than 1e-6 relative.
+      // The prediction is that of the model the step minimises, with the learnt curvature: the
+      // Gauss–Newton part alone predicts a loss for a step that gains where the held rows'
+      // solution set curves so that the level's cost along it is concave. And a step the bounds
+      // cut is not that model's minimiser, so its predicted loss says nothing of stationarity (a
+      // learnt curvature near zero along the free direction gives a step of radians, clamped,
+      // predicted to lose): the next step is damped instead (shorter steps predict less, so
+      // this ends). Measured on 150 random targets each (tests/priorities_test.cc, Stationary):
+      // with the Gauss–Newton prediction and a stop on clamped steps, the posture's gradient
+      // along the pose's null space was left at up to 0.33 (Panda) and 0.26 (iiwa14) of its
+      // norm; with the learnt curvature alone, one iiwa14 answer at 0.06; with both, at most
+      // 1e-2 away from singular configurations of the pose. The price: callgrind
+      // (ikopt bench --posture 1, 300 targets) iiwa14 196.0k -> 205.7k instructions a solve,
+      // Panda 284.0k -> 301.3k, the steps that the early stops had skipped.
       Jd.noalias() = Jl_all * d;
-      const double pred_d = -(g_all.dot(d) + 0.5 * Jd.squaredNorm());
+      double pred_d = -(g_all.dot(d) + 0.5 * Jd.squaredNorm());
+      if (c_used) {
+        Cd.noalias() = C * d;
+        pred_d -= 0.5 * d.dot(Cd);
+      }
       if (pred_d <= kPredictedGain * cost) {
-        stationary = true;
-        break;
+        if (!clamped || pred_d >= -kPredictedGain * cost) {
+          stationary = true;
+          break;
+        }
+        mu = std::max(mu * nu, mu_level);
+        nu *= 2.0;
+        continue;
       }
       if (!evaluate(x_try, &r_try, &J_try)) {
         mu *= nu;

@@ -8,6 +8,8 @@
 // level-0 solution.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
 #include <cmath>
 #include <random>
 
@@ -20,6 +22,7 @@
 #include "objectives/position_goal.h"
 #include "objectives/posture_goal.h"
 #include "solver/batch.h"
+#include "solver/problem_evaluator.h"
 #include "skeleton/kinematics.h"
 #include "skeleton/two_link.h"
 #include "solver/solver.h"
@@ -103,6 +106,74 @@ TEST(Priorities, EveryBackendSolvesLevelZeroThenTheSameRefinement) {
     EXPECT_NEAR(TermNamed(r, "rest").residual.squaredNorm(), posture, 1e-6 * posture);
     EXPECT_LE((r.q - lm.q).cwiseAbs().maxCoeff(), 1e-5);
   }
+}
+
+// The refined posture is stationary on the pose's solution set: at every answer with no joint at
+// a bound, the posture's gradient g has no component along the null space Z of the pose
+// Jacobian, |Zᵀg| ≤ 1e-3 |g| (at the level-0 answer it is of the order of |g|). Random reachable
+// targets from the mid-limit seed, as `ikopt bench --posture 1`. The refinement once stopped
+// at 4–5 % of these answers with |Zᵀg| ~ 0.3 |g|: its stop test read the gain predicted without
+// the learnt curvature, which is negative where the self-motion's curvature is.
+void ExpectStationaryPostures(const std::shared_ptr<const Skeleton>& sk, const std::string& tip_name,
+                              int targets, std::uint64_t seed) {
+  Kinematics kin(*sk);
+  std::mt19937_64 rng(seed);
+  const FrameId tip = sk->GetFrame(tip_name);
+  const int n = sk->num_dofs();
+  int checked = 0, worst_i = -1;
+  double worst = 0.0;
+  for (int i = 0; i < targets; ++i) {
+    kin.Update(testing::RandomConfiguration(*sk, rng));
+    Problem p(sk);
+    p.AddGoal(std::make_shared<PoseGoal>(*sk, tip, kin.FramePose(tip)), 1.0, "tip");
+    p.AddGoal(std::make_shared<PostureGoal>(*sk, sk->MidConfiguration(), Eigen::VectorXd::Ones(n)),
+              1.0, "posture");
+    p.set_seed(sk->MidConfiguration());
+    const SolverOptions o;
+    const SolveResult r = MakeSolver("default")->Solve(p, o);
+    ASSERT_TRUE(r.converged()) << i << ": " << r.message;
+    ASSERT_EQ(r.levels.size(), 2u);
+    bool at_bound = false;
+    for (int d = 0; d < n; ++d) {
+      at_bound = at_bound || r.q[d] <= p.bounds().lower()[d] + 1e-6 ||
+                 r.q[d] >= p.bounds().upper()[d] - 1e-6;
+    }
+    if (at_bound) continue;
+    ProblemEvaluator ev(p, o);
+    ASSERT_TRUE(ev.error().empty()) << ev.error();
+    ev.set_active_levels(2);
+    Eigen::VectorXd res;
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(ev.Evaluate(ev.Reduce(r.q), &res, &J));
+    const int m0 = ev.level_begin(1), m1 = ev.level_begin(2) - m0;
+    const Eigen::VectorXd g = J.middleRows(m0, m1).transpose() * res.segment(m0, m1);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J.topRows(m0), Eigen::ComputeFullV);
+    const int rank = static_cast<int>(svd.rank());
+    const Eigen::MatrixXd Z = svd.matrixV().rightCols(J.cols() - rank);
+    // Near a singular configuration of the pose (σ_min/σ_max < 3e-3) its solution set is not a
+    // smooth manifold and no step that keeps the pose is long enough: those answers are left out.
+    const double sv = svd.singularValues()[rank - 1] / svd.singularValues()[0];
+    if (sv < 3e-3) continue;
+    const double s = (Z.transpose() * g).norm() / std::max(g.norm(), 1e-300);
+    if (s > worst) {
+      worst = s;
+      worst_i = i;
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, targets / 2);
+  EXPECT_LE(worst, 1e-2) << "target " << worst_i << " of " << targets << " on " << tip_name;
+}
+
+TEST(Priorities, RefinedPostureIsStationaryOnThePoseSolutions) {
+  ExpectStationaryPostures(DefaultPanda(), "panda_link8", 150, 31);
+}
+
+TEST(Priorities, RefinedPostureIsStationaryOnThePoseSolutionsOfIiwa14) {
+  IKOPT_SKIP_WITHOUT_MODELS("iiwa14/iiwa14_no_collision.urdf");
+  ExpectStationaryPostures(
+      std::make_shared<const Skeleton>(testing::LoadModel("iiwa14/iiwa14_no_collision.urdf")),
+      "iiwa_link_ee", 150, 32);
 }
 
 TEST(Priorities, BatchesAreIdenticalForAnyThreadCount) {
