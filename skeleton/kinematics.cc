@@ -42,6 +42,10 @@ Kinematics::Kinematics(const Skeleton& skeleton)
       if (seg.axis == Eigen::Vector3d::Unit(k)) shape_[s].axis = k, shape_[s].axis_sign = 1.0;
       if (seg.axis == -Eigen::Vector3d::Unit(k)) shape_[s].axis = k, shape_[s].axis_sign = -1.0;
     }
+    if (shape_[s].axis >= 0) {
+      shape_[s].axis_a = (shape_[s].axis + 1) % 3;
+      shape_[s].axis_b = (shape_[s].axis + 2) % 3;
+    }
   }
   SetActiveFrames({});
   Update(q_);
@@ -100,7 +104,7 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
       // Rotation about a coordinate axis k of the segment frame: only the two other columns
       // of R change (R · R_k(v)), the axis column is the world axis.
       // A rotation about −e_k by v is a rotation about +e_k by −v.
-      const int k = shape.axis, a = (k + 1) % 3, b = (k + 2) % 3;
+      const int k = shape.axis, a = shape.axis_a, b = shape.axis_b;
       double c, sn;
       SinCos(v, &sn, &c);
       sn *= shape.axis_sign;

@@ -97,6 +97,7 @@ class Kinematics {
   struct SegmentShape {
     bool identity_placement = false;  // R_PJ == I
     int axis = -1;                    // motion axis is ±e_axis, else -1
+    int axis_a = -1, axis_b = -1;     // the two other axes, (axis + 1) % 3 and (axis + 2) % 3
     double axis_sign = 1.0;
   };
   std::vector<SegmentShape> shape_;

@@ -101,7 +101,9 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   if (JF_.size() < static_cast<Eigen::Index>(m) * k) JF_.resize(static_cast<Eigen::Index>(m) * k);
   for (int it = 0; it < budget.max_iterations; ++it) {
     out.iterations = it + 1;
-    if (budget.TimeUp()) {
+    // Not before the first step: the start point's evaluation has only just been made, and a
+    // clock read costs ~22 ns (a near-seed Panda solve reads it about four times in 3 µs).
+    if (it > 0 && budget.TimeUp()) {
       out.stop = LocalOutcome::Stop::kTime;
       out.x = x_;
       return;

@@ -83,12 +83,15 @@ void ProblemEvaluator::Compile() {
              "time_limit_s) or num_solutions < 1";
     return;
   }
-  // The free DOF and each DOF's column in one pass, by index into grown-only storage (a
-  // push_back per DOF was ~10 instructions each, not inlined).
+  // The free DOF and each DOF's column, by index into storage sized once (a push_back per DOF
+  // was ~10 instructions each, not inlined; growing free_ to n and shrinking it back ~80 a
+  // solve where a DOF is locked).
   q_fixed_ = problem.seed();
-  free_.resize(n);
-  column_of_.resize(n);
   int num_free = 0;
+  for (int i = 0; i < n; ++i) num_free += b.is_locked(i) ? 0 : 1;
+  free_.resize(num_free);
+  column_of_.resize(n);
+  num_free = 0;
   for (int i = 0; i < n; ++i) {
     if (b.is_locked(i)) {
       q_fixed_[i] = b.lower()[i];
@@ -99,7 +102,6 @@ void ProblemEvaluator::Compile() {
       free_[num_free++] = i;
     }
   }
-  free_.resize(num_free);
   lower_.resize(free_.size());
   upper_.resize(free_.size());
   for (size_t k = 0; k < free_.size(); ++k) {
