@@ -109,13 +109,15 @@ TEST(Priorities, EveryBackendSolvesLevelZeroThenTheSameRefinement) {
 }
 
 // The refined posture is stationary on the pose's solution set: at every answer with no joint at
-// a bound, the posture's gradient g has no component along the null space Z of the pose
-// Jacobian, |Zᵀg| ≤ 1e-3 |g| (at the level-0 answer it is of the order of |g|). Random reachable
-// targets from the mid-limit seed, as `ikopt bench --posture 1`. The refinement once stopped
-// at 4–5 % of these answers with |Zᵀg| ~ 0.3 |g|: its stop test read the gain predicted without
-// the learnt curvature, which is negative where the self-motion's curvature is.
-void ExpectStationaryPostures(const std::shared_ptr<const Skeleton>& sk, const std::string& tip_name,
-                              int targets, std::uint64_t seed) {
+// a bound, the posture's gradient g has (almost) no component along the null space Z of the
+// pose Jacobian, |Zᵀg| ≤ 1e-2 |g| (at the level-0 answer it is of the order of |g|; the stop
+// at a predicted gain of 1e-8 of the cost leaves up to ~3e-3). Random reachable targets from the
+// mid-limit seed, as `ikopt bench --posture 1`. The refinement once stopped at ~5 % of such
+// answers with |Zᵀg| up to 0.3 |g|: its stop test read the gain predicted without the learnt
+// curvature (negative where the self-motion makes the posture concave) and took a step the
+// bounds cut for a sign of stationarity.
+void ExpectStationaryPostures(const std::shared_ptr<const Skeleton>& sk,
+                              const std::string& tip_name, int targets, std::uint64_t seed) {
   Kinematics kin(*sk);
   std::mt19937_64 rng(seed);
   const FrameId tip = sk->GetFrame(tip_name);
