@@ -1140,8 +1140,8 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
       // solution set curves so that the level's cost along it is concave. And a step the bounds
       // cut is not that model's minimiser, so its predicted loss says nothing of stationarity (a
       // learnt curvature near zero along the free direction gives a step of radians, clamped,
-      // predicted to lose): the next step is damped instead (shorter steps predict less, so
-      // this ends). Measured on 150 random targets each (tests/priorities_test.cc, Stationary):
+      // predicted to lose): the next step is damped instead (shorter steps predict less; the
+      // iteration limit bounds it in any case). Measured on 150 random targets each (tests/priorities_test.cc, Stationary):
       // with the Gauss–Newton prediction and a stop on clamped steps, the posture's gradient
       // along the pose's null space was left at up to 0.33 (Panda) and 0.26 (iiwa14) of its
       // norm; with the learnt curvature alone, one iiwa14 answer at 0.06; with both, at most

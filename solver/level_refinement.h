@@ -24,7 +24,9 @@
 // A level stops when its goals are met (goal levels), when its gradient projected on the
 // null space of M is below 1e-6 of its first value, the step is negligible or its predicted
 // gain is below 1e-8 of the level's cost (stationary: "converged" for a preference level), or
-// after SolverOptions::max_refine_iterations.
+// after SolverOptions::max_refine_iterations. The prediction is the step's own model,
+// −(gᵀd + ½ dᵀ(J_lᵀJ_l + C) d) with the learnt curvature C; a step the bounds cut that is
+// predicted to lose more than that is refused and the next one damped, not taken for a stop.
 //
 // The departure from Zhao–Badler's single weighted sum is described in docs/architecture.md.
 // Thread-safety: a function of its arguments; the evaluator is the caller's (one per thread).
