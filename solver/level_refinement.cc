@@ -594,63 +594,139 @@ bool Emit(const double* delta, int nf, const double* lq, const int* rows, int q,
   return true;
 }
 
+// g = J_lᵀ(r_l + J_l δ_h) on the small path (g and δ_h of nf entries).
+void LevelGradient(const Eigen::MatrixXd& Jl, const Eigen::VectorXd& rl, const double* dh,
+                   double* g) {
+  const int nf = static_cast<int>(Jl.cols()), ml = static_cast<int>(Jl.rows());
+  double res[kSmall];
+  for (int k = 0; k < ml; ++k) {
+    double v = rl[k];
+    for (int i = 0; i < nf; ++i) v += Jl(k, i) * dh[i];
+    res[k] = v;
+  }
+  for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
+}
+
+// Pivots of the transposed LU below this fraction of the largest: the rows are taken as
+// dependent, and the rank-aware forms decide.
+constexpr double kLuPivotRatio = 1e-8;
+
+// From the transposed LU of a q × (q + 1) matrix A: its unit null vector z and the
+// minimum-norm solution x = x_p − z (zᵀx_p) of A x = −b (b(a): entry a of b).
+template <int Q, typename Entry>
+void MinimumNormOneFree(const small_dense::TransposedLU& lu, Entry b, double* z, double* x) {
+  const int q = Q > 0 ? Q : lu.q, n = q + 1;
+  double nb[kSmall];
+  for (int a = 0; a < q; ++a) nb[a] = -b(a);
+  small_dense::NullVectorN<Q>(lu, z);
+  small_dense::SolveRowsN<Q>(lu, nb, x);
+  double zx = 0.0;
+  for (int i = 0; i < n; ++i) zx += z[i] * x[i];
+  for (int i = 0; i < n; ++i) x[i] -= zx * z[i];
+}
+
+// The minimum-norm correction −Mᵀ(MMᵀ)⁻¹h of a q × (q + 1) M of full row rank (to
+// kLuPivotRatio) into out[0 … q]; false otherwise.
+template <int Q>
+bool OneFreeCorrectionN(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, double* out) {
+  small_dense::TransposedLU lu;
+  auto row = [&](int r, int i) { return M(r, i); };
+  if (!small_dense::FactorTransposedN<Q>(row, static_cast<int>(M.rows()), kLuPivotRatio, &lu)) {
+    return false;
+  }
+  double z[kSmall];
+  MinimumNormOneFree<Q>(lu, [&](int a) { return h[a]; }, z, out);
+  return true;
+}
+bool OneFreeCorrection(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, double* out) {
+  switch (M.rows()) {
+    case 5: return OneFreeCorrectionN<5>(M, h, out);
+    case 6: return OneFreeCorrectionN<6>(M, h, out);
+    case 7: return OneFreeCorrectionN<7>(M, h, out);
+    default: return OneFreeCorrectionN<0>(M, h, out);
+  }
+}
+
 // The step of RangeSpaceStep (below) when the held rows leave one free direction: q = n − 1
-// independent rows (a 7-DOF arm under a 6-D pose goal, the commonest redundant case). The null
-// space of Mq is then spanned by one unit vector z, and the level step is
-//   Δ = −(zᵀg / zᵀHz) z,   Mqᵀλ = −(H Δ + g)  (λ = −A⁻¹ Mq (HΔ + g), A = Mq Mqᵀ),
-// with no n × n factorisation (about half the arithmetic of the general form). z = P e_j / |P e_j|
-// for the column j with the largest P_jj, P = I − WᵀW the projector on the null space,
-// W = L_A⁻¹ Mq (L_A: the Cholesky factor of A, given). False (the caller takes the general form)
-// when zᵀHz ≤ 0 (H is then indefinite on the null space: the general form's retries would fail
-// too) or P_jj is below 1e-12 (Mq not of full rank to rounding).
-bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
-                          const Square& Mq, const Square& LA, const int* rows, int q, int p,
-                          const double* g, const double* dh, double mu, Step* out) {
-  const int nf = q + 1, ml = static_cast<int>(Jl.rows());
-  double Wt[kSmall][kSmall];  // Wt[i] = L_A⁻¹ (column i of Mq)
-  int jmax = 0;
-  double pmax = -1.0;
+// independent rows (a 7-DOF arm under a 6-D pose goal, the commonest redundant case). With the
+// transposed LU of Mq (small_dense::TransposedLU: no Gram matrix, no n × n factorisation), its
+// unit null vector z, and
+//   δ_h = x_p − z (zᵀx_p)  (Mq x_p = −h_q: the minimum-norm correction),
+//   g = J_lᵀ(r_l + J_l δ_h),  Δ = δ_h − (zᵀg / zᵀHz) z,  Mqᵀλ = −(H (Δ − δ_h) + g),
+// H = J_lᵀJ_l (+ C) + μI; the right-hand side of λ's system is orthogonal to z by the choice of
+// the step, so it lies in the range of Mqᵀ. The projected gradient: |zᵀg| max|z|. False (the
+// caller takes the general form) when zᵀHz ≤ 0 (H is then indefinite on the null space: the
+// general form's retries would fail too) or Mq is not of full rank to kLuPivotRatio.
+// A template on Q = q (0: q at run time; OneFreeDirectionStep below dispatches): at these
+// sizes the loops' counters and branches cost about as much as their arithmetic.
+// Measured (callgrind, ikopt bench --posture 1, 300 targets, instructions a solve), against the
+// former form (a Cholesky of Mq Mqᵀ, seven triangular solves for the projector's columns):
+// this form at run-time sizes iiwa14 203.9k -> 202.8k, Panda 298.6k -> 297.7k; as a template
+// 193.5k and 287.0k; with the corrections on the same LU (OneFreeCorrection) and the
+// constraining-row scan skipped when all p = n − 1 rows are of full rank, 190.8k and 283.6k.
+template <int Q>
+bool OneFreeDirectionStepN(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+                           const Eigen::VectorXd& rl, const Eigen::VectorXd& h,
+                           const Eigen::MatrixXd& M, const int* rows, int q_rt, int p, double mu,
+                           Step* out) {
+  const int q = Q > 0 ? Q : q_rt, nf = q + 1, ml = static_cast<int>(Jl.rows());
+  small_dense::TransposedLU lu;
+  auto row = [&](int r, int i) { return M(rows[r], i); };
+  if (!small_dense::FactorTransposedN<Q>(row, q, kLuPivotRatio, &lu)) return false;
+  double z[kSmall], dh[kSmall], g[kSmall];
+  MinimumNormOneFree<Q>(lu, [&](int a) { return h[rows[a]]; }, z, dh);
+  // res = r_l + J_l δ_h and jz = J_l z, column by column (J_l is column-major); g = J_lᵀ res.
+  double res[kSmall], jz[kSmall];
+  for (int k = 0; k < ml; ++k) {
+    res[k] = rl[k];
+    jz[k] = 0.0;
+  }
   for (int i = 0; i < nf; ++i) {
-    for (int a = 0; a < q; ++a) Wt[i][a] = Mq[a][i];
-    ForwardSolve(LA, q, Wt[i]);
-    const double pii = 1.0 - Dot(Wt[i], Wt[i], q);
-    if (pii > pmax) {
-      pmax = pii;
-      jmax = i;
+    const double* col = Jl.col(i).data();
+    for (int k = 0; k < ml; ++k) {
+      res[k] += col[k] * dh[i];
+      jz[k] += col[k] * z[i];
     }
   }
-  if (!(pmax > 1e-12)) return false;
-  double z[kSmall];
-  for (int i = 0; i < nf; ++i) z[i] = (i == jmax ? 1.0 : 0.0) - Dot(Wt[i], Wt[jmax], q);
-  const double zn = 1.0 / std::sqrt(Dot(z, z, nf));
-  for (int i = 0; i < nf; ++i) z[i] *= zn;
   // Hz = J_lᵀ(J_l z) + C z + μ z.
-  double jz[kSmall], hz[kSmall];
-  for (int k = 0; k < ml; ++k) {
-    double v = 0.0;
-    for (int i = 0; i < nf; ++i) v += Jl(k, i) * z[i];
-    jz[k] = v;
-  }
+  double hz[kSmall];
   for (int i = 0; i < nf; ++i) {
-    double v = Dot(Jl.col(i).data(), jz, ml) + mu * z[i];
+    const double* col = Jl.col(i).data();
+    g[i] = Dot(col, res, ml);
+    double v = Dot(col, jz, ml) + mu * z[i];
     if (use_c) {
       for (int j = 0; j < nf; ++j) v += C(i, j) * z[j];
     }
     hz[i] = v;
   }
-  const double zhz = Dot(z, hz, nf), zg = Dot(z, g, nf);
+  double zhz = 0.0, zg = 0.0;
+  for (int i = 0; i < nf; ++i) {
+    zhz += z[i] * hz[i];
+    zg += z[i] * g[i];
+  }
   if (!(zhz > 0.0)) return false;
   const double t = -zg / zhz;
   double delta[kSmall], rhs[kSmall], lq[kSmall];
   for (int i = 0; i < nf; ++i) {
     delta[i] = dh[i] + t * z[i];
-    rhs[i] = t * hz[i] + g[i];
+    rhs[i] = -(t * hz[i] + g[i]);
   }
-  for (int a = 0; a < q; ++a) lq[a] = -Dot(Mq[a], rhs, nf);
-  CholeskySolve(LA, q, lq);
+  small_dense::SolveColumnsN<Q>(lu, rhs, lq);
   double zmax = 0.0;
   for (int i = 0; i < nf; ++i) zmax = std::max(zmax, std::abs(z[i]));
   return Emit(delta, nf, lq, rows, q, p, std::abs(zg) * zmax, out);
+}
+
+bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+                          const Eigen::VectorXd& rl, const Eigen::VectorXd& h,
+                          const Eigen::MatrixXd& M, const int* rows, int q, int p, double mu,
+                          Step* out) {
+  switch (q) {
+    case 5: return OneFreeDirectionStepN<5>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
+    case 6: return OneFreeDirectionStepN<6>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
+    case 7: return OneFreeDirectionStepN<7>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
+    default: return OneFreeDirectionStepN<0>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
+  }
 }
 
 // The range-space step of RangeSpaceStep (below) on n ≤ kSmall variables and p ≤ kSmall held
@@ -666,27 +742,28 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
   const int nf = static_cast<int>(Jl.cols()), ml = static_cast<int>(Jl.rows());
   const int p = static_cast<int>(M.rows());
   int rows[kSmall];
+  // p = n − 1 rows of full rank (the LU refuses a zero row): all of them constrain.
+  if (p == nf - 1 && p > 0) {
+    for (int a = 0; a < p; ++a) rows[a] = a;
+    if (OneFreeDirectionStep(Jl, C, use_c, rl, h, M, rows, p, p, mu, out)) return true;
+  }
   const int q = ConstrainingRows(M, h, rows);
   if (q <= 0) return false;
   if (q > nf) return false;  // more rows than variables: the rank-revealing form decides
+  if (q == nf - 1 && q < p &&
+      OneFreeDirectionStep(Jl, C, use_c, rl, h, M, rows, q, p, mu, out)) {
+    return true;
+  }
   Square Mq, LA, L, W, LS;
   CopyRows(M, rows, q, Mq);
   bool conditioned = false;
   if (!FactorRowGram(Mq, q, nf, LA, &conditioned)) return false;
   if (q == nf && !conditioned) return false;
   // δ_h = −Mqᵀ A⁻¹ h_q;  g = J_lᵀ(r_l + J_l δ_h).
-  double hq[kSmall], dh[kSmall], g[kSmall], res[kSmall];
+  double hq[kSmall], dh[kSmall], g[kSmall];
   for (int a = 0; a < q; ++a) hq[a] = h[rows[a]];
   MinimumNorm(Mq, LA, q, nf, hq, dh);
-  for (int k = 0; k < ml; ++k) {
-    double v = rl[k];
-    for (int i = 0; i < nf; ++i) v += Jl(k, i) * dh[i];
-    res[k] = v;
-  }
-  for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
-  if (q == nf - 1 && OneFreeDirectionStep(Jl, C, use_c, Mq, LA, rows, q, p, g, dh, mu, out)) {
-    return true;
-  }
+  LevelGradient(Jl, rl, dh, g);
   if (q == nf) {
     // No freedom left (a variable at its bound took the free direction): the step is the
     // correction δ_h = −Mq⁻¹ h alone, and Mqᵀλ = −g, λ = −A⁻¹ Mq g (the null-space form's
@@ -757,9 +834,10 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool us
 
 }  // namespace small
 
-// *out = −Mᵀ(MMᵀ + εI)⁻¹ h, ε = 1e-14 max(1, max diag MMᵀ): on arms by the small kernels (a
-// Cholesky of the Gram matrix into the first n entries of *out, which is only grown; should a
-// pivot vanish in rounding, the pivoting LDLT below takes over, with *out of size n).
+// *out = −Mᵀ(MMᵀ + εI)⁻¹ h, ε = 1e-14 max(1, max diag MMᵀ): on arms by the small kernels, into
+// the first n entries of *out, which is only grown (n − 1 rows of full rank: the transposed LU,
+// without ε; otherwise a Cholesky of the Gram matrix; should a pivot vanish in rounding, the
+// pivoting LDLT below takes over, with *out of size n).
 void Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, Eigen::VectorXd* out) {
   const int q = static_cast<int>(M.rows()), n = static_cast<int>(M.cols());
   if (q <= kSmall && n <= kSmall) {
@@ -768,6 +846,7 @@ void Correction(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, Eigen::Vecto
       out->head(n).setZero();
       return;
     }
+    if (q == n - 1 && small::OneFreeCorrection(M, h, out->data())) return;
     int rows[kSmall];
     for (int a = 0; a < q; ++a) rows[a] = a;
     small::Square A, G;

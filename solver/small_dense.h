@@ -1,7 +1,9 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // Small dense kernels: Cholesky factorisation and triangular solves of symmetric positive
-// definite systems of at most kSmallDense = 16 unknowns, on row-major stack arrays.
+// definite systems of at most kSmallDense = 16 unknowns, and the LU factorisation of a
+// q × (q + 1) matrix's transpose (its null vector and its two kinds of solve), on row-major
+// stack arrays.
 //
 // Written out because Eigen, at sizes known only at run time, sends 7 × 7 factorisations,
 // products and triangular solves through its general (blocked, GEMM / TRSM) code paths, which
@@ -120,6 +122,117 @@ inline void BackSolve(const Square& L, int n, double* v) {
 inline void CholeskySolve(const Square& L, int n, double* v) {
   ForwardSolve(L, n, v);
   BackSolve(L, n, v);
+}
+
+// A q × n matrix A of full row rank with n = q + 1 (a 6-D pose on a 7-DOF arm),
+// by Gaussian elimination with partial pivoting of its transpose: P Aᵀ = L U, L (n × q) unit
+// lower trapezoidal, U (q × q) upper triangular, P the row permutation (the variables in pivot
+// order; the last is the one the elimination leaves free). No Gram matrix A Aᵀ
+// (whose condition number is the square of A's) and about a third of its arithmetic.
+//   NullVectorN:       the unit z with A z = 0  (Lᵀ P z = 0, (P z)_q = 1, scaled).
+//   SolveRowsN:        the solution of A x = b with (P x)_q = 0 (add a multiple of z for the
+//                      others);  Uᵀ w = b, L₁ᵀ (P x)₁ = w.
+//   SolveColumnsN:     Aᵀ y = c for c in the range of Aᵀ (the first q rows of L U y = P c).
+struct TransposedLU {
+  Square f;          // row s: variable perm[s]; L below the diagonal, U on and above it
+  int perm[kSmallDense];
+  double inv[kSmallDense];  // 1 / U_ss
+  int q = 0;                // A's rows (its columns: q + 1)
+};
+
+// As the Cholesky above, templates on the size (Q > 0: q fixed at compile time, the loops
+// unrolled; Q = 0: q at run time), here for q × (q + 1) matrices only.
+/// Factors Aᵀ, A given by a(r, i) = A_ri (q rows, q + 1 columns). False if a pivot is not
+/// finite or below `ratio` times the largest (A not of full row rank to that precision; the
+/// caller takes a rank-revealing form).
+template <int Q, typename RowAccess>
+inline bool FactorTransposedN(RowAccess a, int q_rt, double ratio, TransposedLU* lu) {
+  const int q = Q > 0 ? Q : q_rt, n = q + 1;
+  lu->q = q;
+  Square& T = lu->f;
+  for (int i = 0; i < n; ++i) {
+    lu->perm[i] = i;
+    for (int r = 0; r < q; ++r) T[i][r] = a(r, i);
+  }
+  double umax = 0.0, umin = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < q; ++s) {
+    int piv = s;
+    double best = std::abs(T[s][s]);
+    for (int i = s + 1; i < n; ++i) {
+      if (std::abs(T[i][s]) > best) {
+        best = std::abs(T[i][s]);
+        piv = i;
+      }
+    }
+    if (!(best > 0.0) || !std::isfinite(best)) return false;
+    if (piv != s) {
+      for (int r = 0; r < q; ++r) std::swap(T[s][r], T[piv][r]);
+      std::swap(lu->perm[s], lu->perm[piv]);
+    }
+    umax = std::max(umax, best);
+    umin = std::min(umin, best);
+    const double inv = 1.0 / T[s][s];
+    lu->inv[s] = inv;
+    for (int i = s + 1; i < n; ++i) {
+      const double l = T[i][s] * inv;
+      T[i][s] = l;
+      for (int r = s + 1; r < q; ++r) T[i][r] -= l * T[s][r];
+    }
+  }
+  return umin > ratio * umax;
+}
+
+template <int Q>
+inline void NullVectorN(const TransposedLU& lu, double* z) {
+  const Square& T = lu.f;
+  const int q = Q > 0 ? Q : lu.q;
+  double y[kSmallDense];
+  y[q] = 1.0;
+  for (int s = q - 1; s >= 0; --s) {
+    double v = 0.0;
+    for (int i = s + 1; i <= q; ++i) v -= T[i][s] * y[i];
+    y[s] = v;
+  }
+  double yy = 0.0;
+  for (int s = 0; s <= q; ++s) yy += y[s] * y[s];
+  const double scale = 1.0 / std::sqrt(yy);
+  for (int s = 0; s <= q; ++s) z[lu.perm[s]] = y[s] * scale;
+}
+
+template <int Q>
+inline void SolveRowsN(const TransposedLU& lu, const double* b, double* x) {
+  const Square& T = lu.f;
+  const int q = Q > 0 ? Q : lu.q;
+  double w[kSmallDense];
+  for (int r = 0; r < q; ++r) {
+    double v = b[r];
+    for (int c = 0; c < r; ++c) v -= T[c][r] * w[c];
+    w[r] = v * lu.inv[r];
+  }
+  for (int s = q - 1; s >= 0; --s) {
+    double v = w[s];
+    for (int i = s + 1; i < q; ++i) v -= T[i][s] * w[i];
+    w[s] = v;
+  }
+  for (int s = 0; s < q; ++s) x[lu.perm[s]] = w[s];
+  x[lu.perm[q]] = 0.0;
+}
+
+template <int Q>
+inline void SolveColumnsN(const TransposedLU& lu, const double* c, double* y) {
+  const Square& T = lu.f;
+  const int q = Q > 0 ? Q : lu.q;
+  double u[kSmallDense];
+  for (int s = 0; s < q; ++s) {
+    double v = c[lu.perm[s]];
+    for (int i = 0; i < s; ++i) v -= T[s][i] * u[i];
+    u[s] = v;
+  }
+  for (int r = q - 1; r >= 0; --r) {
+    double v = u[r];
+    for (int k = r + 1; k < q; ++k) v -= T[r][k] * y[k];
+    y[r] = v * lu.inv[r];
+  }
 }
 
 }  // namespace small_dense
