@@ -6,6 +6,18 @@
 #include <cmath>
 
 namespace ikopt {
+namespace {
+
+// True if every entry is finite: each entry times zero is ±0 when it is finite and NaN when it
+// is infinite or NaN, so their sum is finite exactly then. One vectorised reduction, where
+// Eigen's allFinite tests the entries one by one with a branch each (callgrind: ~400
+// instructions for a 13 × 7 Jacobian, a tenth of an arm's evaluation).
+template <typename Derived>
+bool AllFinite(const Eigen::DenseBase<Derived>& a) {
+  return std::isfinite((a.derived().array() * 0.0).sum());
+}
+
+}  // namespace
 
 ProblemEvaluator::ProblemEvaluator(const Problem& problem, const SolverOptions& options)
     : skeleton_(problem.skeleton_ptr()),
@@ -302,13 +314,13 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
       if (c.sqrt_w != 1.0) Jb *= c.sqrt_w;
       auto Jr = J->middleRows(c.row, c.size);
       for (int a = 0; a < k; ++a) Jr.col(a) = Jb.col(free_[a]);
-      finite = finite && Jr.allFinite();
+      finite = finite && AllFinite(Jr);
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
   if (!J) plain_levels_ = std::max(plain_levels_, active_levels_);
-  if (!r->allFinite()) return false;
-  if (J && all_free_) return J->allFinite();
+  if (!AllFinite(*r)) return false;
+  if (J && all_free_) return AllFinite(*J);
   return finite;
 }
 
