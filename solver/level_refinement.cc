@@ -21,6 +21,16 @@ constexpr int kCorrections = 3;         // second-order corrections per trial, a
 constexpr int kMaxCorrections = 8;      // … and at most
 constexpr double kPredictedGain = 1e-8;  // a step predicted to gain less is not taken
 
+// Rows [begin, begin + count) of J into *out (resized only when its shape differs): column by
+// column, both column-major (Eigen's assignment of a block of rows goes entry by entry; callgrind
+// ~300 instructions for 6 × 7, against ~100 here).
+void RowsInto(const Eigen::MatrixXd& J, int begin, int count, Eigen::MatrixXd* out) {
+  out->resize(count, J.cols());
+  for (Eigen::Index j = 0; j < J.cols(); ++j) {
+    std::copy_n(J.col(j).data() + begin, count, out->col(j).data());
+  }
+}
+
 // The held rows h(x) and M = ∂h/∂x: the soft rows of the levels above, the hard terms, the
 // linear equalities and the linear inequalities that are active (or nearly so).
 class HeldRows {
@@ -51,9 +61,13 @@ class HeldRows {
     }
     const int p = soft_rows_ + mh + static_cast<int>(active_.size());
     h_.resize(p);
-    M_.setZero(p, k);
+    if (p == soft_rows_) {
+      RowsInto(J, 0, soft_rows_, &M_);
+    } else {
+      M_.setZero(p, k);
+      M_.topRows(soft_rows_) = J.topRows(soft_rows_);
+    }
     h_.head(soft_rows_) = r.head(soft_rows_);
-    M_.topRows(soft_rows_) = J.topRows(soft_rows_);
     if (mh > 0) {
       h_.segment(soft_rows_, mh) = c_;
       M_.middleRows(soft_rows_, mh) = Jc_;
@@ -155,28 +169,94 @@ struct Step {
 // system instead of a factorisation of the null space. No learnt curvature on this path.
 constexpr int kRangeSpaceMinVariables = 24;
 
-// True if every row and every column of Jl holds at most one non-zero (NaN counts as one);
-// then diag = the squared entries by column (J_lᵀJ_l) and row_of[j] = the row of column j's
-// entry, −1 for an empty column. Column by column (the storage order), one vectorisable count
-// per column and a search only in the columns with an entry.
+// A level's Jacobian J_l whose every row and every column holds at most one non-zero (posture
+// and smoothness rows: a permuted diagonal; NaN counts as a non-zero), kept as those entries:
+// entry(j) and row(j) of column j (0 and −1 for an empty column). Its products J_l v and J_lᵀw
+// then take one multiplication per column instead of one per entry (the dense products' sums
+// of one non-zero term and zeros, so the same values but for the sign of a zero).
+// Storage is reused between calls (no allocation once it has held a matrix of that size).
+class OneEntryRows {
+ public:
+  // Reads Jl (column by column, the storage order: one vectorisable count per column and a
+  // search only in the columns with an entry); false unless it is of that form.
+  bool Detect(const Eigen::MatrixXd& Jl) {
+    rows_ = static_cast<int>(Jl.rows());
+    const int cols = static_cast<int>(Jl.cols());
+    entry_.assign(cols, 0.0);
+    row_.assign(cols, -1);
+    taken_.assign(rows_, 0);
+    ok_ = false;
+    for (int j = 0; j < cols; ++j) {
+      const double* col = Jl.data() + static_cast<Eigen::Index>(j) * rows_;
+      int count = 0;
+      for (int i = 0; i < rows_; ++i) count += col[i] != 0.0;
+      if (count == 0) continue;
+      if (count > 1) return false;
+      int i = 0;
+      while (!(col[i] != 0.0)) ++i;
+      if (taken_[i]) return false;
+      taken_[i] = 1;
+      row_[j] = i;
+      entry_[j] = col[i];
+    }
+    ok_ = true;
+    return true;
+  }
+  bool ok() const { return ok_; }
+  int cols() const { return static_cast<int>(entry_.size()); }
+  double entry(int j) const { return entry_[j]; }
+  int row(int j) const { return row_[j]; }
+  // out = J_l v (out and v of J_l's rows and columns).
+  void Times(const double* v, double* out) const {
+    std::fill(out, out + rows_, 0.0);
+    for (int j = 0; j < cols(); ++j) {
+      if (row_[j] >= 0) out[row_[j]] = entry_[j] * v[j];
+    }
+  }
+  // out = J_lᵀ w.
+  void TransposeTimes(const double* w, double* out) const {
+    for (int j = 0; j < cols(); ++j) out[j] = row_[j] >= 0 ? entry_[j] * w[row_[j]] : 0.0;
+  }
+
+ private:
+  bool ok_ = false;
+  int rows_ = 0;
+  std::vector<double> entry_;
+  std::vector<int> row_;
+  std::vector<char> taken_;
+};
+
+// *out = J_l v and J_lᵀ w, by the entries when `one` holds J_l's (one.ok()), else dense.
+void LevelTimes(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Eigen::VectorXd& v,
+                Eigen::VectorXd* out) {
+  if (one && one->ok()) {
+    out->resize(Jl.rows());
+    one->Times(v.data(), out->data());
+  } else {
+    out->noalias() = Jl * v;
+  }
+}
+void LevelTransposeTimes(const Eigen::MatrixXd& Jl, const OneEntryRows* one,
+                         const Eigen::VectorXd& w, Eigen::VectorXd* out) {
+  if (one && one->ok()) {
+    out->resize(Jl.cols());
+    one->TransposeTimes(w.data(), out->data());
+  } else {
+    out->noalias() = Jl.transpose() * w;
+  }
+}
+
+// True if Jl is of OneEntryRows's form; then diag = the squared entries by column (J_lᵀJ_l) and
+// row_of[j] = the row of column j's entry, −1 for an empty column.
 bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag,
                           std::vector<int>* row_of) {
-  const int rows = static_cast<int>(Jl.rows()), cols = static_cast<int>(Jl.cols());
-  diag->setZero(cols);
-  row_of->assign(cols, -1);
-  std::vector<char> taken(rows, 0);
-  for (int j = 0; j < cols; ++j) {
-    const double* col = Jl.data() + static_cast<Eigen::Index>(j) * rows;
-    int count = 0;
-    for (int i = 0; i < rows; ++i) count += col[i] != 0.0;
-    if (count == 0) continue;
-    if (count > 1) return false;
-    int i = 0;
-    while (!(col[i] != 0.0)) ++i;
-    if (taken[i]) return false;
-    taken[i] = 1;
-    (*row_of)[j] = i;
-    (*diag)[j] = col[i] * col[i];
+  OneEntryRows one;
+  if (!one.Detect(Jl)) return false;
+  diag->resize(one.cols());
+  row_of->resize(one.cols());
+  for (int j = 0; j < one.cols(); ++j) {
+    (*diag)[j] = one.entry(j) * one.entry(j);
+    (*row_of)[j] = one.row(j);
   }
   return true;
 }
@@ -665,39 +745,51 @@ bool OneFreeCorrection(const Eigen::MatrixXd& M, const Eigen::VectorXd& h, doubl
 // 193.5k and 287.0k; with the corrections on the same LU (OneFreeCorrection) and the
 // constraining-row scan skipped when all p = n − 1 rows are of full rank, 190.8k and 283.6k.
 template <int Q>
-bool OneFreeDirectionStepN(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
-                           const Eigen::VectorXd& rl, const Eigen::VectorXd& h,
-                           const Eigen::MatrixXd& M, const int* rows, int q_rt, int p, double mu,
-                           Step* out) {
+bool OneFreeDirectionStepN(const Eigen::MatrixXd& Jl, const OneEntryRows* one,
+                           const Eigen::MatrixXd& C, bool use_c, const Eigen::VectorXd& rl,
+                           const Eigen::VectorXd& h, const Eigen::MatrixXd& M, const int* rows,
+                           int q_rt, int p, double mu, Step* out) {
   const int q = Q > 0 ? Q : q_rt, nf = q + 1, ml = static_cast<int>(Jl.rows());
   small_dense::TransposedLU lu;
   auto row = [&](int r, int i) { return M(rows[r], i); };
   if (!small_dense::FactorTransposedN<Q>(row, q, kLuPivotRatio, &lu)) return false;
   double z[kSmall], dh[kSmall], g[kSmall];
   MinimumNormOneFree<Q>(lu, [&](int a) { return h[rows[a]]; }, z, dh);
-  // res = r_l + J_l δ_h and jz = J_l z, column by column (J_l is column-major); g = J_lᵀ res.
-  double res[kSmall], jz[kSmall];
-  for (int k = 0; k < ml; ++k) {
-    res[k] = rl[k];
-    jz[k] = 0.0;
-  }
-  for (int i = 0; i < nf; ++i) {
-    const double* col = Jl.col(i).data();
-    for (int k = 0; k < ml; ++k) {
-      res[k] += col[k] * dh[i];
-      jz[k] += col[k] * z[i];
+  // res = r_l + J_l δ_h, jz = J_l z, g = J_lᵀ res and Hz = J_lᵀ(J_l z) + μ z + C z: by the
+  // entries of a one-entry level (posture), else column by column (J_l is column-major).
+  double res[kSmall], jz[kSmall], hz[kSmall];
+  for (int k = 0; k < ml; ++k) res[k] = rl[k];
+  if (one && one->ok()) {
+    one->Times(z, jz);
+    for (int i = 0; i < nf; ++i) {
+      if (one->row(i) >= 0) res[one->row(i)] += one->entry(i) * dh[i];
+    }
+    for (int i = 0; i < nf; ++i) {
+      const int k = one->row(i);
+      g[i] = k >= 0 ? one->entry(i) * res[k] : 0.0;
+      hz[i] = (k >= 0 ? one->entry(i) * jz[k] : 0.0) + mu * z[i];
+    }
+  } else {
+    for (int k = 0; k < ml; ++k) jz[k] = 0.0;
+    for (int i = 0; i < nf; ++i) {
+      const double* col = Jl.col(i).data();
+      for (int k = 0; k < ml; ++k) {
+        res[k] += col[k] * dh[i];
+        jz[k] += col[k] * z[i];
+      }
+    }
+    for (int i = 0; i < nf; ++i) {
+      const double* col = Jl.col(i).data();
+      g[i] = Dot(col, res, ml);
+      hz[i] = Dot(col, jz, ml) + mu * z[i];
     }
   }
-  // Hz = J_lᵀ(J_l z) + C z + μ z.
-  double hz[kSmall];
-  for (int i = 0; i < nf; ++i) {
-    const double* col = Jl.col(i).data();
-    g[i] = Dot(col, res, ml);
-    double v = Dot(col, jz, ml) + mu * z[i];
-    if (use_c) {
+  if (use_c) {
+    for (int i = 0; i < nf; ++i) {
+      double v = hz[i];
       for (int j = 0; j < nf; ++j) v += C(i, j) * z[j];
+      hz[i] = v;
     }
-    hz[i] = v;
   }
   double zhz = 0.0, zg = 0.0;
   for (int i = 0; i < nf; ++i) {
@@ -717,15 +809,15 @@ bool OneFreeDirectionStepN(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, 
   return Emit(delta, nf, lq, rows, q, p, std::abs(zg) * zmax, out);
 }
 
-bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
-                          const Eigen::VectorXd& rl, const Eigen::VectorXd& h,
-                          const Eigen::MatrixXd& M, const int* rows, int q, int p, double mu,
-                          Step* out) {
+bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const OneEntryRows* one,
+                          const Eigen::MatrixXd& C, bool use_c, const Eigen::VectorXd& rl,
+                          const Eigen::VectorXd& h, const Eigen::MatrixXd& M, const int* rows,
+                          int q, int p, double mu, Step* out) {
   switch (q) {
-    case 5: return OneFreeDirectionStepN<5>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
-    case 6: return OneFreeDirectionStepN<6>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
-    case 7: return OneFreeDirectionStepN<7>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
-    default: return OneFreeDirectionStepN<0>(Jl, C, use_c, rl, h, M, rows, q, p, mu, out);
+    case 5: return OneFreeDirectionStepN<5>(Jl, one, C, use_c, rl, h, M, rows, q, p, mu, out);
+    case 6: return OneFreeDirectionStepN<6>(Jl, one, C, use_c, rl, h, M, rows, q, p, mu, out);
+    case 7: return OneFreeDirectionStepN<7>(Jl, one, C, use_c, rl, h, M, rows, q, p, mu, out);
+    default: return OneFreeDirectionStepN<0>(Jl, one, C, use_c, rl, h, M, rows, q, p, mu, out);
   }
 }
 
@@ -736,22 +828,22 @@ bool OneFreeDirectionStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, b
 // zero, so Δ and λ are the same (MΔ = 0 removes it from the step's conditions), and H + ρMᵀM
 // is positive definite for ρ large enough when ZᵀHZ is. One free direction (q = n − 1): see
 // OneFreeDirectionStep.
-bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
-                    const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
-                    double mu, Step* out) {
+bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Eigen::MatrixXd& C,
+                    bool use_c, const Eigen::VectorXd& rl, const Eigen::VectorXd& h,
+                    const Eigen::MatrixXd& M, double mu, Step* out) {
   const int nf = static_cast<int>(Jl.cols()), ml = static_cast<int>(Jl.rows());
   const int p = static_cast<int>(M.rows());
   int rows[kSmall];
   // p = n − 1 rows of full rank (the LU refuses a zero row): all of them constrain.
   if (p == nf - 1 && p > 0) {
     for (int a = 0; a < p; ++a) rows[a] = a;
-    if (OneFreeDirectionStep(Jl, C, use_c, rl, h, M, rows, p, p, mu, out)) return true;
+    if (OneFreeDirectionStep(Jl, one, C, use_c, rl, h, M, rows, p, p, mu, out)) return true;
   }
   const int q = ConstrainingRows(M, h, rows);
   if (q <= 0) return false;
   if (q > nf) return false;  // more rows than variables: the rank-revealing form decides
   if (q == nf - 1 && q < p &&
-      OneFreeDirectionStep(Jl, C, use_c, rl, h, M, rows, q, p, mu, out)) {
+      OneFreeDirectionStep(Jl, one, C, use_c, rl, h, M, rows, q, p, mu, out)) {
     return true;
   }
   Square Mq, LA, L, W, LS;
@@ -870,7 +962,8 @@ void ColumnsInto(const Eigen::MatrixXd& A, const std::vector<int>& F, Eigen::Mat
 // suit pays once; on arms a failed try costs little and is made every time).
 // Into *st, reusing its storage: the arm path's range-space step fills it without allocating,
 // the other forms assign their result.
-void LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
+void LevelStep(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Eigen::MatrixXd& C,
+               bool use_c,
                const Eigen::VectorXd& rl, const Eigen::VectorXd& h, const Eigen::MatrixXd& M,
                double mu, bool* range_space, Step* st) {
   Step& out = *st;
@@ -928,7 +1021,7 @@ void LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
     }
   }
   if (nf <= kSmall && p <= kSmall && Jl.rows() <= kSmall) {
-    if (p > 0 && small::RangeSpaceStep(Jl, C, use_c, rl, h, M, mu, st)) return;
+    if (p > 0 && small::RangeSpaceStep(Jl, one, C, use_c, rl, h, M, mu, st)) return;
     out = NullSpaceStep<kSmall>(Jl, C, use_c, rl, h, M, mu);
     return;
   }
@@ -943,13 +1036,14 @@ void LevelStep(const Eigen::MatrixXd& Jl, const Eigen::MatrixXd& C, bool use_c,
 
 // Everything a refinement works on, kept between calls (RefineLevels below binds its names).
 struct RefinementWorkspace::Scratch {
-  Eigen::VectorXd r, x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, gL_old, gL_new, y, v,
-      Cd, rl, g_all, unscaled, hard;
+  Eigen::VectorXd r, x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, JtJd, gL_old, gL_new,
+      y, v, Cd, rl, g_all, unscaled, hard;
   Eigen::MatrixXd J, J_try, Mc, M, Jl, Jl_new, Jl_all, C, C_free;
   std::vector<double> ref_norm;
   std::vector<char> ref_met;
   std::vector<int> F, keep, Fc;  // free sets
   HeldRows rows, at_try;
+  OneEntryRows one;  // J_l's entries when it has one per row and column
   Step st;
 };
 
@@ -1045,11 +1139,13 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
     // use and reused, so that a refinement on an arm allocates nothing in steady state.
     Eigen::VectorXd &x = ss.x, &r_try = ss.r_try, &x_try = ss.x_try, &xc = ss.xc, &dc = ss.dc,
                     &delta = ss.delta, &lambda_full = ss.lambda_full, &d = ss.d, &dd = ss.dd,
-                    &Jd = ss.Jd, &gL_old = ss.gL_old, &gL_new = ss.gL_new, &y = ss.y, &v = ss.v,
+                    &Jd = ss.Jd, &JtJd = ss.JtJd, &gL_old = ss.gL_old, &gL_new = ss.gL_new, &y = ss.y, &v = ss.v,
                     &Cd = ss.Cd, &rl = ss.rl, &g_all = ss.g_all;
     Eigen::MatrixXd &J_try = ss.J_try, &Mc = ss.Mc, &M = ss.M, &Jl = ss.Jl, &Jl_new = ss.Jl_new,
                     &Jl_all = ss.Jl_all;
     Step& st = ss.st;
+    OneEntryRows& one = ss.one;
+    bool one_fresh = false;  // `one` was read from J's level rows after J last changed
     x = out.x;
     bool have_multipliers = false;  // lambda_full holds this level's last step's
     // *xc = x moved by the Gauss–Newton correction of the held rows built at x, on the
@@ -1126,9 +1222,11 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         stationary = true;
         break;
       }
-      Jl_all = J.middleRows(b0, ml);
+      RowsInto(J, b0, ml, &Jl_all);
       rl = r.segment(b0, ml);
-      g_all.noalias() = Jl_all.transpose() * rl;
+      if (!one_fresh) one.Detect(Jl_all);
+      one_fresh = false;
+      LevelTransposeTimes(Jl_all, &one, rl, &g_all);
       // Free set: everything, less the variables at a bound that the step pushes out of it.
       F.resize(k);
       for (int i = 0; i < k; ++i) F[i] = i;
@@ -1153,11 +1251,12 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
           BlockInto(C, F, &ss.C_free);
           Cf = &ss.C_free;
         }
-        LevelStep(Jf, *Cf, c_used, rl, rows.h(), Mf, mu, &range_space, &st);
+        const OneEntryRows* one_f = all_free ? &one : nullptr;
+        LevelStep(Jf, one_f, *Cf, c_used, rl, rows.h(), Mf, mu, &range_space, &st);
         if (!st.ok && c_used) {  // the learnt curvature is not positive here: forget it
           C.setZero();
           c_used = false;
-          LevelStep(Jf, C, false, rl, rows.h(), Mf, mu, &range_space, &st);
+          LevelStep(Jf, one_f, C, false, rl, rows.h(), Mf, mu, &range_space, &st);
         }
         ok = st.ok;
         if (!ok) break;
@@ -1227,7 +1326,7 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
       // 1e-2 away from singular configurations of the pose. The price: callgrind
       // (ikopt bench --posture 1, 300 targets) iiwa14 196.0k -> 205.7k instructions a solve,
       // Panda 284.0k -> 301.3k, the steps that the early stops had skipped.
-      Jd.noalias() = Jl_all * d;
+      LevelTimes(Jl_all, &one, d, &Jd);
       double pred_d = -(g_all.dot(d) + 0.5 * Jd.squaredNorm());
       if (c_used) {
         Cd.noalias() = C * d;
@@ -1265,7 +1364,7 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
       }
       const double cost_try = 0.5 * r_try.segment(b0, ml).squaredNorm();
       dd = x_try - x;
-      Jd.noalias() = Jl_all * dd;
+      LevelTimes(Jl_all, &one, dd, &Jd);
       const double pred = -(g_all.dot(dd) + 0.5 * Jd.squaredNorm());
       if (is_held && r_try.allFinite() && cost_try < cost) {
         const double rho = pred > 0.0 ? (cost - cost_try) / pred : 0.0;
@@ -1288,14 +1387,18 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         }
         if (have_lambda && k < kRangeSpaceMinVariables &&
             static_cast<int>(rows.h().size()) == p_old) {
-          Jl_new = J.middleRows(b0, ml);
-          gL_new.noalias() = Jl_new.transpose() * r.segment(b0, ml);
+          RowsInto(J, b0, ml, &Jl_new);
+          one.Detect(Jl_new);  // J_l at the new point: the next iteration's
+          one_fresh = true;
+          rl = r.segment(b0, ml);
+          LevelTransposeTimes(Jl_new, &one, rl, &gL_new);
           if (p_old > 0) gL_new.noalias() += rows.M().transpose() * lambda_full;
           y = gL_new - gL_old;
-          Jd.noalias() = Jl_new * dd;
+          LevelTimes(Jl_new, &one, dd, &Jd);
+          LevelTransposeTimes(Jl_new, &one, Jd, &JtJd);
           Cd.noalias() = C * dd;
           v = y;
-          v.noalias() -= Jl_new.transpose() * Jd;
+          v -= JtJd;
           v -= Cd;
           const double vs = v.dot(dd);
           if (std::abs(vs) > 1e-8 * v.norm() * dd.norm() && std::isfinite(vs)) {
