@@ -173,7 +173,10 @@ constexpr int kRangeSpaceMinVariables = 24;
 // and smoothness rows: a permuted diagonal; NaN counts as a non-zero), kept as those entries:
 // entry(j) and row(j) of column j (0 and −1 for an empty column). Its products J_l v and J_lᵀw
 // then take one multiplication per column instead of one per entry (the dense products' sums
-// of one non-zero term and zeros, so the same values but for the sign of a zero).
+// of one non-zero term and zeros, so the same values but for the sign of a zero). Found by a
+// scan of J_l (Detect: the big problems' diagonal form) or read at the places the evaluator
+// knows from the terms (FromColumns: the refinement's products on every level, callgrind
+// ~40 instructions against Detect's ~800 on a 7 × 7 level).
 // Storage is reused between calls (no allocation once it has held a matrix of that size).
 class OneEntryRows {
  public:
@@ -182,24 +185,51 @@ class OneEntryRows {
   bool Detect(const Eigen::MatrixXd& Jl) {
     rows_ = static_cast<int>(Jl.rows());
     const int cols = static_cast<int>(Jl.cols());
-    entry_.assign(cols, 0.0);
-    row_.assign(cols, -1);
-    taken_.assign(rows_, 0);
+    if (static_cast<int>(entry_.size()) != cols) {
+      entry_.resize(cols);
+      row_.resize(cols);
+    }
+    if (static_cast<int>(taken_.size()) != rows_) taken_.resize(rows_);
+    std::fill(taken_.begin(), taken_.end(), 0);
     ok_ = false;
-    for (int j = 0; j < cols; ++j) {
-      const double* col = Jl.data() + static_cast<Eigen::Index>(j) * rows_;
-      int count = 0;
-      for (int i = 0; i < rows_; ++i) count += col[i] != 0.0;
-      if (count == 0) continue;
+    const double* col = Jl.data();
+    for (int j = 0; j < cols; ++j, col += rows_) {
+      int count = 0, at = -1;
+      for (int i = 0; i < rows_; ++i) {
+        const bool nz = col[i] != 0.0;
+        count += nz;
+        at = nz ? i : at;
+      }
       if (count > 1) return false;
-      int i = 0;
-      while (!(col[i] != 0.0)) ++i;
-      if (taken_[i]) return false;
-      taken_[i] = 1;
-      row_[j] = i;
-      entry_[j] = col[i];
+      row_[j] = at;
+      entry_[j] = 0.0;
+      if (count == 0) continue;
+      if (taken_[at]) return false;
+      taken_[at] = 1;
+      entry_[j] = col[at];
     }
     ok_ = true;
+    return true;
+  }
+  // From the level's declared form (ProblemEvaluator::level_row_columns: the column of each row,
+  // −1 for none), the entries read from Jl at those places; false if `column_of_row` is empty.
+  bool FromColumns(const Eigen::MatrixXd& Jl, const std::vector<int>& column_of_row) {
+    rows_ = static_cast<int>(Jl.rows());
+    const int cols = static_cast<int>(Jl.cols());
+    ok_ = !column_of_row.empty() && static_cast<int>(column_of_row.size()) == rows_;
+    if (!ok_) return false;
+    if (static_cast<int>(entry_.size()) != cols) {
+      entry_.resize(cols);
+      row_.resize(cols);
+    }
+    std::fill(row_.begin(), row_.end(), -1);
+    std::fill(entry_.begin(), entry_.end(), 0.0);
+    for (int i = 0; i < rows_; ++i) {
+      const int j = column_of_row[i];
+      if (j < 0) continue;
+      row_[j] = i;
+      entry_[j] = Jl(i, j);
+    }
     return true;
   }
   bool ok() const { return ok_; }
@@ -1224,7 +1254,7 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
       }
       RowsInto(J, b0, ml, &Jl_all);
       rl = r.segment(b0, ml);
-      if (!one_fresh) one.Detect(Jl_all);
+      if (!one_fresh) one.FromColumns(Jl_all, ev.level_row_columns(l));
       one_fresh = false;
       LevelTransposeTimes(Jl_all, &one, rl, &g_all);
       // Free set: everything, less the variables at a bound that the step pushes out of it.
@@ -1388,7 +1418,7 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         if (have_lambda && k < kRangeSpaceMinVariables &&
             static_cast<int>(rows.h().size()) == p_old) {
           RowsInto(J, b0, ml, &Jl_new);
-          one.Detect(Jl_new);  // J_l at the new point: the next iteration's
+          one.FromColumns(Jl_new, ev.level_row_columns(l));  // the next iteration's J_l
           one_fresh = true;
           rl = r.segment(b0, ml);
           LevelTransposeTimes(Jl_new, &one, rl, &gL_new);

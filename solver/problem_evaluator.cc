@@ -188,6 +188,30 @@ void ProblemEvaluator::Compile() {
   }
   level_begin_[L] = m_;
   active_levels_ = L;
+  // Each level's one-entry form (level_row_columns), from the terms' row DOFs.
+  level_columns_.resize(L);
+  dof_taken_.assign(n, 0);
+  for (int l = 0; l < L; ++l) level_columns_[l].clear();
+  for (size_t a = 0, b = 0; a < soft_.size(); a = b) {
+    const int l = soft_[a].level;
+    bool one = true;
+    for (b = a; b < soft_.size() && soft_[b].level == l; ++b) one = one && soft_[b].row_dofs >= 0;
+    if (!one) continue;
+    std::vector<int>& cols = level_columns_[l];
+    for (size_t c = a; c < b && one; ++c) {
+      const int* d = row_dof_.data() + soft_[c].row_dofs;
+      for (int i = 0; i < soft_[c].size && one; ++i) {
+        one = !dof_taken_[d[i]];
+        dof_taken_[d[i]] = 1;
+        cols.push_back(column_of_[d[i]]);
+      }
+    }
+    for (size_t c = a; c < b; ++c) {  // clear the marks for the next level
+      const int* d = row_dof_.data() + soft_[c].row_dofs;
+      for (int i = 0; i < soft_[c].size; ++i) dof_taken_[d[i]] = 0;
+    }
+    if (!one) cols.clear();
+  }
   r_plain_.resize(m_);
   for (const Term& t : terms) {
     if (!t.hard) continue;

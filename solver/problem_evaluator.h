@@ -78,6 +78,12 @@ class ProblemEvaluator {
   int level_begin(int l) const { return level_begin_[l]; }
   /// True if level l holds a goal term (not only preferences) with a non-zero weight.
   bool level_has_goals(int l) const { return level_goals_[l]; }
+  /// Level l's sparsity when each of its terms declares one entry per row
+  /// (Objective::AppendRowDofs: posture, smoothness) and no two rows share a DOF: the free
+  /// column of each of its rows (row level_begin(l) + i at [i]; −1 for a locked DOF, whose row
+  /// is zero), so that ∂r_l/∂x has at most one non-zero per row and per column. Empty when the
+  /// level is not of that form.
+  const std::vector<int>& level_row_columns(int l) const { return level_columns_[l]; }
   /// Evaluate only the levels < a (1 ≤ a ≤ L).
   void set_active_levels(int a) { active_levels_ = a; }
   int active_levels() const { return active_levels_; }
@@ -177,6 +183,8 @@ class ProblemEvaluator {
   int active_levels_ = 1;
   Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked (zero where unwritten)
   std::vector<int> row_dof_;    // d_i of the soft terms with AppendRowDofs, term after term
+  std::vector<std::vector<int>> level_columns_;  // level_row_columns(l)
+  std::vector<char> dof_taken_;                  // scratch of Compile
   std::vector<int> column_of_;  // free column of each DOF, −1 if locked
   int evaluations_ = 0;
   // The unweighted residual of the soft terms of levels < plain_levels_ at θ = kin_.q(), rows

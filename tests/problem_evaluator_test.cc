@@ -164,5 +164,44 @@ TEST_F(EvaluatorTest, SolveAtTheGoalReportsAsAFreshEvaluator) {
   }
 }
 
+// The declared one-entry form of a level (level_row_columns) is where the evaluated Jacobian has
+// its non-zeros: the posture level (a locked finger: its row has no column) at every θ; the
+// pose level has none; two posture terms on one DOF in a level are not of that form.
+TEST_F(EvaluatorTest, LevelRowColumnsAreTheOnlyNonZerosOfTheLevelJacobian) {
+  std::mt19937_64 rng(17);
+  const Problem p = MakeProblem(Random(rng));
+  ProblemEvaluator ev(p, options_);
+  ASSERT_TRUE(ev.error().empty()) << ev.error();
+  ASSERT_EQ(ev.num_levels(), 2);
+  EXPECT_TRUE(ev.level_row_columns(0).empty());  // the pose goal: dense rows
+  const std::vector<int>& cols = ev.level_row_columns(1);
+  const int b1 = ev.level_begin(1), m1 = ev.level_begin(2) - b1;
+  ASSERT_EQ(static_cast<int>(cols.size()), m1);
+  int locked_rows = 0;
+  for (int i = 0; i < m1; ++i) locked_rows += cols[i] < 0;
+  EXPECT_EQ(locked_rows, 1) << "the locked finger's posture row";
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(ev.Evaluate(ev.Reduce(Random(rng)), &r, &J));
+    for (int i = 0; i < m1; ++i) {
+      for (int j = 0; j < J.cols(); ++j) {
+        if (j == cols[i]) {
+          EXPECT_NE(J(b1 + i, j), 0.0) << "row " << i;
+        } else {
+          EXPECT_EQ(J(b1 + i, j), 0.0) << "row " << i << ", column " << j;
+        }
+      }
+    }
+  }
+  Problem twice = MakeProblem(Random(rng));
+  twice.AddGoal(std::make_shared<PostureGoal>(*sk_, sk_->MidConfiguration(),
+                                              Eigen::VectorXd::Ones(sk_->num_dofs())),
+                1e-3, "posture again");
+  ProblemEvaluator ev2(twice, options_);
+  ASSERT_TRUE(ev2.error().empty()) << ev2.error();
+  EXPECT_TRUE(ev2.level_row_columns(ev2.num_levels() - 1).empty());
+}
+
 }  // namespace
 }  // namespace ikopt
