@@ -1248,7 +1248,9 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
     bool stationary = false;
     int it = 0;
     for (; it < opt.max_refine_iterations; ++it) {
-      if (budget.TimeUp()) {
+      // Not before the first step (as in the LM's loop): it follows the attempt at once, its
+      // cost is bounded (one step and its corrections), and a clock read costs ~22 ns.
+      if (it > 0 && budget.TimeUp()) {
         out.time_up = true;
         break;
       }
@@ -1449,8 +1451,11 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
           v -= Cd;
           const double vs = v.dot(dd);
           if (std::abs(vs) > 1e-8 * v.norm() * dd.norm() && std::isfinite(vs)) {
-            for (int j = 0; j < k; ++j) {  // C += v vᵀ / vs, without a temporary
-              for (int i = 0; i < k; ++i) C(i, j) += (v[i] * v[j]) / vs;
+            // C += v vᵀ / vs, without a temporary; one division, not k² (~5 cycles each), and
+            // (v_i v_j) · (1 / vs) keeps C symmetric to the bit.
+            const double inv_vs = 1.0 / vs;
+            for (int j = 0; j < k; ++j) {
+              for (int i = 0; i < k; ++i) C(i, j) += (v[i] * v[j]) * inv_vs;
             }
             c_used = true;
           }
