@@ -188,11 +188,12 @@ void ProblemEvaluator::Compile() {
   }
   level_begin_[L] = m_;
   active_levels_ = L;
-  // Each level's one-entry form (level_row_columns), from the terms' row DOFs.
+  // Each level's one-entry form (level_row_columns), from the terms' row DOFs; read by the
+  // refinement of levels ≥ 1 only, so not worked out for a problem of one level.
   level_columns_.resize(L);
-  dof_taken_.assign(n, 0);
   for (int l = 0; l < L; ++l) level_columns_[l].clear();
-  for (size_t a = 0, b = 0; a < soft_.size(); a = b) {
+  if (L > 1) dof_taken_.assign(n, 0);
+  for (size_t a = 0, b = 0; L > 1 && a < soft_.size(); a = b) {
     const int l = soft_[a].level;
     bool one = true;
     for (b = a; b < soft_.size() && soft_[b].level == l; ++b) one = one && soft_[b].row_dofs >= 0;

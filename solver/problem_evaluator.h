@@ -82,7 +82,7 @@ class ProblemEvaluator {
   /// (Objective::AppendRowDofs: posture, smoothness) and no two rows share a DOF: the free
   /// column of each of its rows (row level_begin(l) + i at [i]; −1 for a locked DOF, whose row
   /// is zero), so that ∂r_l/∂x has at most one non-zero per row and per column. Empty when the
-  /// level is not of that form.
+  /// level is not of that form, and for the one level of a problem without priorities.
   const std::vector<int>& level_row_columns(int l) const { return level_columns_[l]; }
   /// Evaluate only the levels < a (1 ≤ a ≤ L).
   void set_active_levels(int a) { active_levels_ = a; }
