@@ -369,7 +369,7 @@ bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
     Jc->resize(m_hard_, free_.size());
     for (size_t k = 0; k < free_.size(); ++k) Jc->col(k) = Jf.col(free_[k]);
   }
-  return c->allFinite() && (!Jc || Jc->allFinite());
+  return AllFinite(*c) && (!Jc || AllFinite(*Jc));
 }
 
 bool ProblemEvaluator::Within(const Compiled& c,
