@@ -277,16 +277,21 @@ void LevelTransposeTimes(const Eigen::MatrixXd& Jl, const OneEntryRows* one,
 }
 
 // True if Jl is of OneEntryRows's form; then diag = the squared entries by column (J_lᵀJ_l) and
-// row_of[j] = the row of column j's entry, −1 for an empty column.
-bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, Eigen::VectorXd* diag,
-                          std::vector<int>* row_of) {
-  OneEntryRows one;
-  if (!one.Detect(Jl)) return false;
-  diag->resize(one.cols());
-  row_of->resize(one.cols());
-  for (int j = 0; j < one.cols(); ++j) {
-    (*diag)[j] = one.entry(j) * one.entry(j);
-    (*row_of)[j] = one.row(j);
+// row_of[j] = the row of column j's entry, −1 for an empty column. From `known` when it holds
+// Jl's entries (known->ok()), else by a scan of Jl.
+bool DiagonalNormalMatrix(const Eigen::MatrixXd& Jl, const OneEntryRows* known,
+                          Eigen::VectorXd* diag, std::vector<int>* row_of) {
+  OneEntryRows scanned;
+  const OneEntryRows* one = known;
+  if (!(known && known->ok())) {
+    if (!scanned.Detect(Jl)) return false;
+    one = &scanned;
+  }
+  diag->resize(one->cols());
+  row_of->resize(one->cols());
+  for (int j = 0; j < one->cols(); ++j) {
+    (*diag)[j] = one->entry(j) * one->entry(j);
+    (*row_of)[j] = one->row(j);
   }
   return true;
 }
@@ -704,15 +709,24 @@ bool Emit(const double* delta, int nf, const double* lq, const int* rows, int q,
   return true;
 }
 
-// g = J_lᵀ(r_l + J_l δ_h) on the small path (g and δ_h of nf entries).
-void LevelGradient(const Eigen::MatrixXd& Jl, const Eigen::VectorXd& rl, const double* dh,
-                   double* g) {
+// g = J_lᵀ(r_l + J_l δ_h) on the small path (g and δ_h of nf entries): by the entries of a
+// one-entry level (`one`, posture), else column by column (J_l is column-major; each entry of
+// r_l + J_l δ_h summed in column order, as a row-by-row loop would).
+void LevelGradient(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Eigen::VectorXd& rl,
+                   const double* dh, double* g) {
   const int nf = static_cast<int>(Jl.cols()), ml = static_cast<int>(Jl.rows());
   double res[kSmall];
-  for (int k = 0; k < ml; ++k) {
-    double v = rl[k];
-    for (int i = 0; i < nf; ++i) v += Jl(k, i) * dh[i];
-    res[k] = v;
+  for (int k = 0; k < ml; ++k) res[k] = rl[k];
+  if (one && one->ok()) {
+    for (int i = 0; i < nf; ++i) {
+      if (one->row(i) >= 0) res[one->row(i)] += one->entry(i) * dh[i];
+    }
+    for (int i = 0; i < nf; ++i) g[i] = one->row(i) >= 0 ? one->entry(i) * res[one->row(i)] : 0.0;
+    return;
+  }
+  for (int i = 0; i < nf; ++i) {
+    const double* col = Jl.col(i).data();
+    for (int k = 0; k < ml; ++k) res[k] += col[k] * dh[i];
   }
   for (int i = 0; i < nf; ++i) g[i] = Dot(Jl.col(i).data(), res, ml);
 }
@@ -785,34 +799,22 @@ bool OneFreeDirectionStepN(const Eigen::MatrixXd& Jl, const OneEntryRows* one,
   if (!small_dense::FactorTransposedN<Q>(row, q, kLuPivotRatio, &lu)) return false;
   double z[kSmall], dh[kSmall], g[kSmall];
   MinimumNormOneFree<Q>(lu, [&](int a) { return h[rows[a]]; }, z, dh);
-  // res = r_l + J_l δ_h, jz = J_l z, g = J_lᵀ res and Hz = J_lᵀ(J_l z) + μ z + C z: by the
-  // entries of a one-entry level (posture), else column by column (J_l is column-major).
-  double res[kSmall], jz[kSmall], hz[kSmall];
-  for (int k = 0; k < ml; ++k) res[k] = rl[k];
+  LevelGradient(Jl, one, rl, dh, g);
+  // Hz = J_lᵀ(J_l z) + μ z + C z, J_l as in LevelGradient.
+  double jz[kSmall], hz[kSmall];
   if (one && one->ok()) {
     one->Times(z, jz);
     for (int i = 0; i < nf; ++i) {
-      if (one->row(i) >= 0) res[one->row(i)] += one->entry(i) * dh[i];
-    }
-    for (int i = 0; i < nf; ++i) {
       const int k = one->row(i);
-      g[i] = k >= 0 ? one->entry(i) * res[k] : 0.0;
       hz[i] = (k >= 0 ? one->entry(i) * jz[k] : 0.0) + mu * z[i];
     }
   } else {
     for (int k = 0; k < ml; ++k) jz[k] = 0.0;
     for (int i = 0; i < nf; ++i) {
       const double* col = Jl.col(i).data();
-      for (int k = 0; k < ml; ++k) {
-        res[k] += col[k] * dh[i];
-        jz[k] += col[k] * z[i];
-      }
+      for (int k = 0; k < ml; ++k) jz[k] += col[k] * z[i];
     }
-    for (int i = 0; i < nf; ++i) {
-      const double* col = Jl.col(i).data();
-      g[i] = Dot(col, res, ml);
-      hz[i] = Dot(col, jz, ml) + mu * z[i];
-    }
+    for (int i = 0; i < nf; ++i) hz[i] = Dot(Jl.col(i).data(), jz, ml) + mu * z[i];
   }
   if (use_c) {
     for (int i = 0; i < nf; ++i) {
@@ -885,7 +887,7 @@ bool RangeSpaceStep(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Ei
   double hq[kSmall], dh[kSmall], g[kSmall];
   for (int a = 0; a < q; ++a) hq[a] = h[rows[a]];
   MinimumNorm(Mq, LA, q, nf, hq, dh);
-  LevelGradient(Jl, rl, dh, g);
+  LevelGradient(Jl, one, rl, dh, g);
   if (q == nf) {
     // No freedom left (a variable at its bound took the free direction): the step is the
     // correction δ_h = −Mq⁻¹ h alone, and Mqᵀλ = −g, λ = −A⁻¹ Mq g (the null-space form's
@@ -1001,7 +1003,7 @@ void LevelStep(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Eigen::
   const int p = static_cast<int>(M.rows());
   Eigen::VectorXd d;
   std::vector<int> row_of;
-  if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, &d, &row_of)) {
+  if (!use_c && nf >= kRangeSpaceMinVariables && DiagonalNormalMatrix(Jl, one, &d, &row_of)) {
     const Eigen::VectorXd hinv = (d.array() + mu).inverse().matrix();
     // G = M Mᵀ and S = M H⁻¹ Mᵀ, lower triangles (the LDLTs read only them).
     Eigen::MatrixXd G, S;
@@ -1068,7 +1070,7 @@ void LevelStep(const Eigen::MatrixXd& Jl, const OneEntryRows* one, const Eigen::
 struct RefinementWorkspace::Scratch {
   Eigen::VectorXd r, x, r_try, x_try, xc, dc, delta, lambda_full, d, dd, Jd, JtJd, gL_old, gL_new,
       y, v, Cd, rl, g_all, unscaled, hard, drift, x_lin;
-  Eigen::MatrixXd J, J_try, Mc, M, Jl, Jl_new, Jl_all, C, C_free;
+  Eigen::MatrixXd J, J_try, Mc, M, Jl, Jl_all, C, C_free;
   std::vector<double> ref_norm;
   std::vector<char> ref_met;
   std::vector<int> F, keep, Fc;  // free sets
@@ -1171,11 +1173,9 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
                     &delta = ss.delta, &lambda_full = ss.lambda_full, &d = ss.d, &dd = ss.dd,
                     &Jd = ss.Jd, &JtJd = ss.JtJd, &gL_old = ss.gL_old, &gL_new = ss.gL_new, &y = ss.y, &v = ss.v,
                     &Cd = ss.Cd, &rl = ss.rl, &g_all = ss.g_all;
-    Eigen::MatrixXd &J_try = ss.J_try, &Mc = ss.Mc, &M = ss.M, &Jl = ss.Jl, &Jl_new = ss.Jl_new,
-                    &Jl_all = ss.Jl_all;
+    Eigen::MatrixXd &J_try = ss.J_try, &Mc = ss.Mc, &M = ss.M, &Jl = ss.Jl, &Jl_all = ss.Jl_all;
     Step& st = ss.st;
     OneEntryRows& one = ss.one;
-    bool one_fresh = false;  // `one` was read from J's level rows after J last changed
     x = out.x;
     bool have_multipliers = false;  // lambda_full holds this level's last step's
     // *xc = x moved by the Gauss–Newton correction of the held rows built at x, on the
@@ -1231,6 +1231,15 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
       return ev.LevelGoalsMet(unscaled, l);
     };
     apply_scale(&r, &J);
+    // The level's rows at x (J_l, r_l, its one-entry form, g = J_lᵀ r_l): read here and again
+    // only where x moves (an accepted step), not in every iteration.
+    auto level_rows_at_x = [&]() {
+      RowsInto(J, b0, ml, &Jl_all);
+      rl = r.segment(b0, ml);
+      one.FromColumns(Jl_all, ev.level_row_columns(l));
+      LevelTransposeTimes(Jl_all, &one, rl, &g_all);
+    };
+    level_rows_at_x();
     double cost = 0.5 * r.segment(b0, ml).squaredNorm();
     double mu = -1.0, nu = 2.0, pg_first = -1.0, mu_level = 0.0;
     // Curvature the Gauss–Newton matrix J_lᵀJ_l misses (the held rows' curvature times their
@@ -1258,11 +1267,6 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         stationary = true;
         break;
       }
-      RowsInto(J, b0, ml, &Jl_all);
-      rl = r.segment(b0, ml);
-      if (!one_fresh) one.FromColumns(Jl_all, ev.level_row_columns(l));
-      one_fresh = false;
-      LevelTransposeTimes(Jl_all, &one, rl, &g_all);
       // Free set: everything, less the variables at a bound that the step pushes out of it.
       F.resize(k);
       for (int i = 0; i < k; ++i) F[i] = i;
@@ -1434,17 +1438,14 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
           out.numerical = true;
           break;
         }
+        level_rows_at_x();
         if (have_lambda && k < kRangeSpaceMinVariables &&
             static_cast<int>(rows.h().size()) == p_old) {
-          RowsInto(J, b0, ml, &Jl_new);
-          one.FromColumns(Jl_new, ev.level_row_columns(l));  // the next iteration's J_l
-          one_fresh = true;
-          rl = r.segment(b0, ml);
-          LevelTransposeTimes(Jl_new, &one, rl, &gL_new);
+          gL_new = g_all;  // J_lᵀ r_l at the new x
           if (p_old > 0) gL_new.noalias() += rows.M().transpose() * lambda_full;
           y = gL_new - gL_old;
-          LevelTimes(Jl_new, &one, dd, &Jd);
-          LevelTransposeTimes(Jl_new, &one, Jd, &JtJd);
+          LevelTimes(Jl_all, &one, dd, &Jd);
+          LevelTransposeTimes(Jl_all, &one, Jd, &JtJd);
           Cd.noalias() = C * dd;
           v = y;
           v -= JtJd;
