@@ -333,13 +333,26 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
         finite = finite && std::isfinite(v);
       }
     } else {
+      // The term's rows of J_full_ cleared, evaluated, and their free columns moved into J.
+      // Plain loops over the contiguous column pieces: Eigen's assignment and reduction on the
+      // strided blocks cost ~650 instructions per Panda evaluation, these ~200 (callgrind).
+      const Eigen::Index ld_full = J_full_.rows(), ld = J->rows();
+      double* full = J_full_.data() + c.row;
+      for (Eigen::Index j = 0; j < J_full_.cols(); ++j) std::fill_n(full + j * ld_full, c.size, 0.0);
       Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
-      Jb.setZero();
       c.term->objective->Evaluate(kin_, rs, &Jb);
-      if (c.sqrt_w != 1.0) Jb *= c.sqrt_w;
-      auto Jr = J->middleRows(c.row, c.size);
-      for (int a = 0; a < k; ++a) Jr.col(a) = Jb.col(free_[a]);
-      finite = finite && AllFinite(Jr);
+      const double w = c.sqrt_w;
+      double zero = 0.0;  // stays 0 unless an entry is not finite (NaN · 0 = ∞ · 0 = NaN)
+      double* out = J->data() + c.row;
+      for (int a = 0; a < k; ++a) {
+        const double* from = full + free_[a] * ld_full;
+        double* to = out + a * ld;
+        for (int i = 0; i < c.size; ++i) {
+          to[i] = w * from[i];
+          zero += to[i] * 0.0;
+        }
+      }
+      finite = finite && zero == 0.0;
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
