@@ -49,6 +49,18 @@ find_package(Qhull REQUIRED)
 # io/collision_loader.cc: SRDF files (TinyXML, which urdfdom already uses).
 find_path(IKOPT_TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
 find_library(IKOPT_TINYXML_LIBRARY tinyxml REQUIRED)
+# skeleton/sin_cos.cc: the joint angles' sines and cosines, two at a time (SLEEF, libsleef-dev).
+# Optional: without it (or with IKOPT_USE_SLEEF=OFF) the kinematics call the C library's sincos.
+option(IKOPT_USE_SLEEF "Vectorised sincos in the forward kinematics (SLEEF), when found" ON)
+set(IKOPT_WITH_SLEEF OFF)
+if(IKOPT_USE_SLEEF)
+  find_path(IKOPT_SLEEF_INCLUDE_DIR sleef.h)
+  find_library(IKOPT_SLEEF_LIBRARY sleef)
+  if(IKOPT_SLEEF_INCLUDE_DIR AND IKOPT_SLEEF_LIBRARY)
+    set(IKOPT_WITH_SLEEF ON)
+  endif()
+endif()
+message(STATUS "ikopt: SLEEF sincos in the kinematics: ${IKOPT_WITH_SLEEF}")
 
 set(IKOPT_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -87,6 +99,11 @@ target_link_libraries(ikopt PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres NLopt::nlopt urdfdom::urdfdom_model console_bridge::console_bridge
   nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r ${IKOPT_TINYXML_LIBRARY})
 target_include_directories(ikopt SYSTEM PRIVATE ${IKOPT_TINYXML_INCLUDE_DIR})
+if(IKOPT_WITH_SLEEF)
+  target_link_libraries(ikopt PRIVATE ${IKOPT_SLEEF_LIBRARY})
+  target_include_directories(ikopt SYSTEM PRIVATE ${IKOPT_SLEEF_INCLUDE_DIR})
+  set_source_files_properties(skeleton/sin_cos.cc PROPERTIES COMPILE_DEFINITIONS IKOPT_HAVE_SLEEF=1)
+endif()
 target_compile_options(ikopt PRIVATE ${IKOPT_WARNINGS})
 set_target_properties(ikopt PROPERTIES EXPORT_NAME ikopt)
 if(IKOPT_SANITIZE)

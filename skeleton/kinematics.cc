@@ -4,26 +4,20 @@
 #include <cassert>
 #include <cmath>
 
+#include "skeleton/sin_cos.h"
+
 namespace ikopt {
 namespace {
 
-// Rotation by angle about a unit axis (Rodrigues); coordinate axes take the fast path in Update.
-inline Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& a, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
+// Rotation by an angle of cosine c and sine s about a unit axis (Rodrigues); coordinate axes
+// take the fast path in Update.
+inline Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& a, double c, double s) {
+  const double t = 1.0 - c;
   Eigen::Matrix3d R;
   R << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
       t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
       t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
   return R;
-}
-
-inline void SinCos(double x, double* s, double* c) {
-#if defined(__GLIBC__)
-  ::sincos(x, s, c);  // one call for both (glibc)
-#else
-  *s = std::sin(x);
-  *c = std::cos(x);
-#endif
 }
 
 }  // namespace
@@ -56,6 +50,7 @@ void Kinematics::SetActiveFrames(const std::vector<FrameId>& frames) {
   active_.clear();
   if (frames.empty()) {
     for (int s = 0; s < n; ++s) active_.push_back(s);
+    FindRotating();
     return;
   }
   std::vector<char>& need = need_;
@@ -68,6 +63,18 @@ void Kinematics::SetActiveFrames(const std::vector<FrameId>& frames) {
   for (int s = 0; s < n; ++s) {
     if (need[s]) active_.push_back(s);
   }
+  FindRotating();
+}
+
+void Kinematics::FindRotating() {
+  rotating_.clear();
+  for (const int s : active_) {
+    const Segment& seg = skeleton_->segment(s);
+    if (seg.dof >= 0 && seg.motion == Segment::Motion::kRotation) rotating_.push_back(s);
+  }
+  angle_.resize(rotating_.size());
+  sin_.resize(rotating_.size());
+  cos_.resize(rotating_.size());
 }
 
 void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -75,6 +82,13 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   q_ = q;
   mass_sums_valid_ = false;
   const std::vector<Segment>& segs = skeleton_->segments();
+  const int num_rotating = static_cast<int>(rotating_.size());
+  for (int j = 0; j < num_rotating; ++j) {
+    const Segment& seg = segs[rotating_[j]];
+    angle_[j] = seg.multiplier * q_[seg.dof] + seg.offset;
+  }
+  SinCosMany(angle_.data(), sin_.data(), cos_.data(), num_rotating);
+  int j = 0;  // the next rotating segment's angle
   for (const int s : active_) {
     const Segment& seg = segs[s];
     const SegmentShape shape = shape_[s];
@@ -94,19 +108,20 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
       p += p_WS_[seg.parent];
     }
     if (seg.dof < 0) continue;
-    const double v = seg.multiplier * q_[seg.dof] + seg.offset;
     if (seg.motion == Segment::Motion::kTranslation) {
+      const double v = seg.multiplier * q_[seg.dof] + seg.offset;
       axis_W_[s].noalias() = R * seg.axis;
       p += v * axis_W_[s];
       continue;
     }
+    const double c = cos_[j];
+    double sn = sin_[j];
+    ++j;
     if (shape.axis >= 0) {
       // Rotation about a coordinate axis k of the segment frame: only the two other columns
       // of R change (R · R_k(v)), the axis column is the world axis.
       // A rotation about −e_k by v is a rotation about +e_k by −v.
       const int k = shape.axis, a = shape.axis_a, b = shape.axis_b;
-      double c, sn;
-      SinCos(v, &sn, &c);
       sn *= shape.axis_sign;
       const Eigen::Vector3d ca = R.col(a), cb = R.col(b);
       R.col(a) = c * ca + sn * cb;
@@ -114,7 +129,7 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
       axis_W_[s] = shape.axis_sign * R.col(k);
     } else {
       axis_W_[s].noalias() = R * seg.axis;
-      const Eigen::Matrix3d Rj = R * AxisRotation(seg.axis, v);
+      const Eigen::Matrix3d Rj = R * AxisRotation(seg.axis, c, sn);
       R = Rj;
     }
   }

@@ -88,6 +88,7 @@ class Kinematics {
 
  private:
   void ComputeMassSums() const;
+  void FindRotating();  // rotating_ from active_, and the angle buffers sized
   const Skeleton* skeleton_;
   Eigen::VectorXd q_;
   std::vector<Eigen::Matrix3d> R_WS_;
@@ -102,6 +103,10 @@ class Kinematics {
   };
   std::vector<SegmentShape> shape_;
   std::vector<int> active_;  // segments Update() computes, ascending (pre-order)
+  // The active segments that rotate about a DOF, in active_'s order, and per Update() their
+  // angles' sines and cosines, computed together before the chain is walked (SinCosMany).
+  std::vector<int> rotating_;
+  std::vector<double> angle_, sin_, cos_;
   std::vector<char> need_;   // scratch of SetActiveFrames (kept: no allocation when reset)
   // Centre-of-mass sums per segment subtree (computed lazily, invalidated by Update()).
   mutable bool mass_sums_valid_ = false;
