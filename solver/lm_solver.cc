@@ -10,15 +10,20 @@
 namespace ikopt {
 namespace {
 
-// g = Jᵀr and the squared column norms diag(JᵀJ), with plain loops over the columns.
+// g = Jᵀr and the squared column norms h = diag(JᵀJ) (the normal matrix's diagonal, reused
+// when it is formed), by the unrolled dot products of small_dense.h over the columns.
 void Gradient(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::VectorXd* g,
-              double* max_diag) {
+              Eigen::VectorXd* h, double* max_diag) {
   const int k = static_cast<int>(J.cols());
+  const int m = static_cast<int>(J.rows());
   g->resize(k);
+  h->resize(k);
   double md = 0.0;
   for (int a = 0; a < k; ++a) {
-    (*g)[a] = J.col(a).dot(r);
-    md = std::max(md, J.col(a).squaredNorm());
+    const double* ca = J.col(a).data();
+    (*g)[a] = small_dense::Dot(ca, r.data(), m);
+    (*h)[a] = small_dense::Dot(ca, ca, m);
+    md = std::max(md, (*h)[a]);
   }
   *max_diag = md;
 }
@@ -77,7 +82,7 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   }
   double cost = 0.5 * r_.squaredNorm();
   double max_diag = 0.0;
-  Gradient(J_, r_, &g_, &max_diag);
+  Gradient(J_, r_, &g_, &h_, &max_diag);
   // Initial damping 0.1 · clamp(½|r|², 1e-6, 1) · max diag(JᵀJ). Far from the goal (½|r|² ≥ 1) it is
   // 0.1 · max diag, more cautious than the textbook 1e-3: measured on the TRAC-IK protocol
   // (mid-limit seed, 3 arms × 2000 targets) that halves the iterations from singular seeds
@@ -152,10 +157,10 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       small_dense::Square A;
       for (int a = 0; a < nf; ++a) {
         const double* ca = J_.col(free_idx[a]).data();
-        for (int b = 0; b <= a; ++b) {
+        for (int b = 0; b < a; ++b) {
           A[a][b] = small_dense::Dot(ca, J_.col(free_idx[b]).data(), m);
         }
-        A[a][a] += mu;
+        A[a][a] = h_[free_idx[a]] + mu;
         delta[a] = -g_[free_idx[a]];
       }
       double dmin, dmax;
@@ -179,9 +184,12 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       continue;
     }
     x_try_ = x_;
+    bool projected = false;  // a bound cut the step
     for (int a = 0; a < nf; ++a) {
       const int i = free_idx[a];
-      x_try_[i] = std::min(hi[i], std::max(lo[i], x_[i] + delta[a]));
+      const double v = x_[i] + delta[a];
+      x_try_[i] = std::min(hi[i], std::max(lo[i], v));
+      projected = projected || x_try_[i] != v;
     }
     d_ = x_try_ - x_;
     const double dn = d_.norm();
@@ -195,9 +203,22 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     }
     const bool finite = ev.Evaluate(x_try_, &r_try_, &J_try_);
     const double cost_try = finite ? 0.5 * r_try_.squaredNorm() : INFINITY;
-    // Predicted reduction of the linear model: −(gᵀd + ½|J d|²).
-    Jd_.noalias() = J_ * d_;
-    const double pred = -(g_.dot(d_) + 0.5 * Jd_.squaredNorm());
+    // Predicted reduction of the linear model: −(gᵀd + ½|J d|²). For the unprojected step
+    // (H_FF + μI) δ = −g_F gives |J d|² = −gᵀδ − μ|δ|², so the prediction is ½(μ|δ|² − gᵀδ):
+    // two positive terms, no J d product (~0.45k instructions an iteration on a 7-DOF arm)
+    // and no cancellation. A projected step takes the product.
+    double pred;
+    if (projected) {
+      Jd_.noalias() = J_ * d_;
+      pred = -(g_.dot(d_) + 0.5 * Jd_.squaredNorm());
+    } else {
+      double dd = 0.0, gd = 0.0;
+      for (int a = 0; a < nf; ++a) {
+        dd += delta[a] * delta[a];
+        gd += g_[free_idx[a]] * delta[a];
+      }
+      pred = 0.5 * (mu * dd - gd);
+    }
     const double rho = pred > 0.0 ? (cost - cost_try) / pred : -1.0;
     if (finite && cost_try < cost && rho > 0.0) {
       // Stall test: several accepted steps in a row that each remove less than a fraction of
@@ -213,7 +234,7 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         out.x = x_;
         return;
       }
-      Gradient(J_, r_, &g_, &max_diag);
+      Gradient(J_, r_, &g_, &h_, &max_diag);
       const double t = 2.0 * rho - 1.0;
       mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
       nu = 2.0;

@@ -44,7 +44,7 @@ class LmSolver final : public LocalSolver {
  private:
   // Scratch kept between attempts and solves (no allocation once sized). A_, delta_ and JF_
   // are flat buffers under the step's compact maps (the free set changes size).
-  Eigen::VectorXd r_, r_try_, g_, x_, x_try_, d_, Jd_, y_;
+  Eigen::VectorXd r_, r_try_, g_, h_, x_, x_try_, d_, Jd_, y_;
   Eigen::VectorXd A_, delta_, JF_;
   Eigen::MatrixXd J_, J_try_;
   std::vector<int> free_idx_;

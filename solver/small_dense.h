@@ -60,6 +60,17 @@ inline double Dot(const double* a, const double* b, int n) {
   return s;
 }
 
+// Complete unrolling of the loops of the fixed-size forms below, which GCC does not do on its
+// own at -O3 for 7 × 7 (the dot products were then calls through Dot's switch: callgrind, the
+// lean LM's 7 × 7 Cholesky, ~790 instructions).
+#if defined(__GNUC__) && !defined(__clang__)
+#define IKOPT_UNROLL _Pragma("GCC unroll 8")
+#elif defined(__clang__)
+#define IKOPT_UNROLL _Pragma("unroll")
+#else
+#define IKOPT_UNROLL
+#endif
+
 // The factorisation and the substitutions below are templates on the size: N > 0 fixes it at
 // compile time (the loops are then unrolled, with the same operations in the same order as
 // the run-time form, N = 0), and the entry points dispatch n ≤ 8 to those forms.
@@ -68,6 +79,7 @@ inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
   const int n = N > 0 ? N : n_rt;
   *dmin = std::numeric_limits<double>::infinity();
   *dmax = 0.0;
+  IKOPT_UNROLL
   for (int j = 0; j < n; ++j) {
     const double d = L[j][j] - Dot(L[j], L[j], j);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
@@ -75,6 +87,7 @@ inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
     *dmax = std::max(*dmax, d);
     const double inv = 1.0 / std::sqrt(d);
     L[j][j] = inv;
+    IKOPT_UNROLL
     for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) * inv;
   }
   return true;
@@ -82,13 +95,16 @@ inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
 template <int N>
 inline void ForwardSolveN(const Square& L, int n_rt, double* v) {
   const int n = N > 0 ? N : n_rt;
+  IKOPT_UNROLL
   for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) * L[i][i];
 }
 template <int N>
 inline void BackSolveN(const Square& L, int n_rt, double* v) {
   const int n = N > 0 ? N : n_rt;
+  IKOPT_UNROLL
   for (int i = n - 1; i >= 0; --i) {
     double x = v[i];
+    IKOPT_UNROLL
     for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
     v[i] = x * L[i][i];
   }
