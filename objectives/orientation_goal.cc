@@ -15,11 +15,13 @@ OrientationGoal::OrientationGoal(const Skeleton& skeleton, FrameId frame,
 void OrientationGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                                Eigen::Ref<Eigen::MatrixXd>* J) const {
   const Eigen::Matrix3d R_WF = kin.FrameRotation(frame());
-  const Eigen::Vector3d phi = so3::Log(R_WG_.transpose() * R_WF);
+  const Eigen::Matrix3d R_GF = R_WG_.transpose() * R_WF;
+  Eigen::Matrix3d Jr_inv;
+  const Eigen::Vector3d phi = J ? so3::LogWithRightJacobianInverse(R_GF, &Jr_inv) : so3::Log(R_GF);
   r = phi;
   if (J) {
     kin.AddAngularJacobian(frame(), *J);
-    const Eigen::Matrix3d M = so3::RightJacobianInverse(phi) * R_WF.transpose();
+    const Eigen::Matrix3d M = Jr_inv * R_WF.transpose();
     // Column by column: no m × n temporary on the heap in the hot path.
     for (Eigen::Index j = 0; j < J->cols(); ++j) {
       const Eigen::Vector3d w = J->col(j);

@@ -25,12 +25,14 @@ void PoseGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
     p_WE += R_WE * X_FE_.translation();
     R_WE = R_WE * X_FE_.linear();
   }
-  const Eigen::Vector3d phi = so3::Log(X_WT_.linear().transpose() * R_WE);
+  const Eigen::Matrix3d R_TE = X_WT_.linear().transpose() * R_WE;
+  Eigen::Matrix3d Jr_inv;
+  const Eigen::Vector3d phi = J ? so3::LogWithRightJacobianInverse(R_TE, &Jr_inv) : so3::Log(R_TE);
   r.head<3>() = p_WE - X_WT_.translation();
   r.tail<3>() = L_ * phi;
   if (J) {
     kin.AddFrameJacobian(frame(), p_WE, *J);
-    const Eigen::Matrix3d M = L_ * so3::RightJacobianInverse(phi) * R_WE.transpose();
+    const Eigen::Matrix3d M = L_ * Jr_inv * R_WE.transpose();
     // Column by column: no 3 × n temporary on the heap in the hot path.
     for (Eigen::Index j = 0; j < J->cols(); ++j) {
       const Eigen::Vector3d w = J->col(j).tail<3>();

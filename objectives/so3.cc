@@ -12,19 +12,39 @@ Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
   return S;
 }
 
-Eigen::Vector3d Log(const Eigen::Matrix3d& R) {
+namespace {
+
+// φ = Log(R) from the unit quaternion (w, v) of R, w ≥ 0: θ = 2 atan2(|v|, w). *s = |v| =
+// sin(θ/2), *w = cos(θ/2), *theta = θ.
+Eigen::Vector3d LogParts(const Eigen::Matrix3d& R, double* s, double* w, double* theta) {
   Eigen::Quaterniond q(R);
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   const Eigen::Vector3d v = q.vec();
-  const double s = v.norm();
-  if (s < 1e-10) return (2.0 / std::max(q.w(), 1e-300)) * v;  // θ ≈ 2|v|/w, exact to O(θ³)
-  const double theta = 2.0 * std::atan2(s, q.w());
-  return (theta / s) * v;
+  *s = v.norm();
+  *w = q.w();
+  if (*s < 1e-10) {  // θ ≈ 2|v|/w, exact to O(θ³)
+    const Eigen::Vector3d phi = (2.0 / std::max(q.w(), 1e-300)) * v;
+    *theta = phi.norm();
+    return phi;
+  }
+  *theta = 2.0 * std::atan2(*s, q.w());
+  return (*theta / *s) * v;
+}
+
+Eigen::Matrix3d FromCoefficient(const Eigen::Vector3d& phi, double k) {
+  const Eigen::Matrix3d S = Hat(phi);
+  return Eigen::Matrix3d::Identity() + 0.5 * S + k * S * S;
+}
+
+}  // namespace
+
+Eigen::Vector3d Log(const Eigen::Matrix3d& R) {
+  double s, w, theta;
+  return LogParts(R, &s, &w, &theta);
 }
 
 Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi) {
   const double theta = phi.norm();
-  const Eigen::Matrix3d S = Hat(phi);
   double k;
   if (theta < 1e-4) {
     k = 1.0 / 12.0 + theta * theta / 720.0;
@@ -34,7 +54,22 @@ Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi) {
     const double safe_s = std::max(s, 1e-9);
     k = 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * safe_s);
   }
-  return Eigen::Matrix3d::Identity() + 0.5 * S + k * S * S;
+  return FromCoefficient(phi, k);
+}
+
+Eigen::Vector3d LogWithRightJacobianInverse(const Eigen::Matrix3d& R, Eigen::Matrix3d* Jr_inv) {
+  double s, w, theta;
+  const Eigen::Vector3d phi = LogParts(R, &s, &w, &theta);
+  double k;
+  if (theta < 1e-4) {
+    k = 1.0 / 12.0 + theta * theta / 720.0;
+  } else {
+    // (1 + cos θ) / (2 θ sin θ) with cos θ = w² − s², sin θ = 2 s w, w² + s² = 1: w / (2 θ s),
+    // finite up to θ = π (w = 0) and without the two trigonometric calls.
+    k = 1.0 / (theta * theta) - w / (2.0 * theta * s);
+  }
+  *Jr_inv = FromCoefficient(phi, k);
+  return phi;
 }
 
 }  // namespace ikopt::so3

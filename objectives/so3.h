@@ -19,5 +19,9 @@ Eigen::Matrix3d Hat(const Eigen::Vector3d& v);
 Eigen::Vector3d Log(const Eigen::Matrix3d& R);
 /// Jr⁻¹(φ) as above.
 Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi);
+/// φ = Log(R) (the same bits as Log) and *Jr_inv = Jr⁻¹(φ), its coefficient from the
+/// quaternion's half-angle cosine and sine instead of sin θ and cos θ (the same value up to
+/// rounding, and finite at θ = π without the cap).
+Eigen::Vector3d LogWithRightJacobianInverse(const Eigen::Matrix3d& R, Eigen::Matrix3d* Jr_inv);
 
 }  // namespace ikopt::so3
