@@ -310,13 +310,17 @@ Expected<BenchReport> RunBench(const BenchOptions& o, std::ostream* progress) {
       SolverOptions so = ChainSolverOptions(o.eps, o.timeout_s, o.max_restarts, o.seed);
       so.priorities = o.priorities;
       Eigen::VectorXd q_chain(n);
+      // One result for every solve, as a program that solves in a loop would keep it: the
+      // solve then allocates nothing once warm (tests/allocation_test.cc), where a result by
+      // value costs its own vectors and strings each time (~7 allocations).
+      SolveResult res;
       for (int t = 0; t < o.trials; ++t) {
         SolveRecord& rec = rep.records[t];
         rec.trial = t;
         chain.SetTarget(report.targets[t], &problem);
         so.seed = o.seed + static_cast<std::uint64_t>(t);
         const auto t0 = Clock::now();
-        const SolveResult res = solver->Solve(problem, so);
+        solver->Solve(problem, so, &res);
         const auto t1 = Clock::now();
         rec.time_us = ElapsedUs(t0, t1);
         for (int k = 0; k < n; ++k) q_chain[k] = res.q[dofs[k]];

@@ -10,6 +10,8 @@
 // harness itself with ikopt's FK (checked against KDL's in the tests) on the returned joint
 // values, whatever the solver claims; one solve is capped at `timeout_s`; times are wall-clock
 // (std::chrono::steady_clock) around the solve call only, and the mean counts failures.
+// ikopt's solvers are called as Solve(problem, options, &result) into one SolveResult kept
+// across the trials (the allocation-free form a tracking loop uses).
 // For tests and reproducible runs, `max_restarts` >= 0 replaces the time cap by a work budget
 // (below): the solve counts then depend on the inputs only, not on the machine's speed or load.
 //
