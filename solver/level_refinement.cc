@@ -31,6 +31,21 @@ void RowsInto(const Eigen::MatrixXd& J, int begin, int count, Eigen::MatrixXd* o
   }
 }
 
+// *y += Aᵀ x and *y = S x for a symmetric S, by the unrolled dot products of the columns
+// (small_dense.h): Eigen's general matrix–vector kernel at these run-time sizes (7 × 7, 6 × 7)
+// costs ~500 instructions a product, these ~120 (callgrind, iiwa14 with the posture at level 1).
+void AddTransposeTimes(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+  const int rows = static_cast<int>(A.rows());
+  for (Eigen::Index j = 0; j < A.cols(); ++j) {
+    (*y)[j] += small_dense::Dot(A.col(j).data(), x.data(), rows);
+  }
+}
+void SymmetricTimes(const Eigen::MatrixXd& S, const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+  const int n = static_cast<int>(S.rows());
+  y->resize(n);
+  for (int i = 0; i < n; ++i) (*y)[i] = small_dense::Dot(S.col(i).data(), x.data(), n);
+}
+
 // The held rows h(x) and M = ∂h/∂x: the soft rows of the levels above, the hard terms, the
 // linear equalities and the linear inequalities that are active (or nearly so).
 class HeldRows {
@@ -1426,7 +1441,7 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         const bool have_lambda = have_multipliers && lambda_full.size() == p_old;
         if (have_lambda && p_old > 0) {
           // λ lives on the free columns' rows, which are all held rows: Mᵀλ over all columns.
-          gL_old.noalias() += rows.M().transpose() * lambda_full;
+          AddTransposeTimes(rows.M(), lambda_full, &gL_old);
         }
         drift = x_try - x_lin;
         drift_sq = step_sq;
@@ -1442,11 +1457,11 @@ void RefineLevels(ProblemEvaluator& ev, const Eigen::VectorXd& x0, const LocalBu
         if (have_lambda && k < kRangeSpaceMinVariables &&
             static_cast<int>(rows.h().size()) == p_old) {
           gL_new = g_all;  // J_lᵀ r_l at the new x
-          if (p_old > 0) gL_new.noalias() += rows.M().transpose() * lambda_full;
+          if (p_old > 0) AddTransposeTimes(rows.M(), lambda_full, &gL_new);
           y = gL_new - gL_old;
           LevelTimes(Jl_all, &one, dd, &Jd);
           LevelTransposeTimes(Jl_all, &one, Jd, &JtJd);
-          Cd.noalias() = C * dd;
+          SymmetricTimes(C, dd, &Cd);  // C is symmetric to the bit (its update below)
           v = y;
           v -= JtJd;
           v -= Cd;

@@ -166,14 +166,18 @@ inline bool FactorTransposedN(RowAccess a, int q_rt, double ratio, TransposedLU*
   const int q = Q > 0 ? Q : q_rt, n = q + 1;
   lu->q = q;
   Square& T = lu->f;
+  IKOPT_UNROLL
   for (int i = 0; i < n; ++i) {
     lu->perm[i] = i;
+    IKOPT_UNROLL
     for (int r = 0; r < q; ++r) T[i][r] = a(r, i);
   }
   double umax = 0.0, umin = std::numeric_limits<double>::infinity();
+  IKOPT_UNROLL
   for (int s = 0; s < q; ++s) {
     int piv = s;
     double best = std::abs(T[s][s]);
+    IKOPT_UNROLL
     for (int i = s + 1; i < n; ++i) {
       if (std::abs(T[i][s]) > best) {
         best = std::abs(T[i][s]);
@@ -182,6 +186,7 @@ inline bool FactorTransposedN(RowAccess a, int q_rt, double ratio, TransposedLU*
     }
     if (!(best > 0.0) || !std::isfinite(best)) return false;
     if (piv != s) {
+      IKOPT_UNROLL
       for (int r = 0; r < q; ++r) std::swap(T[s][r], T[piv][r]);
       std::swap(lu->perm[s], lu->perm[piv]);
     }
@@ -189,9 +194,11 @@ inline bool FactorTransposedN(RowAccess a, int q_rt, double ratio, TransposedLU*
     umin = std::min(umin, best);
     const double inv = 1.0 / T[s][s];
     lu->inv[s] = inv;
+    IKOPT_UNROLL
     for (int i = s + 1; i < n; ++i) {
       const double l = T[i][s] * inv;
       T[i][s] = l;
+      IKOPT_UNROLL
       for (int r = s + 1; r < q; ++r) T[i][r] -= l * T[s][r];
     }
   }
@@ -204,14 +211,18 @@ inline void NullVectorN(const TransposedLU& lu, double* z) {
   const int q = Q > 0 ? Q : lu.q;
   double y[kSmallDense];
   y[q] = 1.0;
+  IKOPT_UNROLL
   for (int s = q - 1; s >= 0; --s) {
     double v = 0.0;
+    IKOPT_UNROLL
     for (int i = s + 1; i <= q; ++i) v -= T[i][s] * y[i];
     y[s] = v;
   }
   double yy = 0.0;
+  IKOPT_UNROLL
   for (int s = 0; s <= q; ++s) yy += y[s] * y[s];
   const double scale = 1.0 / std::sqrt(yy);
+  IKOPT_UNROLL
   for (int s = 0; s <= q; ++s) z[lu.perm[s]] = y[s] * scale;
 }
 
@@ -220,16 +231,21 @@ inline void SolveRowsN(const TransposedLU& lu, const double* b, double* x) {
   const Square& T = lu.f;
   const int q = Q > 0 ? Q : lu.q;
   double w[kSmallDense];
+  IKOPT_UNROLL
   for (int r = 0; r < q; ++r) {
     double v = b[r];
+    IKOPT_UNROLL
     for (int c = 0; c < r; ++c) v -= T[c][r] * w[c];
     w[r] = v * lu.inv[r];
   }
+  IKOPT_UNROLL
   for (int s = q - 1; s >= 0; --s) {
     double v = w[s];
+    IKOPT_UNROLL
     for (int i = s + 1; i < q; ++i) v -= T[i][s] * w[i];
     w[s] = v;
   }
+  IKOPT_UNROLL
   for (int s = 0; s < q; ++s) x[lu.perm[s]] = w[s];
   x[lu.perm[q]] = 0.0;
 }
@@ -239,13 +255,17 @@ inline void SolveColumnsN(const TransposedLU& lu, const double* c, double* y) {
   const Square& T = lu.f;
   const int q = Q > 0 ? Q : lu.q;
   double u[kSmallDense];
+  IKOPT_UNROLL
   for (int s = 0; s < q; ++s) {
     double v = c[lu.perm[s]];
+    IKOPT_UNROLL
     for (int i = 0; i < s; ++i) v -= T[s][i] * u[i];
     u[s] = v;
   }
+  IKOPT_UNROLL
   for (int r = q - 1; r >= 0; --r) {
     double v = u[r];
+    IKOPT_UNROLL
     for (int k = r + 1; k < q; ++k) v -= T[r][k] * y[k];
     y[r] = v * lu.inv[r];
   }
