@@ -12,7 +12,8 @@
 //      and time O(m²k), so a 10 000-DOF chain with one effector goal stays cheap;
 //   3. trial x' = P(x + δ), P the projection onto the box (a bound-constrained step: the
 //      trial point is feasible by construction, nothing is clamped after acceptance);
-//   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ |J d|²), d = x' − x; accept if ρ > 0 and
+//   4. gain ratio ρ = (½|r|² − ½|r'|²) / (−gᵀd − ½ |J d|²), d = x' − x (for a step no bound
+//      cut, the same prediction as ½(μ|δ|² − gᵀδ), without the product J d); accept if ρ > 0 and
 //      update μ as Nielsen (μ ← μ max(⅓, 1 − (2ρ − 1)³)); else μ ← μ ν, ν ← 2ν.
 //      Start: μ₀ = 0.1 · clamp(½|r₀|², 1e-6, 1) · max diag(H) — cautious far from the goal,
 //      Gauss–Newton-like for a warm start (lm_solver.cc has the measurements).
