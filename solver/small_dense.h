@@ -271,5 +271,7 @@ inline void SolveColumnsN(const TransposedLU& lu, const double* c, double* y) {
   }
 }
 
+#undef IKOPT_UNROLL  // this header's own, as IKOPT_SMALL_DENSE_DISPATCH
+
 }  // namespace small_dense
 }  // namespace ikopt
