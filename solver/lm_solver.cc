@@ -11,22 +11,55 @@ namespace ikopt {
 namespace {
 
 // g = Jᵀr and the squared column norms h = diag(JᵀJ) (the normal matrix's diagonal, reused
-// when it is formed), by the unrolled dot products of small_dense.h over the columns.
+// when it is formed), and the lower triangle of the free columns' normal matrix J_Fᵀ J_F: the
+// two-lane dot products of small_dense.h, a template on the number of residuals M (0: run
+// time) so that the dispatch on the length is made once per call, not once per product
+// (callgrind, BM_SolveInto on Panda: ~520 → ~220 instructions per gradient).
+template <int M>
+void GradientN(const double* J, int m_rt, int k, const double* r, double* g, double* h,
+               double* max_diag) {
+  const int m = M > 0 ? M : m_rt;
+  double md = 0.0;
+  for (int a = 0; a < k; ++a) {
+    const double* ca = J + static_cast<Eigen::Index>(a) * m;
+    g[a] = small_dense::Dot2N<M>(ca, r, m);
+    h[a] = small_dense::Dot2N<M>(ca, ca, m);
+    md = std::max(md, h[a]);
+  }
+  *max_diag = md;
+}
+template <int M>
+void NormalLowerN(const double* J, int m_rt, const int* free_idx, int nf, small_dense::Square& A) {
+  const int m = M > 0 ? M : m_rt;
+  for (int a = 0; a < nf; ++a) {
+    const double* ca = J + static_cast<Eigen::Index>(free_idx[a]) * m;
+    for (int b = 0; b < a; ++b) {
+      A[a][b] = small_dense::Dot2N<M>(ca, J + static_cast<Eigen::Index>(free_idx[b]) * m, m);
+    }
+  }
+}
+
+#define IKOPT_LM_DISPATCH_M(F, ...) \
+  switch (m) {                      \
+    case 3: return F<3>(__VA_ARGS__); \
+    case 6: return F<6>(__VA_ARGS__); \
+    default: return F<0>(__VA_ARGS__); \
+  }
+
 void Gradient(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::VectorXd* g,
               Eigen::VectorXd* h, double* max_diag) {
   const int k = static_cast<int>(J.cols());
   const int m = static_cast<int>(J.rows());
   g->resize(k);
   h->resize(k);
-  double md = 0.0;
-  for (int a = 0; a < k; ++a) {
-    const double* ca = J.col(a).data();
-    (*g)[a] = small_dense::Dot(ca, r.data(), m);
-    (*h)[a] = small_dense::Dot(ca, ca, m);
-    md = std::max(md, (*h)[a]);
-  }
-  *max_diag = md;
+  IKOPT_LM_DISPATCH_M(GradientN, J.data(), m, k, r.data(), g->data(), h->data(), max_diag)
 }
+
+void NormalLower(const Eigen::MatrixXd& J, const int* free_idx, int nf, small_dense::Square& A) {
+  const int m = static_cast<int>(J.rows());
+  IKOPT_LM_DISPATCH_M(NormalLowerN, J.data(), m, free_idx, nf, A)
+}
+#undef IKOPT_LM_DISPATCH_M
 
 }  // namespace
 
@@ -155,11 +188,8 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       // Arms: the same system on the small dense kernels (solver/small_dense.h), about a third
       // of the instructions of Eigen's LLT at a run-time 7 × 7 size.
       small_dense::Square A;
+      NormalLower(J_, free_idx.data(), nf, A);
       for (int a = 0; a < nf; ++a) {
-        const double* ca = J_.col(free_idx[a]).data();
-        for (int b = 0; b < a; ++b) {
-          A[a][b] = small_dense::Dot(ca, J_.col(free_idx[b]).data(), m);
-        }
         A[a][a] = h_[free_idx[a]] + mu;
         delta[a] = -g_[free_idx[a]];
       }
@@ -183,17 +213,20 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       nu *= 2.0;
       continue;
     }
+    // The trial point and |d|² in one loop over the free variables (d is 0 elsewhere); d itself
+    // is formed only for a projected step, whose prediction needs J d.
     x_try_ = x_;
     bool projected = false;  // a bound cut the step
+    double dn2 = 0.0;
     for (int a = 0; a < nf; ++a) {
       const int i = free_idx[a];
       const double v = x_[i] + delta[a];
-      x_try_[i] = std::min(hi[i], std::max(lo[i], v));
-      projected = projected || x_try_[i] != v;
+      const double t = std::min(hi[i], std::max(lo[i], v));
+      x_try_[i] = t;
+      projected = projected || t != v;
+      dn2 += (t - x_[i]) * (t - x_[i]);
     }
-    d_ = x_try_ - x_;
-    const double dn = d_.norm();
-    if (dn <= opt.step_tolerance * (x_.norm() + opt.step_tolerance)) {
+    if (std::sqrt(dn2) <= opt.step_tolerance * (x_.norm() + opt.step_tolerance)) {
       out.stop = LocalOutcome::Stop::kStationary;
       break;
     }
@@ -209,6 +242,7 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // and no cancellation. A projected step takes the product.
     double pred;
     if (projected) {
+      d_ = x_try_ - x_;
       Jd_.noalias() = J_ * d_;
       pred = -(g_.dot(d_) + 0.5 * Jd_.squaredNorm());
     } else {

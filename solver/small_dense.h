@@ -25,6 +25,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ikopt {
 namespace small_dense {
 
@@ -70,6 +74,50 @@ inline double Dot(const double* a, const double* b, int n) {
 #else
 #define IKOPT_UNROLL
 #endif
+
+// Dot products in two interleaved partial sums, the even terms and the odd terms, added at
+// the end (and an odd count's last term after them): one SSE2 multiply and add per pair of
+// terms instead of one scalar multiply and add per term. The order of the sum differs from
+// Dot's, so the last bits may; the plain C++ form below computes the same sums in the same
+// order as the SSE2 form (the same bits on any target without fused multiply-adds). Used for
+// the lean LM's gradient and normal matrix, where the columns have one entry per residual
+// (callgrind, BM_SolveInto on Panda, per iteration: see solver/lm_solver.cc).
+template <int N>
+inline double Dot2N(const double* a, const double* b, int n_rt) {
+  const int n = N > 0 ? N : n_rt;
+  int k = 0;
+#if defined(__SSE2__)
+  __m128d s = _mm_setzero_pd();
+  IKOPT_UNROLL
+  for (; k + 2 <= n; k += 2) {
+    s = _mm_add_pd(s, _mm_mul_pd(_mm_loadu_pd(a + k), _mm_loadu_pd(b + k)));
+  }
+  double r = _mm_cvtsd_f64(s) + _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
+#else
+  double s0 = 0.0, s1 = 0.0;
+  for (; k + 2 <= n; k += 2) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+  }
+  double r = s0 + s1;
+#endif
+  if (k < n) r += a[k] * b[k];
+  return r;
+}
+inline double Dot2(const double* a, const double* b, int n) {
+  switch (n) {
+    case 0: return 0.0;
+    case 1: return a[0] * b[0];
+    case 2: return Dot2N<2>(a, b, 2);
+    case 3: return Dot2N<3>(a, b, 3);
+    case 4: return Dot2N<4>(a, b, 4);
+    case 5: return Dot2N<5>(a, b, 5);
+    case 6: return Dot2N<6>(a, b, 6);
+    case 7: return Dot2N<7>(a, b, 7);
+    case 8: return Dot2N<8>(a, b, 8);
+    default: return Dot2N<0>(a, b, n);
+  }
+}
 
 // The factorisation and the substitutions below are templates on the size: N > 0 fixes it at
 // compile time (the loops are then unrolled, with the same operations in the same order as
