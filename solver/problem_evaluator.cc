@@ -12,6 +12,18 @@ namespace {
 // is infinite or NaN, so their sum is finite exactly then. One vectorised reduction, where
 // Eigen's allFinite tests the entries one by one with a branch each (callgrind: ~400
 // instructions for a 13 × 7 Jacobian, a tenth of an arm's evaluation).
+// v->assign(n, x) without std::vector's out-of-line assign: resized only when the size
+// differs (keeping the storage), then filled inline.
+template <typename T>
+void Fill(std::vector<T>* v, size_t n, const T& x) {
+  if (v->size() != n) v->resize(n);
+  std::fill(v->begin(), v->end(), x);
+}
+template <typename T>
+void Resize(std::vector<T>* v, size_t n) {
+  if (v->size() != n) v->resize(n);
+}
+
 template <typename Derived>
 bool AllFinite(const Eigen::DenseBase<Derived>& a) {
   return std::isfinite((a.derived().array() * 0.0).sum());
@@ -48,15 +60,14 @@ void ProblemEvaluator::Compile() {
   // The empty state (an evaluator whose compile stops at an error is left in it); clear() and
   // assign() keep the storage of an earlier problem.
   error_.clear();
-  free_.clear();
   all_free_ = true;
   m_ = 0;
   m_hard_ = 0;
   soft_.clear();
   hard_.clear();
-  level_number_.assign(1, 0);
-  level_begin_.assign(2, 0);
-  level_goals_.assign(1, false);
+  Fill(&level_number_, 1, 0);
+  Fill(&level_begin_, 2, 0);
+  Fill(&level_goals_, 1, char{0});
   term_level_.clear();
   plain_levels_ = 0;
   active_levels_ = 1;
@@ -67,18 +78,36 @@ void ProblemEvaluator::Compile() {
   const int n = sk.num_dofs();
   const JointBounds& b = problem.bounds();
   if (problem.seed().size() != n) {
+    free_.clear();
     error_ = "seed: has " + std::to_string(problem.seed().size()) + " values, the skeleton " +
              std::to_string(n) + " DOF";
     return;
   }
+  // One pass over the DOF tests the seed and the bounds (a NaN bound fails lower <= upper) and
+  // counts the free DOF; only a failure looks for the first DOF at fault, for the message.
+  // The vectors are sized by Fill/resize, which keep their storage: no allocation, and the
+  // calls of std::vector's out-of-line assign and resize were ~40 % of this function's ~1.7k
+  // instructions on Panda (callgrind).
+  const double* seed = problem.seed().data();
+  const double* lo = b.lower().data();
+  const double* hi = b.upper().data();
+  bool valid = true;
+  int num_free = 0;
   for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(problem.seed()[i])) {
-      error_ = "seed: value of '" + sk.dof_name(i) + "' is not finite";
-      return;
-    }
-    if (std::isnan(b.lower()[i]) || std::isnan(b.upper()[i]) || b.lower()[i] > b.upper()[i]) {
-      error_ = "bounds of '" + sk.dof_name(i) + "': NaN or lower > upper";
-      return;
+    valid = valid & std::isfinite(seed[i]) & (lo[i] <= hi[i]);
+    num_free += lo[i] != hi[i];
+  }
+  if (!valid) {
+    free_.clear();
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(seed[i])) {
+        error_ = "seed: value of '" + sk.dof_name(i) + "' is not finite";
+        return;
+      }
+      if (!(lo[i] <= hi[i])) {
+        error_ = "bounds of '" + sk.dof_name(i) + "': NaN or lower > upper";
+        return;
+      }
     }
   }
   auto positive_or_zero = [](double x) { return std::isfinite(x) && x >= 0.0; };
@@ -86,39 +115,36 @@ void ProblemEvaluator::Compile() {
       !positive_or_zero(options.rotation_tolerance) ||
       !positive_or_zero(options.other_tolerance) ||
       !positive_or_zero(options.constraint_tolerance)) {
+    free_.clear();
     error_ = "options: tolerances must be finite and >= 0";
     return;
   }
   if (options.max_iterations < 0 || options.max_evaluations < 0 || options.max_restarts < 0 ||
       options.num_solutions < 1 || !(options.time_limit_s >= 0.0)) {
+    free_.clear();
     error_ = "options: negative budget (max_iterations, max_evaluations, max_restarts, "
              "time_limit_s) or num_solutions < 1";
     return;
   }
-  // The free DOF and each DOF's column, by index into storage sized once (a push_back per DOF
-  // was ~10 instructions each, not inlined; growing free_ to n and shrinking it back ~80 a
-  // solve where a DOF is locked).
+  // The free DOF, each DOF's column and the free DOF's bounds, by index into storage sized
+  // once (a push_back per DOF was ~10 instructions each, not inlined).
   q_fixed_ = problem.seed();
-  int num_free = 0;
-  for (int i = 0; i < n; ++i) num_free += b.is_locked(i) ? 0 : 1;
-  free_.resize(num_free);
-  column_of_.resize(n);
-  num_free = 0;
-  for (int i = 0; i < n; ++i) {
-    if (b.is_locked(i)) {
-      q_fixed_[i] = b.lower()[i];
-      all_free_ = false;
+  Resize(&free_, num_free);
+  Resize(&column_of_, n);
+  lower_.resize(num_free);
+  upper_.resize(num_free);
+  all_free_ = num_free == n;
+  for (int i = 0, f = 0; i < n; ++i) {
+    if (lo[i] == hi[i]) {  // locked
+      q_fixed_[i] = lo[i];
       column_of_[i] = -1;
     } else {
-      column_of_[i] = num_free;
-      free_[num_free++] = i;
+      column_of_[i] = f;
+      free_[f] = i;
+      lower_[f] = lo[i];
+      upper_[f] = hi[i];
+      ++f;
     }
-  }
-  lower_.resize(free_.size());
-  upper_.resize(free_.size());
-  for (size_t k = 0; k < free_.size(); ++k) {
-    lower_[k] = b.lower()[free_[k]];
-    upper_[k] = b.upper()[free_[k]];
   }
   for (const Term& t : problem.terms()) {
     if (t.priority > kMaxPriority) {
@@ -129,7 +155,7 @@ void ProblemEvaluator::Compile() {
   // Levels: the user's numbers (automatic: goals 0, preferences 1), compacted to 0 … L−1.
   const std::vector<Term>& terms = problem.terms();
   std::vector<int>& number = number_;
-  number.assign(terms.size(), 0);
+  Fill(&number, terms.size(), 0);
   level_number_.clear();
   for (size_t i = 0; i < terms.size(); ++i) {
     const Term& t = terms[i];
@@ -144,9 +170,9 @@ void ProblemEvaluator::Compile() {
                       level_number_.end());
   if (level_number_.empty()) level_number_.push_back(0);
   const int L = static_cast<int>(level_number_.size());
-  term_level_.assign(terms.size(), 0);
-  level_goals_.assign(L, false);
-  level_begin_.assign(L + 1, 0);
+  Fill(&term_level_, terms.size(), 0);
+  Fill(&level_goals_, L, char{0});
+  Fill(&level_begin_, L + 1, 0);
   for (size_t i = 0; i < terms.size(); ++i) {
     if (terms[i].hard) continue;
     term_level_[i] = static_cast<int>(
@@ -157,6 +183,7 @@ void ProblemEvaluator::Compile() {
     Compiled c;
     c.term = &t;
     c.size = t.objective->num_residuals();
+    c.preference = t.objective->is_preference();
     c.sqrt_w = std::sqrt(t.weight);
     c.pos_tol = t.position_tolerance >= 0 ? t.position_tolerance : options.position_tolerance;
     c.rot_tol = t.rotation_tolerance >= 0 ? t.rotation_tolerance : options.rotation_tolerance;
@@ -183,7 +210,7 @@ void ProblemEvaluator::Compile() {
       }
       m_ += c.size;
       soft_.push_back(c);
-      if (!t.objective->is_preference() && t.weight > 0.0) level_goals_[l] = true;
+      if (!t.objective->is_preference() && t.weight > 0.0) level_goals_[l] = 1;
     }
   }
   level_begin_[L] = m_;
@@ -387,9 +414,11 @@ bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
 
 bool ProblemEvaluator::Within(const Compiled& c,
                               const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const {
-  if (c.term->objective->is_preference()) return true;
-  return Within(*c.term, c.pos_tol, c.rot_tol, c.term->objective->ErrorOf(r_unweighted),
-                r_unweighted);
+  // Soft terms only (soft_): the test of Within(Term, ...) below without its second look at
+  // is_preference() and the hard branch.
+  if (c.preference) return true;
+  const GoalError e = c.term->objective->ErrorOf(r_unweighted);
+  return e.position <= c.pos_tol && e.rotation <= c.rot_tol && e.other <= options_->other_tolerance;
 }
 
 bool ProblemEvaluator::Within(const Term& t, double pos_tol, double rot_tol, const GoalError& e,
@@ -404,7 +433,7 @@ bool ProblemEvaluator::Within(const Term& t, double pos_tol, double rot_tol, con
 bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
   for (const Compiled& c : soft_) {
     if (c.level >= active_levels_) break;
-    if (c.term->objective->is_preference()) continue;
+    if (c.preference) continue;
     if (c.sqrt_w == 0.0) continue;  // a zero-weight goal is switched off
     if (c.sqrt_w == 1.0) {
       if (!Within(c, r.segment(c.row, c.size))) return false;
@@ -418,7 +447,7 @@ bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {
 
 bool ProblemEvaluator::LevelGoalsMet(const Eigen::VectorXd& r, int l) const {
   for (const Compiled& c : soft_) {
-    if (c.level != l || c.term->objective->is_preference() || c.sqrt_w == 0.0) continue;
+    if (c.level != l || c.preference || c.sqrt_w == 0.0) continue;
     scratch_ = r.segment(c.row, c.size) / c.sqrt_w;
     if (!Within(c, scratch_)) return false;
   }

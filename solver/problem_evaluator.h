@@ -142,6 +142,7 @@ class ProblemEvaluator {
     double pos_tol, rot_tol;
     int level = 0;  // internal level (soft terms)
     int row_dofs = -1;  // soft terms with AppendRowDofs: the first of their d_i in row_dof_
+    bool preference = false;  // the objective's is_preference()
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
   /// Within() on an error already taken (e = ErrorOf(r_unweighted)).
@@ -178,7 +179,7 @@ class ProblemEvaluator {
   int m_ = 0, m_hard_ = 0;
   std::vector<int> level_number_ = {0};  // user's number of each internal level
   std::vector<int> level_begin_ = {0, 0};  // first row of each level, plus m_
-  std::vector<bool> level_goals_ = {false};
+  std::vector<char> level_goals_ = {0};  // the level has a goal of positive weight
   std::vector<int> term_level_;    // internal level of each problem term
   int active_levels_ = 1;
   Eigen::MatrixXd J_full_;  // scratch m × n when some DOF are locked (zero where unwritten)
