@@ -31,13 +31,10 @@ void PoseGoal::Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
   r.head<3>() = p_WE - X_WT_.translation();
   r.tail<3>() = L_ * phi;
   if (J) {
-    kin.AddFrameJacobian(frame(), p_WE, *J);
+    // Angular rows L J_r⁻¹ R_WEᵀ ω, applied per joint in the Jacobian's walk (J is zero on
+    // entry; a second pass over every column cost ~340 instructions per Panda evaluation).
     const Eigen::Matrix3d M = L_ * Jr_inv * R_WE.transpose();
-    // Column by column: no 3 × n temporary on the heap in the hot path.
-    for (Eigen::Index j = 0; j < J->cols(); ++j) {
-      const Eigen::Vector3d w = J->col(j).tail<3>();
-      J->col(j).tail<3>() = M * w;
-    }
+    kin.AddFrameJacobian(frame(), p_WE, M, *J);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include "skeleton/sin_cos.h"
 
@@ -22,6 +23,28 @@ inline Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& a, double c, double s
 
 }  // namespace
 
+void Kinematics::FindQuarterTurns(const Eigen::Matrix3d& R, SegmentShape* shape) {
+  constexpr double kTol = 4.0 * std::numeric_limits<double>::epsilon();
+  int used = 0;  // bit k: some column is ±e_k
+  for (int j = 0; j < 3; ++j) {
+    int k_one = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double v = R(k, j);
+      if (std::abs(std::abs(v) - 1.0) <= kTol) {
+        if (k_one >= 0) return;
+        k_one = k;
+      } else if (std::abs(v) > kTol) {
+        return;
+      }
+    }
+    if (k_one < 0 || (used & (1 << k_one))) return;
+    used |= 1 << k_one;
+    shape->perm[j] = k_one;
+    shape->sign[j] = R(k_one, j) > 0.0 ? 1.0 : -1.0;
+  }
+  shape->quarter_turns = true;
+}
+
 Kinematics::Kinematics(const Skeleton& skeleton)
     : skeleton_(&skeleton),
       q_(Eigen::VectorXd::Zero(skeleton.num_dofs())),
@@ -32,6 +55,7 @@ Kinematics::Kinematics(const Skeleton& skeleton)
   for (int s = 0; s < skeleton.num_segments(); ++s) {
     const Segment& seg = skeleton.segment(s);
     shape_[s].identity_placement = seg.R_PJ == Eigen::Matrix3d::Identity();
+    if (!shape_[s].identity_placement) FindQuarterTurns(seg.R_PJ, &shape_[s]);
     for (int k = 0; k < 3; ++k) {
       if (seg.axis == Eigen::Vector3d::Unit(k)) shape_[s].axis = k, shape_[s].axis_sign = 1.0;
       if (seg.axis == -Eigen::Vector3d::Unit(k)) shape_[s].axis = k, shape_[s].axis_sign = -1.0;
@@ -91,7 +115,7 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
   int j = 0;  // the next rotating segment's angle
   for (const int s : active_) {
     const Segment& seg = segs[s];
-    const SegmentShape shape = shape_[s];
+    const SegmentShape& shape = shape_[s];
     Eigen::Matrix3d& R = R_WS_[s];
     Eigen::Vector3d& p = p_WS_[s];
     if (seg.parent < 0) {
@@ -101,6 +125,8 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
       const Eigen::Matrix3d& Rp = R_WS_[seg.parent];
       if (shape.identity_placement) {
         R = Rp;
+      } else if (shape.quarter_turns) {
+        for (int c = 0; c < 3; ++c) R.col(c) = shape.sign[c] * Rp.col(shape.perm[c]);
       } else {
         R.noalias() = Rp * seg.R_PJ;
       }
@@ -190,6 +216,24 @@ void Kinematics::AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
       J.col(seg.dof).tail<3>() += seg.multiplier * axis_W_[s];
     } else {
       J.col(seg.dof).head<3>() += seg.multiplier * axis_W_[s];
+    }
+  }
+}
+
+void Kinematics::AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
+                                  const Eigen::Matrix3d& M, Eigen::Ref<Eigen::MatrixXd> J) const {
+  const std::vector<Segment>& segs = skeleton_->segments();
+  int s = skeleton_->frame(frame).segment;
+  if (segs[s].dof < 0) s = segs[s].motion_parent;
+  for (; s >= 0; s = segs[s].motion_parent) {
+    const Segment& seg = segs[s];
+    auto col = J.col(seg.dof);
+    if (seg.motion == Segment::Motion::kRotation) {
+      const Eigen::Vector3d w = seg.multiplier * axis_W_[s];
+      col.head<3>() += w.cross(p_W - p_WS_[s]);
+      col.tail<3>() += M * w;
+    } else {
+      col.head<3>() += seg.multiplier * axis_W_[s];
     }
   }
 }

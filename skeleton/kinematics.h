@@ -67,6 +67,10 @@ class Kinematics {
   /// at world position p_W, to J in a single walk up the tree.
   void AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
                         Eigen::Ref<Eigen::MatrixXd> J) const;
+  /// The same with the angular rows premultiplied by a 3 × 3 matrix M: adds [d p/dq; M ω],
+  /// one walk, no second pass over the columns (a pose goal's M = L J_r⁻¹ R_WEᵀ).
+  void AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W, const Eigen::Matrix3d& M,
+                        Eigen::Ref<Eigen::MatrixXd> J) const;
   /// Adds scale × (angular Jacobian of frame F) to J (3 × n).
   void AddAngularJacobian(FrameId frame, Eigen::Ref<Eigen::MatrixXd> J, double scale = 1.0) const;
   /// Adds scale × d(R_WF v_F)/dq to J (3 × n) for a vector v_F fixed in frame F, i.e.
@@ -89,6 +93,8 @@ class Kinematics {
  private:
   void ComputeMassSums() const;
   void FindRotating();  // rotating_ from active_, and the angle buffers sized
+  struct SegmentShape;
+  static void FindQuarterTurns(const Eigen::Matrix3d& R, SegmentShape* shape);
   const Skeleton* skeleton_;
   Eigen::VectorXd q_;
   std::vector<Eigen::Matrix3d> R_WS_;
@@ -100,6 +106,13 @@ class Kinematics {
     int axis = -1;                    // motion axis is ±e_axis, else -1
     int axis_a = -1, axis_b = -1;     // the two other axes, (axis + 1) % 3 and (axis + 2) % 3
     double axis_sign = 1.0;
+    // R_PJ is a quarter-turn rotation (a signed permutation, each entry within 4 ulp of 0 or
+    // ±1: URDF placements of rpy = ±π/2, π, whose cosines round to ~6e-17): column j of
+    // R_PJ is sign[j] · e_perm[j], so Rp · R_PJ is Rp's columns permuted and signed, no
+    // product. The rounding it drops is below 1e-15 rad.
+    bool quarter_turns = false;
+    int perm[3] = {0, 1, 2};
+    double sign[3] = {1.0, 1.0, 1.0};
   };
   std::vector<SegmentShape> shape_;
   std::vector<int> active_;  // segments Update() computes, ascending (pre-order)

@@ -145,6 +145,63 @@ TEST(Kinematics, JacobiansMatchFiniteDifferencesOnMixedJointTypes) {
   CheckJacobians(sk, 100, 11);
 }
 
+// Joint placements that are quarter turns (rpy of ±π/2 and π, whose rounded cosines are
+// ~6e-17) take Kinematics' permutation path; any other placement, even one a few µrad from a
+// quarter turn, the full product. Both against a pose composed here from the joint origins
+// and Eigen's angle-axis rotations, for random joint values on a chain that mixes them.
+TEST(Kinematics, QuarterTurnPlacementsMatchTheComposedPose) {
+  const double h = M_PI / 2;
+  const std::vector<Eigen::Vector3d> rpy = {
+      {h, 0, 0},  {-h, 0, 0},      {0, h, M_PI}, {h, 0, h},   {M_PI, 0, 0},
+      {1.5708, 0, 0},  // 3.7e-6 rad from a quarter turn: must not be treated as one
+      {0.3, -1.1, 2.0}, {0, 0, 0}};
+  const std::vector<Eigen::Vector3d> axes = {Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitY(),
+                                             Eigen::Vector3d(1, 2, 3).normalized()};
+  SkeletonBuilder b("quarter_turns");
+  b.AddLink("l0");
+  std::vector<Eigen::Isometry3d> origins;
+  for (size_t i = 0; i < rpy.size(); ++i) {
+    JointSpec j;
+    j.name = "j" + std::to_string(i);
+    j.type = JointType::kRevolute;
+    j.parent_link = "l" + std::to_string(i);
+    j.child_link = "l" + std::to_string(i + 1);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(0.1 * i, -0.05, 0.2);
+    X.linear() = (Eigen::AngleAxisd(rpy[i].z(), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(rpy[i].y(), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(rpy[i].x(), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    j.X_PJ = X;
+    j.axis = axes[i % axes.size()];
+    j.lower = -3.0;
+    j.upper = 3.0;
+    origins.push_back(X);
+    b.AddLink(j.child_link);
+    b.AddJoint(j);
+  }
+  const Skeleton sk = b.Build();
+  Kinematics kin(sk);
+  const FrameId tip = sk.GetFrame("l" + std::to_string(rpy.size()));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd q(sk.num_dofs());
+    for (int i = 0; i < q.size(); ++i) q[i] = u(rng);
+    kin.Update(q);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (size_t i = 0; i < origins.size(); ++i) {
+      X = X * origins[i];
+      X.linear() = X.linear() * Eigen::AngleAxisd(q[sk.GetDof("j" + std::to_string(i))],
+                                                  axes[i % axes.size()])
+                                    .toRotationMatrix();
+    }
+    EXPECT_LT((kin.FramePosition(tip) - X.translation()).norm(), 1e-14) << "trial " << trial;
+    EXPECT_LT((kin.FrameRotation(tip) - X.linear()).cwiseAbs().maxCoeff(), 1e-14)
+        << "trial " << trial;
+  }
+}
+
 TEST(Kinematics, MimicFollowerMovesWithLeader) {
   const Skeleton sk = testing::MixedJointSkeleton();
   const JointInfo& j = sk.joint(sk.GetJoint("grip_mimic"));
