@@ -31,9 +31,18 @@ Eigen::Vector3d LogParts(const Eigen::Matrix3d& R, double* s, double* w, double*
   return (*theta / *s) * v;
 }
 
+// I + ½ S + k S² with S = [φ]×, from S² = φφᵀ − |φ|² I (no 3 × 3 product).
 Eigen::Matrix3d FromCoefficient(const Eigen::Vector3d& phi, double k) {
-  const Eigen::Matrix3d S = Hat(phi);
-  return Eigen::Matrix3d::Identity() + 0.5 * S + k * S * S;
+  Eigen::Matrix3d M = (k * phi) * phi.transpose();
+  M.diagonal().array() += 1.0 - k * phi.squaredNorm();
+  const Eigen::Vector3d h = 0.5 * phi;
+  M(0, 1) -= h.z();
+  M(0, 2) += h.y();
+  M(1, 0) += h.z();
+  M(1, 2) -= h.x();
+  M(2, 0) -= h.y();
+  M(2, 1) += h.x();
+  return M;
 }
 
 }  // namespace
