@@ -25,6 +25,31 @@ Eigen::MatrixXd Random(int rows, int cols, std::mt19937* rng) {
   return A;
 }
 
+// Dot2: the two interleaved partial sums (even terms, odd terms, then an odd count's last
+// term), bit for bit as written out here, at every length of the fixed forms and beyond; and
+// the dot product to rounding.
+TEST(SmallDense, Dot2IsTheTwoLaneSumAtEveryLength) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 0; n <= 19; ++n) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd a(n), b(n);
+      for (int i = 0; i < n; ++i) a[i] = u(rng), b[i] = u(rng) * std::pow(10.0, trial % 7);
+      double s0 = 0.0, s1 = 0.0;
+      int k = 0;
+      for (; k + 2 <= n; k += 2) {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+      }
+      double expected = s0 + s1;
+      if (k < n) expected += a[k] * b[k];
+      const double got = small_dense::Dot2(a.data(), b.data(), n);
+      EXPECT_EQ(got, expected) << "n = " << n;
+      EXPECT_NEAR(got, a.dot(b), 1e-14 * (1.0 + a.cwiseAbs().dot(b.cwiseAbs()))) << "n = " << n;
+    }
+  }
+}
+
 TEST(SmallDense, CholeskySolvesAsEigenLlt) {
   std::mt19937 rng(7);
   for (int n = 1; n <= small_dense::kSmallDense; ++n) {
