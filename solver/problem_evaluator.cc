@@ -24,6 +24,43 @@ void Resize(std::vector<T>* v, size_t n) {
   if (v->size() != n) v->resize(n);
 }
 
+// out(:, a) = w · full(:, free[a]) for the `rows` rows of a term, a = 0 … k−1 (columns of
+// leading dimensions ld_full and ld); false if an entry is not finite. Two running sums of the
+// entries times 0 carry the test (they stay 0 unless an entry is NaN or ∞), one per SSE2
+// lane. A template on the row count for the pose goal's 6 and a point goal's 3: with a
+// run-time count the copy cost ~375 instructions per Panda evaluation (callgrind).
+template <int R>
+bool CopyFreeColumnsN(int rows_rt, const double* full, Eigen::Index ld_full, const int* free,
+                      int k, double w, double* out, Eigen::Index ld) {
+  const int rows = R > 0 ? R : rows_rt;
+  double zero0 = 0.0, zero1 = 0.0;
+  for (int a = 0; a < k; ++a) {
+    const double* from = full + free[a] * ld_full;
+    double* to = out + a * ld;
+    int i = 0;
+    for (; i + 2 <= rows; i += 2) {
+      const double v0 = w * from[i], v1 = w * from[i + 1];
+      to[i] = v0;
+      to[i + 1] = v1;
+      zero0 += v0 * 0.0;
+      zero1 += v1 * 0.0;
+    }
+    if (i < rows) {
+      to[i] = w * from[i];
+      zero0 += to[i] * 0.0;
+    }
+  }
+  return zero0 + zero1 == 0.0;
+}
+bool CopyFreeColumns(int rows, const double* full, Eigen::Index ld_full, const int* free, int k,
+                     double w, double* out, Eigen::Index ld) {
+  switch (rows) {
+    case 3: return CopyFreeColumnsN<3>(rows, full, ld_full, free, k, w, out, ld);
+    case 6: return CopyFreeColumnsN<6>(rows, full, ld_full, free, k, w, out, ld);
+    default: return CopyFreeColumnsN<0>(rows, full, ld_full, free, k, w, out, ld);
+  }
+}
+
 template <typename Derived>
 bool AllFinite(const Eigen::DenseBase<Derived>& a) {
   return std::isfinite((a.derived().array() * 0.0).sum());
@@ -368,18 +405,9 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
       for (Eigen::Index j = 0; j < J_full_.cols(); ++j) std::fill_n(full + j * ld_full, c.size, 0.0);
       Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
-      const double w = c.sqrt_w;
-      double zero = 0.0;  // stays 0 unless an entry is not finite (NaN · 0 = ∞ · 0 = NaN)
-      double* out = J->data() + c.row;
-      for (int a = 0; a < k; ++a) {
-        const double* from = full + free_[a] * ld_full;
-        double* to = out + a * ld;
-        for (int i = 0; i < c.size; ++i) {
-          to[i] = w * from[i];
-          zero += to[i] * 0.0;
-        }
-      }
-      finite = finite && zero == 0.0;
+      finite = CopyFreeColumns(c.size, full, ld_full, free_.data(), k, c.sqrt_w,
+                               J->data() + c.row, ld) &&
+               finite;
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
