@@ -8,10 +8,6 @@
 namespace ikopt {
 namespace {
 
-// True if every entry is finite: each entry times zero is ±0 when it is finite and NaN when it
-// is infinite or NaN, so their sum is finite exactly then. One vectorised reduction, where
-// Eigen's allFinite tests the entries one by one with a branch each (callgrind: ~400
-// instructions for a 13 × 7 Jacobian, a tenth of an arm's evaluation).
 // v->assign(n, x) without std::vector's out-of-line assign: resized only when the size
 // differs (keeping the storage), then filled inline.
 template <typename T>
@@ -61,6 +57,10 @@ bool CopyFreeColumns(int rows, const double* full, Eigen::Index ld_full, const i
   }
 }
 
+// True if every entry is finite: each entry times zero is ±0 when it is finite and NaN when it
+// is infinite or NaN, so their sum is finite exactly then. One vectorised reduction, where
+// Eigen's allFinite tests the entries one by one with a branch each (callgrind: ~400
+// instructions for a 13 × 7 Jacobian, a tenth of an arm's evaluation).
 template <typename Derived>
 bool AllFinite(const Eigen::DenseBase<Derived>& a) {
   return std::isfinite((a.derived().array() * 0.0).sum());
@@ -95,7 +95,8 @@ void ProblemEvaluator::UpdateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
 
 void ProblemEvaluator::Compile() {
   // The empty state (an evaluator whose compile stops at an error is left in it); clear() and
-  // assign() keep the storage of an earlier problem.
+  // Fill() keep the storage of an earlier problem. free_ is cleared only by an error found
+  // before the free set is made (fail), so that a good problem resizes it in place.
   error_.clear();
   all_free_ = true;
   m_ = 0;
@@ -114,11 +115,13 @@ void ProblemEvaluator::Compile() {
   const Skeleton& sk = problem.skeleton();
   const int n = sk.num_dofs();
   const JointBounds& b = problem.bounds();
-  if (problem.seed().size() != n) {
+  auto fail = [this](std::string why) {
     free_.clear();
-    error_ = "seed: has " + std::to_string(problem.seed().size()) + " values, the skeleton " +
-             std::to_string(n) + " DOF";
-    return;
+    error_ = std::move(why);
+  };
+  if (problem.seed().size() != n) {
+    return fail("seed: has " + std::to_string(problem.seed().size()) + " values, the skeleton " +
+                std::to_string(n) + " DOF");
   }
   // One pass over the DOF tests the seed and the bounds (a NaN bound fails lower <= upper) and
   // counts the free DOF; only a failure looks for the first DOF at fault, for the message.
@@ -134,17 +137,12 @@ void ProblemEvaluator::Compile() {
     valid = valid & std::isfinite(seed[i]) & (lo[i] <= hi[i]);
     num_free += lo[i] != hi[i];
   }
-  if (!valid) {
-    free_.clear();
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(seed[i])) {
-        error_ = "seed: value of '" + sk.dof_name(i) + "' is not finite";
-        return;
-      }
-      if (!(lo[i] <= hi[i])) {
-        error_ = "bounds of '" + sk.dof_name(i) + "': NaN or lower > upper";
-        return;
-      }
+  for (int i = 0; !valid && i < n; ++i) {
+    if (!std::isfinite(seed[i])) {
+      return fail("seed: value of '" + sk.dof_name(i) + "' is not finite");
+    }
+    if (!(lo[i] <= hi[i])) {
+      return fail("bounds of '" + sk.dof_name(i) + "': NaN or lower > upper");
     }
   }
   auto positive_or_zero = [](double x) { return std::isfinite(x) && x >= 0.0; };
@@ -152,16 +150,12 @@ void ProblemEvaluator::Compile() {
       !positive_or_zero(options.rotation_tolerance) ||
       !positive_or_zero(options.other_tolerance) ||
       !positive_or_zero(options.constraint_tolerance)) {
-    free_.clear();
-    error_ = "options: tolerances must be finite and >= 0";
-    return;
+    return fail("options: tolerances must be finite and >= 0");
   }
   if (options.max_iterations < 0 || options.max_evaluations < 0 || options.max_restarts < 0 ||
       options.num_solutions < 1 || !(options.time_limit_s >= 0.0)) {
-    free_.clear();
-    error_ = "options: negative budget (max_iterations, max_evaluations, max_restarts, "
-             "time_limit_s) or num_solutions < 1";
-    return;
+    return fail("options: negative budget (max_iterations, max_evaluations, max_restarts, "
+                "time_limit_s) or num_solutions < 1");
   }
   // The free DOF, each DOF's column and the free DOF's bounds, by index into storage sized
   // once (a push_back per DOF was ~10 instructions each, not inlined).
@@ -247,7 +241,7 @@ void ProblemEvaluator::Compile() {
       }
       m_ += c.size;
       soft_.push_back(c);
-      if (!t.objective->is_preference() && t.weight > 0.0) level_goals_[l] = 1;
+      if (!c.preference && t.weight > 0.0) level_goals_[l] = 1;
     }
   }
   level_begin_[L] = m_;
@@ -445,8 +439,11 @@ bool ProblemEvaluator::Within(const Compiled& c,
   // Soft terms only (soft_): the test of Within(Term, ...) below without its second look at
   // is_preference() and the hard branch.
   if (c.preference) return true;
-  const GoalError e = c.term->objective->ErrorOf(r_unweighted);
-  return e.position <= c.pos_tol && e.rotation <= c.rot_tol && e.other <= options_->other_tolerance;
+  return SoftWithin(c.term->objective->ErrorOf(r_unweighted), c.pos_tol, c.rot_tol);
+}
+
+bool ProblemEvaluator::SoftWithin(const GoalError& e, double pos_tol, double rot_tol) const {
+  return e.position <= pos_tol && e.rotation <= rot_tol && e.other <= options_->other_tolerance;
 }
 
 bool ProblemEvaluator::Within(const Term& t, double pos_tol, double rot_tol, const GoalError& e,
@@ -455,7 +452,7 @@ bool ProblemEvaluator::Within(const Term& t, double pos_tol, double rot_tol, con
   if (t.hard) {
     return r_unweighted.size() == 0 || r_unweighted.cwiseAbs().maxCoeff() <= t.hard_tolerance;
   }
-  return e.position <= pos_tol && e.rotation <= rot_tol && e.other <= options_->other_tolerance;
+  return SoftWithin(e, pos_tol, rot_tol);
 }
 
 bool ProblemEvaluator::GoalsMet(const Eigen::VectorXd& r) const {

@@ -145,6 +145,8 @@ class ProblemEvaluator {
     bool preference = false;  // the objective's is_preference()
   };
   bool Within(const Compiled& c, const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
+  /// A soft goal's tolerance test on its error: position, rotation and the options' other.
+  bool SoftWithin(const GoalError& e, double pos_tol, double rot_tol) const;
   /// Within() on an error already taken (e = ErrorOf(r_unweighted)).
   bool Within(const Term& t, double pos_tol, double rot_tol, const GoalError& e,
               const Eigen::Ref<const Eigen::VectorXd>& r_unweighted) const;
