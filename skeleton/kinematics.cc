@@ -206,18 +206,10 @@ void Kinematics::AddPointJacobian(FrameId frame, const Eigen::Vector3d& p_W,
 
 void Kinematics::AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
                                   Eigen::Ref<Eigen::MatrixXd> J) const {
-  const std::vector<Segment>& segs = skeleton_->segments();
-  int s = skeleton_->frame(frame).segment;
-  if (segs[s].dof < 0) s = segs[s].motion_parent;
-  for (; s >= 0; s = segs[s].motion_parent) {
-    const Segment& seg = segs[s];
-    if (seg.motion == Segment::Motion::kRotation) {
-      J.col(seg.dof).head<3>() += seg.multiplier * axis_W_[s].cross(p_W - p_WS_[s]);
-      J.col(seg.dof).tail<3>() += seg.multiplier * axis_W_[s];
-    } else {
-      J.col(seg.dof).head<3>() += seg.multiplier * axis_W_[s];
-    }
-  }
+  // I ω = ω to the bit (1·x + 0·y + 0·z = x for finite entries; a zero's sign is lost in the
+  // sum into the zeroed J either way). The linear rows are (m a) × (p − p_j): m (a × (p − p_j))
+  // to the bit for a mimic multiplier m = ±1 or another power of two.
+  AddFrameJacobian(frame, p_W, Eigen::Matrix3d::Identity(), J);
 }
 
 void Kinematics::AddFrameJacobian(FrameId frame, const Eigen::Vector3d& p_W,
