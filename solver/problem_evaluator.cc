@@ -21,21 +21,25 @@ void Resize(std::vector<T>* v, size_t n) {
 }
 
 // out(:, a) = w · full(:, free[a]) for the `rows` rows of a term, a = 0 … k−1 (columns of
-// leading dimensions ld_full and ld); false if an entry is not finite. Two running sums of the
-// entries times 0 carry the test (they stay 0 unless an entry is NaN or ∞), one per SSE2
-// lane. A template on the row count for the pose goal's 6 and a point goal's 3: with a
-// run-time count the copy cost ~375 instructions per Panda evaluation (callgrind).
+// leading dimensions ld_full and ld), each entry of full set to 0 once read (the free columns
+// of J_full_ are zero between evaluations, so the next one needs no clearing pass over them);
+// false if an entry is not finite. Two running sums of the entries times 0 carry the test
+// (they stay 0 unless an entry is NaN or ∞), one per SSE2 lane. A template on the row count
+// for the pose goal's 6 and a point goal's 3: with a run-time count the copy cost ~375
+// instructions per Panda evaluation (callgrind).
 template <int R>
-bool CopyFreeColumnsN(int rows_rt, const double* full, Eigen::Index ld_full, const int* free,
-                      int k, double w, double* out, Eigen::Index ld) {
+bool MoveFreeColumnsN(int rows_rt, double* full, Eigen::Index ld_full, const int* free, int k,
+                      double w, double* out, Eigen::Index ld) {
   const int rows = R > 0 ? R : rows_rt;
   double zero0 = 0.0, zero1 = 0.0;
   for (int a = 0; a < k; ++a) {
-    const double* from = full + free[a] * ld_full;
+    double* from = full + free[a] * ld_full;
     double* to = out + a * ld;
     int i = 0;
     for (; i + 2 <= rows; i += 2) {
       const double v0 = w * from[i], v1 = w * from[i + 1];
+      from[i] = 0.0;
+      from[i + 1] = 0.0;
       to[i] = v0;
       to[i + 1] = v1;
       zero0 += v0 * 0.0;
@@ -43,17 +47,36 @@ bool CopyFreeColumnsN(int rows_rt, const double* full, Eigen::Index ld_full, con
     }
     if (i < rows) {
       to[i] = w * from[i];
+      from[i] = 0.0;
       zero0 += to[i] * 0.0;
     }
   }
   return zero0 + zero1 == 0.0;
 }
-bool CopyFreeColumns(int rows, const double* full, Eigen::Index ld_full, const int* free, int k,
+bool MoveFreeColumns(int rows, double* full, Eigen::Index ld_full, const int* free, int k,
                      double w, double* out, Eigen::Index ld) {
   switch (rows) {
-    case 3: return CopyFreeColumnsN<3>(rows, full, ld_full, free, k, w, out, ld);
-    case 6: return CopyFreeColumnsN<6>(rows, full, ld_full, free, k, w, out, ld);
-    default: return CopyFreeColumnsN<0>(rows, full, ld_full, free, k, w, out, ld);
+    case 3: return MoveFreeColumnsN<3>(rows, full, ld_full, free, k, w, out, ld);
+    case 6: return MoveFreeColumnsN<6>(rows, full, ld_full, free, k, w, out, ld);
+    default: return MoveFreeColumnsN<0>(rows, full, ld_full, free, k, w, out, ld);
+  }
+}
+
+// full(:, cols[a]) = 0 for the `rows` rows of a term, a = 0 … k−1; inline, by the row counts
+// of MoveFreeColumns (std::fill_n of a run-time count calls memset once per column).
+template <int R>
+void ClearColumnsN(int rows_rt, double* full, Eigen::Index ld_full, const int* cols, int k) {
+  const int rows = R > 0 ? R : rows_rt;
+  for (int a = 0; a < k; ++a) {
+    double* to = full + cols[a] * ld_full;
+    for (int i = 0; i < rows; ++i) to[i] = 0.0;
+  }
+}
+void ClearColumns(int rows, double* full, Eigen::Index ld_full, const int* cols, int k) {
+  switch (rows) {
+    case 3: return ClearColumnsN<3>(rows, full, ld_full, cols, k);
+    case 6: return ClearColumnsN<6>(rows, full, ld_full, cols, k);
+    default: return ClearColumnsN<0>(rows, full, ld_full, cols, k);
   }
 }
 
@@ -162,13 +185,15 @@ void ProblemEvaluator::Compile() {
   q_fixed_ = problem.seed();
   Resize(&free_, num_free);
   Resize(&column_of_, n);
+  Resize(&locked_, n - num_free);
   lower_.resize(num_free);
   upper_.resize(num_free);
   all_free_ = num_free == n;
-  for (int i = 0, f = 0; i < n; ++i) {
+  for (int i = 0, f = 0, l = 0; i < n; ++i) {
     if (lo[i] == hi[i]) {  // locked
       q_fixed_[i] = lo[i];
       column_of_[i] = -1;
+      locked_[l++] = i;
     } else {
       column_of_[i] = f;
       free_[f] = i;
@@ -279,6 +304,7 @@ void ProblemEvaluator::Compile() {
     hard_.push_back(c);
   }
   if (!all_free_) J_full_.setZero(m_, n);  // kept zero outside what the terms write
+  j_full_zero_ = true;
   // Forward kinematics only over the segments some term reads (all if any term needs more).
   std::vector<FrameId>& frames = frames_;
   frames.clear();
@@ -365,6 +391,12 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
   }
   bool finite = true;
   const int k = static_cast<int>(free_.size());
+  if (J && !all_free_) {
+    // An evaluation cut short (an objective that threw) may leave entries the moves below did
+    // not clear: start over from zero then.
+    if (!j_full_zero_) J_full_.setZero();
+    j_full_zero_ = false;
+  }
   for (const Compiled& c : soft_) {
     if (c.level >= active_levels_) break;  // rows are ordered by level
     auto rs = r->segment(c.row, c.size);
@@ -391,20 +423,22 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
         finite = finite && std::isfinite(v);
       }
     } else {
-      // The term's rows of J_full_ cleared, evaluated, and their free columns moved into J.
-      // Plain loops over the contiguous column pieces: Eigen's assignment and reduction on the
-      // strided blocks cost ~650 instructions per Panda evaluation, these ~200 (callgrind).
+      // The term's rows of J_full_ zeroed (as Objective::Evaluate's contract asks), evaluated,
+      // and their free columns moved into J. The move leaves the free columns zero, so only
+      // the locked ones are cleared here: clearing all n columns by std::fill_n was ~1k
+      // instructions an evaluation on the Atlas arm (16 free of 36 DOF; callgrind).
       const Eigen::Index ld_full = J_full_.rows(), ld = J->rows();
       double* full = J_full_.data() + c.row;
-      for (Eigen::Index j = 0; j < J_full_.cols(); ++j) std::fill_n(full + j * ld_full, c.size, 0.0);
+      ClearColumns(c.size, full, ld_full, locked_.data(), static_cast<int>(locked_.size()));
       Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
-      finite = CopyFreeColumns(c.size, full, ld_full, free_.data(), k, c.sqrt_w,
+      finite = MoveFreeColumns(c.size, full, ld_full, free_.data(), k, c.sqrt_w,
                                J->data() + c.row, ld) &&
                finite;
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
+  if (J && !all_free_) j_full_zero_ = true;
   if (!J) plain_levels_ = std::max(plain_levels_, active_levels_);
   if (!AllFinite(*r)) return false;
   if (J && all_free_) return AllFinite(*J);

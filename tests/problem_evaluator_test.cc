@@ -10,6 +10,7 @@
 #include <cstring>
 #include <memory>
 #include <random>
+#include <stdexcept>
 
 #include "objectives/pose_goal.h"
 #include "objectives/posture_goal.h"
@@ -201,6 +202,64 @@ TEST_F(EvaluatorTest, LevelRowColumnsAreTheOnlyNonZerosOfTheLevelJacobian) {
   ProblemEvaluator ev2(twice, options_);
   ASSERT_TRUE(ev2.error().empty()) << ev2.error();
   EXPECT_TRUE(ev2.level_row_columns(ev2.num_levels() - 1).empty());
+}
+
+// The scratch behind J (some DOF locked) is left zero on the free columns by each evaluation
+// and cleared only on the locked ones before the next: J at θ after evaluations at other
+// points, after an evaluation without J and after one an objective cut short by throwing is,
+// bit for bit, J of a fresh evaluator at θ.
+class ThrowingPoseGoal final : public Objective {
+ public:
+  ThrowingPoseGoal(ObjectivePtr inner, const bool* fail) : inner_(std::move(inner)), fail_(fail) {}
+  std::string type() const override { return "throwing-pose"; }
+  int num_residuals() const override { return inner_->num_residuals(); }
+  void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
+                Eigen::Ref<Eigen::MatrixXd>* J) const override {
+    inner_->Evaluate(kin, r, J);
+    if (*fail_) throw std::runtime_error("cut short after writing its Jacobian");
+  }
+  bool AppendFrames(std::vector<FrameId>* frames) const override {
+    return inner_->AppendFrames(frames);
+  }
+
+ private:
+  ObjectivePtr inner_;
+  const bool* fail_;
+};
+
+TEST_F(EvaluatorTest, JacobianWithLockedDofsDoesNotDependOnEarlierEvaluations) {
+  std::mt19937_64 rng(29);
+  Problem p = MakeProblem(Random(rng));
+  bool fail = false;
+  Kinematics kin(*sk_);
+  kin.Update(Random(rng));
+  p.AddGoal(std::make_shared<ThrowingPoseGoal>(
+                std::make_shared<PoseGoal>(*sk_, sk_->GetFrame("panda_link6"),
+                                           kin.FramePose(sk_->GetFrame("panda_link6"))),
+                &fail),
+            2.0, "second pose");
+  ProblemEvaluator used(p, options_);
+  ASSERT_TRUE(used.error().empty()) << used.error();
+  for (int trial = 0; trial < 8; ++trial) {
+    Eigen::VectorXd r, r_fresh;
+    Eigen::MatrixXd J, J_fresh;
+    ASSERT_TRUE(used.Evaluate(used.Reduce(Random(rng)), &r, &J));
+    if (trial % 2 == 1) {
+      ASSERT_TRUE(used.Evaluate(used.Reduce(Random(rng)), &r, nullptr));
+    }
+    if (trial % 3 == 2) {
+      fail = true;
+      EXPECT_THROW(used.Evaluate(used.Reduce(Random(rng)), &r, &J), std::runtime_error);
+      fail = false;
+    }
+    const Eigen::VectorXd x = used.Reduce(Random(rng));
+    ASSERT_TRUE(used.Evaluate(x, &r, &J));
+    ProblemEvaluator fresh(p, options_);
+    ASSERT_TRUE(fresh.Evaluate(x, &r_fresh, &J_fresh));
+    EXPECT_TRUE(SameBits(r, r_fresh)) << "trial " << trial;
+    EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "trial " << trial;
+    EXPECT_NE(J.cwiseAbs().maxCoeff(), 0.0);
+  }
 }
 
 }  // namespace
