@@ -67,12 +67,17 @@ inline double Dot(const double* a, const double* b, int n) {
 // Complete unrolling of the loops of the fixed-size forms below, which GCC does not do on its
 // own at -O3 for 7 × 7 (the dot products were then calls through Dot's switch: callgrind, the
 // lean LM's 7 × 7 Cholesky, ~790 instructions).
+// The factorisation and the substitutions take 12 (IKOPT_UNROLL_FACTOR: their fixed sizes go
+// to 12), the dot products 8.
 #if defined(__GNUC__) && !defined(__clang__)
 #define IKOPT_UNROLL _Pragma("GCC unroll 8")
+#define IKOPT_UNROLL_FACTOR _Pragma("GCC unroll 12")
 #elif defined(__clang__)
 #define IKOPT_UNROLL _Pragma("unroll")
+#define IKOPT_UNROLL_FACTOR _Pragma("unroll")
 #else
 #define IKOPT_UNROLL
+#define IKOPT_UNROLL_FACTOR
 #endif
 
 // Dot products in two interleaved partial sums, the even terms and the odd terms, added at
@@ -121,13 +126,18 @@ inline double Dot2(const double* a, const double* b, int n) {
 
 // The factorisation and the substitutions below are templates on the size: N > 0 fixes it at
 // compile time (the loops are then unrolled, with the same operations in the same order as
-// the run-time form, N = 0), and the entry points dispatch n ≤ 8 to those forms.
+// the run-time form, N = 0), and the entry points dispatch n ≤ 12 to those forms. Sizes 9–12
+// (an arm on a torso or a floating base: the Atlas arm's 10 free variables) were added on
+// 2026-12-25: its run-time 10 × 10 factorisation took ~1.2k instructions, and with the fixed
+// forms a solve takes 7.7 % fewer (callgrind, `ikopt bench`, 300 targets; the same answers).
+// Dot's switch stays at 8 terms: to 11 it cost Panda, iiwa14 and UR5e 0.4–1.3 % (their 7 × 7
+// factorisation calls Dot out of line).
 template <int N>
 inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
   const int n = N > 0 ? N : n_rt;
   *dmin = std::numeric_limits<double>::infinity();
   *dmax = 0.0;
-  IKOPT_UNROLL
+  IKOPT_UNROLL_FACTOR
   for (int j = 0; j < n; ++j) {
     const double d = L[j][j] - Dot(L[j], L[j], j);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
@@ -135,7 +145,7 @@ inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
     *dmax = std::max(*dmax, d);
     const double inv = 1.0 / std::sqrt(d);
     L[j][j] = inv;
-    IKOPT_UNROLL
+    IKOPT_UNROLL_FACTOR
     for (int i = j + 1; i < n; ++i) L[i][j] = (L[i][j] - Dot(L[i], L[j], j)) * inv;
   }
   return true;
@@ -143,16 +153,16 @@ inline bool CholeskyN(Square& L, int n_rt, double* dmin, double* dmax) {
 template <int N>
 inline void ForwardSolveN(const Square& L, int n_rt, double* v) {
   const int n = N > 0 ? N : n_rt;
-  IKOPT_UNROLL
+  IKOPT_UNROLL_FACTOR
   for (int i = 0; i < n; ++i) v[i] = (v[i] - Dot(L[i], v, i)) * L[i][i];
 }
 template <int N>
 inline void BackSolveN(const Square& L, int n_rt, double* v) {
   const int n = N > 0 ? N : n_rt;
-  IKOPT_UNROLL
+  IKOPT_UNROLL_FACTOR
   for (int i = n - 1; i >= 0; --i) {
     double x = v[i];
-    IKOPT_UNROLL
+    IKOPT_UNROLL_FACTOR
     for (int k = i + 1; k < n; ++k) x -= L[k][i] * v[k];
     v[i] = x * L[i][i];
   }
@@ -168,12 +178,38 @@ inline void BackSolveN(const Square& L, int n_rt, double* v) {
     case 6: return F<6>(__VA_ARGS__);      \
     case 7: return F<7>(__VA_ARGS__);      \
     case 8: return F<8>(__VA_ARGS__);      \
-    default: return F<0>(__VA_ARGS__);     \
+    default: return F##Large(__VA_ARGS__); \
   }
+// Sizes 9–12 in functions of their own, out of line, so that the callers' code for the arms'
+// 6–8 stays as it was.
+#if defined(__GNUC__)
+#define IKOPT_SMALL_DENSE_NOINLINE __attribute__((noinline))
+#else
+#define IKOPT_SMALL_DENSE_NOINLINE
+#endif
+#define IKOPT_SMALL_DENSE_DISPATCH_LARGE(F, ...) \
+  switch (n) {                                   \
+    case 9: return F<9>(__VA_ARGS__);            \
+    case 10: return F<10>(__VA_ARGS__);          \
+    case 11: return F<11>(__VA_ARGS__);          \
+    case 12: return F<12>(__VA_ARGS__);          \
+    default: return F<0>(__VA_ARGS__);           \
+  }
+IKOPT_SMALL_DENSE_NOINLINE inline bool CholeskyNLarge(Square& L, int n, double* dmin,
+                                                      double* dmax) {
+  IKOPT_SMALL_DENSE_DISPATCH_LARGE(CholeskyN, L, n, dmin, dmax)
+}
+IKOPT_SMALL_DENSE_NOINLINE inline void ForwardSolveNLarge(const Square& L, int n, double* v) {
+  IKOPT_SMALL_DENSE_DISPATCH_LARGE(ForwardSolveN, L, n, v)
+}
+IKOPT_SMALL_DENSE_NOINLINE inline void BackSolveNLarge(const Square& L, int n, double* v) {
+  IKOPT_SMALL_DENSE_DISPATCH_LARGE(BackSolveN, L, n, v)
+}
+#undef IKOPT_SMALL_DENSE_DISPATCH_LARGE
 
 /// False unless every pivot L_ii² is positive and finite; *dmin, *dmax: the smallest and the
 /// largest pivot L_ii².
-inline bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
+IKOPT_SMALL_DENSE_NOINLINE inline bool Cholesky(Square& L, int n, double* dmin, double* dmax) {
   IKOPT_SMALL_DENSE_DISPATCH(CholeskyN, L, n, dmin, dmax)
 }
 inline void ForwardSolve(const Square& L, int n, double* v) {
@@ -183,6 +219,7 @@ inline void BackSolve(const Square& L, int n, double* v) {
   IKOPT_SMALL_DENSE_DISPATCH(BackSolveN, L, n, v)
 }
 #undef IKOPT_SMALL_DENSE_DISPATCH
+#undef IKOPT_SMALL_DENSE_NOINLINE
 inline void CholeskySolve(const Square& L, int n, double* v) {
   ForwardSolve(L, n, v);
   BackSolve(L, n, v);
@@ -319,6 +356,7 @@ inline void SolveColumnsN(const TransposedLU& lu, const double* c, double* y) {
   }
 }
 
+#undef IKOPT_UNROLL_FACTOR
 #undef IKOPT_UNROLL  // this header's own, as IKOPT_SMALL_DENSE_DISPATCH
 
 }  // namespace small_dense
