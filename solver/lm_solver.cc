@@ -10,6 +10,10 @@
 namespace ikopt {
 namespace {
 
+// The largest residual count the m × m step takes on the small dense kernels (their fixed
+// sizes go to 12).
+constexpr int kSmallGram = 12;
+
 // g = Jᵀr and the squared column norms h = diag(JᵀJ) (the normal matrix's diagonal, reused
 // when it is formed), and the lower triangle of the free columns' normal matrix J_Fᵀ J_F: the
 // two-lane dot products of small_dense.h, a template on the number of residuals M (0: run
@@ -39,6 +43,22 @@ void NormalLowerN(const double* J, int m_rt, const int* free_idx, int nf, small_
   }
 }
 
+// The lower triangle of the m × m matrix J_F J_Fᵀ = Σ_a c_a c_aᵀ over the free columns c_a,
+// one column at a time (each is contiguous), for the m × m form of the step.
+template <int M>
+void GramLowerN(const double* J, int m_rt, const int* free_idx, int nf, small_dense::Square& A) {
+  const int m = M > 0 ? M : m_rt;
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j <= i; ++j) A[i][j] = 0.0;
+  }
+  for (int a = 0; a < nf; ++a) {
+    const double* c = J + static_cast<Eigen::Index>(free_idx[a]) * m;
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j <= i; ++j) A[i][j] += c[i] * c[j];
+    }
+  }
+}
+
 #define IKOPT_LM_DISPATCH_M(F, ...) \
   switch (m) {                      \
     case 3: return F<3>(__VA_ARGS__); \
@@ -58,6 +78,11 @@ void Gradient(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::VectorX
 void NormalLower(const Eigen::MatrixXd& J, const int* free_idx, int nf, small_dense::Square& A) {
   const int m = static_cast<int>(J.rows());
   IKOPT_LM_DISPATCH_M(NormalLowerN, J.data(), m, free_idx, nf, A)
+}
+
+void GramLower(const Eigen::MatrixXd& J, const int* free_idx, int nf, small_dense::Square& A) {
+  const int m = static_cast<int>(J.rows());
+  IKOPT_LM_DISPATCH_M(GramLowerN, J.data(), m, free_idx, nf, A)
 }
 #undef IKOPT_LM_DISPATCH_M
 
@@ -183,6 +208,28 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         y_ = r_;
         llt.solveInPlace(y_);
         delta.noalias() = -JF.transpose() * y_;
+      }
+    } else if (m < nf && m <= kSmallGram) {
+      // Fewer residuals than free variables, a few: the m × m form on the small dense kernels
+      // (an arm on a torso or a floating base, e.g. the Atlas arm's 10 free variables for a
+      // pose's 6 residuals: a 6 × 6 system instead of 10 × 10). Measured (callgrind, `ikopt
+      // bench`, 300 targets): Atlas arm 98.2k → 94.2k instructions a solve, Panda (7 free)
+      // 104.1k → 103.6k; 10 000 targets per chain: the same solve rates (100 %), the largest
+      // errors equal to 1e-15.
+      small_dense::Square A;
+      GramLower(J_, free_idx.data(), nf, A);
+      double y[small_dense::kSmallDense];
+      for (int i = 0; i < m; ++i) {
+        A[i][i] += mu;
+        y[i] = r_[i];
+      }
+      double dmin, dmax;
+      factored = small_dense::Cholesky(A, m, &dmin, &dmax);
+      if (factored) {
+        small_dense::CholeskySolve(A, m, y);
+        for (int a = 0; a < nf; ++a) {
+          delta[a] = -small_dense::Dot2(J_.col(free_idx[a]).data(), y, m);
+        }
       }
     } else if (nf <= small_dense::kSmallDense) {
       // Arms: the same system on the small dense kernels (solver/small_dense.h), about a third
