@@ -298,7 +298,9 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
     const bool feasible = ev.Feasible(c.q, &probe_, judged);
     have_probe = true;
     c.cost = probe_.levels.front().cost;
-    if (!(c.cost >= best_any.cost)) {
+    // best_any serves only while nothing is solved: a feasible candidate is kept in solved_
+    // instead (the copy of q and the message was ~0.1k instructions of a solve at the goal).
+    if (!feasible && !(c.cost >= best_any.cost)) {
       best_any = c;
       have_best = best_any.q.size() > 0;
     }
@@ -518,7 +520,8 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
       }
     }
   }
-  if (result.status == SolveStatus::kConverged) {
+  // The refinement of the lower levels moved the answer (one level: solutions[0] is it).
+  if (result.status == SolveStatus::kConverged && num_levels > 1) {
     result.solutions.front() = result.q;
   }
 }
