@@ -303,8 +303,13 @@ void ProblemEvaluator::Compile() {
     m_hard_ += c.size;
     hard_.push_back(c);
   }
-  if (!all_free_) J_full_.setZero(m_, n);  // kept zero outside what the terms write
-  j_full_zero_ = true;
+  // J_full_ is zero between evaluations (each clears what its terms wrote): set only for a new
+  // shape or after an evaluation cut short (the memset of a 6 × 9 Panda scratch was ~0.12k
+  // instructions of a solve at the goal; callgrind).
+  if (!all_free_ && (J_full_.rows() != m_ || J_full_.cols() != n || !j_full_zero_)) {
+    J_full_.setZero(m_, n);
+    j_full_zero_ = true;
+  }
   // Forward kinematics only over the segments some term reads (all if any term needs more).
   std::vector<FrameId>& frames = frames_;
   frames.clear();
@@ -408,33 +413,33 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
       c.term->objective->Evaluate(kin_, rs, &Jb);
       if (c.sqrt_w != 1.0) Jb *= c.sqrt_w;
     } else if (c.row_dofs >= 0) {
-      // One entry per row: clear it, evaluate, scale and move it into J (rows zeroed).
+      // One entry per row: evaluate, scale and move it into J (rows zeroed), clearing it.
       const int* d = row_dof_.data() + c.row_dofs;
-      for (int i = 0; i < c.size; ++i) J_full_(c.row + i, d[i]) = 0.0;
       Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
       auto Jr = J->middleRows(c.row, c.size);
       Jr.setZero();
       for (int i = 0; i < c.size; ++i) {
-        double& v = J_full_(c.row + i, d[i]);
-        if (c.sqrt_w != 1.0) v *= c.sqrt_w;
+        double& e = J_full_(c.row + i, d[i]);
+        const double v = c.sqrt_w != 1.0 ? e * c.sqrt_w : e;
+        e = 0.0;
         const int col = column_of_[d[i]];
         if (col >= 0) Jr(i, col) = v;
         finite = finite && std::isfinite(v);
       }
     } else {
-      // The term's rows of J_full_ zeroed (as Objective::Evaluate's contract asks), evaluated,
-      // and their free columns moved into J. The move leaves the free columns zero, so only
-      // the locked ones are cleared here: clearing all n columns by std::fill_n was ~1k
-      // instructions an evaluation on the Atlas arm (16 free of 36 DOF; callgrind).
+      // The term's rows of J_full_ (zero, as Objective::Evaluate's contract asks) evaluated,
+      // their free columns moved into J and left zero by the move, and the locked ones cleared:
+      // clearing all n columns by std::fill_n was ~1k instructions an evaluation on the Atlas
+      // arm (16 free of 36 DOF; callgrind).
       const Eigen::Index ld_full = J_full_.rows(), ld = J->rows();
       double* full = J_full_.data() + c.row;
-      ClearColumns(c.size, full, ld_full, locked_.data(), static_cast<int>(locked_.size()));
       Eigen::Ref<Eigen::MatrixXd> Jb = J_full_.middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
       finite = MoveFreeColumns(c.size, full, ld_full, free_.data(), k, c.sqrt_w,
                                J->data() + c.row, ld) &&
                finite;
+      ClearColumns(c.size, full, ld_full, locked_.data(), static_cast<int>(locked_.size()));
     }
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }

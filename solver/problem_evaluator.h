@@ -184,11 +184,11 @@ class ProblemEvaluator {
   std::vector<char> level_goals_ = {0};  // the level has a goal of positive weight
   std::vector<int> term_level_;    // internal level of each problem term
   int active_levels_ = 1;
-  // Scratch m × n when some DOF are locked. On the rows of the dense terms it is zero between
-  // evaluations on the free columns (each evaluation's move into J clears what it read); the
-  // locked ones are cleared before each evaluation of the term.
+  // Scratch m × n when some DOF are locked, zero between evaluations: each evaluation clears
+  // what its terms wrote (the free columns as they are moved into J, then the locked ones), so
+  // neither an evaluation nor the compile of a problem of the same shape clears it first.
   Eigen::MatrixXd J_full_;
-  bool j_full_zero_ = true;   // J_full_ holds the between-evaluations zeros described above
+  bool j_full_zero_ = true;  // J_full_ is zero (false while an evaluation is under way)
   std::vector<int> locked_;  // the locked DOF, ascending
   std::vector<int> row_dof_;    // d_i of the soft terms with AppendRowDofs, term after term
   std::vector<std::vector<int>> level_columns_;  // level_row_columns(l)

@@ -376,9 +376,15 @@ void Solver::SolveImpl(const Problem& problem, const SolverOptions& options,
     const int kept = std::min(num_solved, options.num_solutions);
     result.solutions.resize(kept);
     for (int i = 0; i < kept; ++i) result.solutions[i] = solved_[order_[i]].q;
-    result.message.assign(notes).append("converged after ");
-    AppendInt(&result.message, attempts);
-    result.message.append(" attempt(s)");
+    if (notes.empty() && attempts == 1) {
+      // The common case as one string: its three appends were ~0.15k instructions of a solve
+      // at the goal (callgrind).
+      result.message.assign("converged after 1 attempt(s)");
+    } else {
+      result.message.assign(notes).append("converged after ");
+      AppendInt(&result.message, attempts);
+      result.message.append(" attempt(s)");
+    }
   } else {
     result.solutions.clear();
     if (!have_best) {

@@ -260,6 +260,43 @@ TEST_F(EvaluatorTest, JacobianWithLockedDofsDoesNotDependOnEarlierEvaluations) {
     EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "trial " << trial;
     EXPECT_NE(J.cwiseAbs().maxCoeff(), 0.0);
   }
+  // Reset to a problem of the same shape that locks another DOF (a column the scratch held
+  // locked becomes free) and weights a posture row on a locked DOF: still a fresh J.
+  Problem other(sk_);
+  other.bounds().Lock(*sk_, "panda_joint7", 0.3);
+  kin.Update(Random(rng));
+  other.AddGoal(std::make_shared<PoseGoal>(*sk_, tip_, kin.FramePose(tip_)), 4.0, "pose");
+  other.AddGoal(std::make_shared<PostureGoal>(*sk_, sk_->MidConfiguration(),
+                                              Eigen::VectorXd::Ones(sk_->num_dofs())),
+                1e-3, "posture");
+  other.AddGoal(std::make_shared<PoseGoal>(*sk_, sk_->GetFrame("panda_link6"),
+                                           kin.FramePose(sk_->GetFrame("panda_link6"))),
+                2.0, "second pose");
+  ASSERT_TRUE(used.CanReset(other));
+  used.Reset(other, options_);
+  ASSERT_TRUE(used.error().empty()) << used.error();
+  ProblemEvaluator fresh(other, options_);
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd q = Random(rng);
+    q[sk_->GetDof("panda_joint7")] = 0.3;
+    const Eigen::VectorXd x = used.Reduce(q);
+    Eigen::VectorXd r, r_fresh;
+    Eigen::MatrixXd J, J_fresh;
+    ASSERT_TRUE(used.Evaluate(x, &r, &J));
+    ASSERT_TRUE(fresh.Evaluate(x, &r_fresh, &J_fresh));
+    EXPECT_TRUE(SameBits(r, r_fresh)) << "after the reset, trial " << trial;
+    EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "after the reset, trial " << trial;
+  }
+  // And back: the column of panda_joint7, written while locked, is free again.
+  used.Reset(p, options_);
+  ASSERT_TRUE(used.error().empty()) << used.error();
+  ProblemEvaluator fresh_p(p, options_);
+  const Eigen::VectorXd x = used.Reduce(Random(rng));
+  Eigen::VectorXd r, r_fresh;
+  Eigen::MatrixXd J, J_fresh;
+  ASSERT_TRUE(used.Evaluate(x, &r, &J));
+  ASSERT_TRUE(fresh_p.Evaluate(x, &r_fresh, &J_fresh));
+  EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "after the reset back";
 }
 
 }  // namespace
