@@ -543,8 +543,10 @@ void ProblemEvaluator::ReportViolations(const Eigen::VectorXd& q, SolveResult* r
   for (size_t i = 0; i < problem_->terms().size(); ++i) {
     const Term& t = problem_->terms()[i];
     TermReport& rep = result->terms[i];
-    rep.name = t.name;
-    rep.type = type_[i];
+    // Compared first: a result reused for the same problem holds them already (an assign
+    // of a short string costs ~50 instructions, the comparison ~15).
+    if (rep.name != t.name) rep.name = t.name;
+    if (rep.type != type_[i]) rep.type = type_[i];
     rep.weight = t.weight;
     rep.hard = t.hard;
     rep.preference = t.objective->is_preference();

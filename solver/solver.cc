@@ -90,9 +90,17 @@ void AppendInt(std::string* s, int n) {
 // replaces at the cost of a type_info comparison per term); the Kinematics is built only when a
 // collision goal exists.
 void ReportCollision(const Problem& problem, SolveResult* r) {
+  // Most problems have no collision goal: found out before the workspace is set up.
+  const std::vector<Term>& terms = problem.terms();
+  size_t first = 0;
+  while (first < terms.size() && typeid(*terms[first].objective) != typeid(CollisionGoal)) {
+    ++first;
+  }
+  if (first == terms.size()) return;
   std::optional<Kinematics> kin;
   int num_pairs = 0;
-  for (const Term& t : problem.terms()) {
+  for (size_t i = first; i < terms.size(); ++i) {
+    const Term& t = terms[i];
     const Objective& objective = *t.objective;
     if (typeid(objective) != typeid(CollisionGoal)) continue;
     const auto& goal = static_cast<const CollisionGoal&>(objective);
