@@ -1,7 +1,9 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 #include "skeleton/kinematics.h"
 
+#include <algorithm>
 #include <cassert>
+#include <cstring>
 #include <cmath>
 #include <limits>
 
@@ -71,49 +73,75 @@ Kinematics::Kinematics(const Skeleton& skeleton)
 
 void Kinematics::SetActiveFrames(const std::vector<FrameId>& frames) {
   const int n = skeleton_->num_segments();
-  active_.clear();
-  if (frames.empty()) {
-    for (int s = 0; s < n; ++s) active_.push_back(s);
-    FindRotating();
-    return;
-  }
   std::vector<char>& need = need_;
-  need.assign(n, 0);
+  need.assign(n, frames.empty() ? 1 : 0);
   for (FrameId f : frames) {
     for (int s = skeleton_->frame(f).segment; s >= 0 && !need[s]; s = skeleton_->segment(s).parent) {
       need[s] = 1;
     }
   }
-  for (int s = 0; s < n; ++s) {
-    if (need[s]) active_.push_back(s);
-  }
-  FindRotating();
+  Plan();
 }
 
-void Kinematics::FindRotating() {
-  rotating_.clear();
-  for (const int s : active_) {
-    const Segment& seg = skeleton_->segment(s);
-    if (seg.dof >= 0 && seg.motion == Segment::Motion::kRotation) rotating_.push_back(s);
+void Kinematics::SetHeldDofs(const std::vector<int>& dofs) {
+  held_.assign(skeleton_->num_dofs(), 0);
+  for (const int d : dofs) {
+    if (d >= 0 && d < skeleton_->num_dofs()) held_[d] = 1;
   }
+  Plan();
+}
+
+void Kinematics::Plan() {
+  const int n = skeleton_->num_segments();
+  const std::vector<Segment>& segs = skeleton_->segments();
+  if (static_cast<int>(need_.size()) != n) need_.assign(n, 1);
+  const bool any_held = std::find(held_.begin(), held_.end(), char{1}) != held_.end();
+  active_.clear();
+  rotating_.clear();
+  moving_.clear();
+  rotating_moving_.clear();
+  held_read_.clear();
+  // placed_by_held[s]: every DOF from the root to s is held (pre-order: parents come first).
+  std::vector<char>& placed_by_held = placed_;
+  placed_by_held.assign(n, 0);
+  for (int s = 0; s < n; ++s) {
+    const Segment& seg = segs[s];
+    const bool parent_held = seg.parent < 0 || placed_by_held[seg.parent];
+    placed_by_held[s] = any_held && parent_held && (seg.dof < 0 || held_[seg.dof]);
+    if (!need_[s]) continue;
+    const bool rotating = seg.dof >= 0 && seg.motion == Segment::Motion::kRotation;
+    active_.push_back(s);
+    if (rotating) rotating_.push_back(s);
+    if (placed_by_held[s]) {
+      if (seg.dof >= 0) held_read_.push_back(seg.dof);
+    } else {
+      moving_.push_back(s);
+      if (rotating) rotating_moving_.push_back(s);
+    }
+  }
+  held_q_.assign(held_read_.size(), 0.0);
+  held_valid_ = false;
   angle_.resize(rotating_.size());
   sin_.resize(rotating_.size());
   cos_.resize(rotating_.size());
 }
 
-void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  assert(q.size() == skeleton_->num_dofs());
-  q_ = q;
-  mass_sums_valid_ = false;
+// One pass over `segments` (pre-order) with the angles of `rotating` (their rotating ones).
+// Inlined into Update's two calls: as a call it cost iiwa14 and UR5e 0.5 % more instructions
+// a solve than the single loop before it (callgrind, `ikopt bench`).
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline void Kinematics::Pass(const std::vector<int>& segments, const std::vector<int>& rotating) {
   const std::vector<Segment>& segs = skeleton_->segments();
-  const int num_rotating = static_cast<int>(rotating_.size());
+  const int num_rotating = static_cast<int>(rotating.size());
   for (int j = 0; j < num_rotating; ++j) {
-    const Segment& seg = segs[rotating_[j]];
+    const Segment& seg = segs[rotating[j]];
     angle_[j] = seg.multiplier * q_[seg.dof] + seg.offset;
   }
   SinCosMany(angle_.data(), sin_.data(), cos_.data(), num_rotating);
   int j = 0;  // the next rotating segment's angle
-  for (const int s : active_) {
+  for (const int s : segments) {
     const Segment& seg = segs[s];
     const SegmentShape& shape = shape_[s];
     Eigen::Matrix3d& R = R_WS_[s];
@@ -159,6 +187,25 @@ void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
       R = Rj;
     }
   }
+}
+
+void Kinematics::Update(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  assert(q.size() == skeleton_->num_dofs());
+  q_ = q;
+  mass_sums_valid_ = false;
+  // The segments placed by held DOF alone keep their poses while those values keep their
+  // bits (the same pass would give the same bits); otherwise the whole active set again.
+  bool same = held_valid_;
+  for (size_t i = 0; same && i < held_read_.size(); ++i) {
+    same = std::memcmp(&held_q_[i], &q_[held_read_[i]], sizeof(double)) == 0;
+  }
+  if (same) {
+    Pass(moving_, rotating_moving_);
+    return;
+  }
+  Pass(active_, rotating_);
+  for (size_t i = 0; i < held_read_.size(); ++i) held_q_[i] = q_[held_read_[i]];
+  held_valid_ = true;
 }
 
 Eigen::Isometry3d Kinematics::FramePose(FrameId frame) const {

@@ -41,6 +41,12 @@ class Kinematics {
   /// elsewhere in the tree then hold stale poses and must not be read (nor the centre of
   /// mass). An empty list restores the full pass.
   void SetActiveFrames(const std::vector<FrameId>& frames);
+  /// Declares DOF whose values the caller means to keep from one Update() to the next (a
+  /// solver's locked DOF, e.g. a floating base held in place). The segments that these DOF
+  /// alone place (every DOF on their path from the root is declared) are then recomputed only
+  /// when one of those values differs, bit for bit, from the last pass that computed them; the
+  /// answers are the same bits either way. Empty (the default): every pass recomputes all.
+  void SetHeldDofs(const std::vector<int>& dofs);
   /// Configuration of the last Update().
   const Eigen::VectorXd& q() const { return q_; }
 
@@ -92,7 +98,6 @@ class Kinematics {
 
  private:
   void ComputeMassSums() const;
-  void FindRotating();  // rotating_ from active_, and the angle buffers sized
   struct SegmentShape;
   static void FindQuarterTurns(const Eigen::Matrix3d& R, SegmentShape* shape);
   const Skeleton* skeleton_;
@@ -121,6 +126,15 @@ class Kinematics {
   std::vector<int> rotating_;
   std::vector<double> angle_, sin_, cos_;
   std::vector<char> need_;   // scratch of SetActiveFrames (kept: no allocation when reset)
+  // SetHeldDofs: the declared DOF (mask), the active segments they do not place alone
+  // (moving_, with its rotating_moving_) and the DOF read by the active ones they do place
+  // (held_read_) with those values at the last pass over all of active_ (held_q_).
+  std::vector<char> held_, placed_;  // placed_: scratch of Plan()
+  std::vector<int> moving_, rotating_moving_, held_read_;
+  std::vector<double> held_q_;
+  bool held_valid_ = false;  // held_q_ holds the values of a full pass
+  void Plan();               // active_, rotating_ and the held-DOF lists from need_ / held_
+  void Pass(const std::vector<int>& segments, const std::vector<int>& rotating);
   // Centre-of-mass sums per segment subtree (computed lazily, invalidated by Update()).
   mutable bool mass_sums_valid_ = false;
   mutable std::vector<Eigen::Vector3d> subtree_mc_;  // Σ m_k c_k over subtree

@@ -323,6 +323,15 @@ void ProblemEvaluator::Compile() {
     if (restrict) kin_frames_ = frames;
     kin_valid_ = false;
   }
+  // The locked DOF keep their values through a solve: the segments they alone place (a locked
+  // floating base, a locked torso) are computed once, not every pass. Measured (callgrind,
+  // `ikopt bench`, 300 targets): the Atlas arm (its floating base locked) 93.0k → 84.3k
+  // instructions a solve; Panda −0.4 %, iiwa14 and UR5e (nothing locked) +0.2 %.
+  if (locked_ != kin_held_) {
+    kin_.SetHeldDofs(locked_);
+    kin_held_ = locked_;
+    kin_valid_ = false;
+  }
   // Term types for Report(), asked again only of objectives not seen at that index before.
   type_of_.resize(terms.size());
   type_.resize(terms.size());

@@ -190,6 +190,7 @@ class ProblemEvaluator {
   Eigen::MatrixXd J_full_;
   bool j_full_zero_ = true;  // J_full_ is zero (false while an evaluation is under way)
   std::vector<int> locked_;  // the locked DOF, ascending
+  std::vector<int> kin_held_;  // the DOF kin_ was told are held (SetHeldDofs)
   std::vector<int> row_dof_;    // d_i of the soft terms with AppendRowDofs, term after term
   std::vector<std::vector<int>> level_columns_;  // level_row_columns(l)
   std::vector<char> dof_taken_;                  // scratch of Compile

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <cstring>
 #include <random>
 
 #include "tests/support/test_support.h"
@@ -234,6 +235,78 @@ TEST(Kinematics, AtlasTreeHasThirtySixDofsAndSubtreeMass) {
   EXPECT_GT(sk.TotalMass(), 100.0);
   EXPECT_LT(sk.SubtreeMass(sk.GetFrame("l_uglut")), sk.TotalMass());
   EXPECT_EQ(sk.DofsBetween(sk.GetFrame("pelvis"), sk.GetFrame("l_hand")).size(), 10u);
+}
+
+// SetHeldDofs: the segments placed by held DOF alone are recomputed only when those values
+// change; every pose and Jacobian is still, bit for bit, a fresh Kinematics' at the same q,
+// whether the held values stayed, changed, or a non-held DOF moved; also with the passes
+// restricted to some frames, and after the held set is cleared.
+void ExpectSameAsFresh(const Skeleton& sk, const Kinematics& kin, const std::vector<FrameId>& frames,
+                       const std::string& what) {
+  Kinematics fresh(sk);
+  fresh.Update(kin.q());
+  auto same = [](const double* a, const double* b, size_t n) {
+    return std::memcmp(a, b, n * sizeof(double)) == 0;
+  };
+  for (const FrameId f : frames) {
+    const Eigen::Isometry3d X = kin.FramePose(f), Y = fresh.FramePose(f);
+    EXPECT_TRUE(same(X.matrix().data(), Y.matrix().data(), 16)) << what << ", " << sk.frame(f).name;
+    Eigen::MatrixXd J, K;
+    kin.FrameJacobian(f, &J);
+    fresh.FrameJacobian(f, &K);
+    EXPECT_TRUE(same(J.data(), K.data(), static_cast<size_t>(J.size())))
+        << what << ", " << sk.frame(f).name;
+  }
+}
+
+void CheckHeldDofs(const Skeleton& sk, const std::vector<int>& held, std::vector<FrameId> frames,
+                   bool restrict) {
+  std::mt19937_64 rng(41);
+  Kinematics kin(sk);
+  if (restrict) kin.SetActiveFrames(frames);
+  kin.SetHeldDofs(held);
+  Eigen::VectorXd q = testing::RandomConfiguration(sk, rng);
+  for (int step = 0; step < 12; ++step) {
+    const Eigen::VectorXd r = testing::RandomConfiguration(sk, rng);
+    const bool change_held = step % 4 == 3;
+    for (int d = 0; d < sk.num_dofs(); ++d) {
+      const bool is_held = std::find(held.begin(), held.end(), d) != held.end();
+      if (!is_held || change_held) q[d] = r[d];
+    }
+    kin.Update(q);
+    ExpectSameAsFresh(sk, kin, frames,
+                      "step " + std::to_string(step) + (change_held ? " (held changed)" : ""));
+  }
+  kin.SetHeldDofs({});
+  kin.Update(testing::RandomConfiguration(sk, rng));
+  ExpectSameAsFresh(sk, kin, frames, "held set cleared");
+}
+
+TEST(Kinematics, HeldDofsGiveTheSameBitsAsAFreshPass) {
+  const Skeleton sk = testing::MixedJointSkeleton();
+  std::vector<FrameId> frames;
+  for (int f = 0; f < sk.num_frames(); ++f) frames.push_back(FrameId{f});
+  // The floating base: the DOF between the tree's root frame and the link it carries.
+  const std::vector<int> base = sk.DofsBetween(FrameId{0}, sk.GetFrame("base"));
+  ASSERT_EQ(base.size(), 6u);
+  CheckHeldDofs(sk, base, frames, false);
+  std::vector<int> more = base;
+  more.push_back(sk.GetDof("slide"));
+  CheckHeldDofs(sk, more, frames, false);
+  CheckHeldDofs(sk, {sk.GetDof("elbow")}, frames, false);  // holds no segment alone
+  CheckHeldDofs(sk, more, {frames.back()}, true);
+}
+
+TEST(Kinematics, HeldFloatingBaseOnAtlasGivesTheSameBits) {
+  IKOPT_SKIP_WITHOUT_MODELS("atlas/atlas_minimal_contact.urdf");
+  const Skeleton sk = testing::LoadModel("atlas/atlas_minimal_contact.urdf", true);
+  std::vector<int> base;
+  const std::vector<int> chain = sk.DofsBetween(sk.GetFrame("pelvis"), sk.GetFrame("l_hand"));
+  for (int d = 0; d < sk.num_dofs(); ++d) {
+    if (std::find(chain.begin(), chain.end(), d) == chain.end()) base.push_back(d);
+  }
+  CheckHeldDofs(sk, base, {sk.GetFrame("l_hand"), sk.GetFrame("head")}, false);
+  CheckHeldDofs(sk, base, {sk.GetFrame("l_hand")}, true);
 }
 
 }  // namespace
