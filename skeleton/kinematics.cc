@@ -94,7 +94,6 @@ void Kinematics::SetHeldDofs(const std::vector<int>& dofs) {
 void Kinematics::Plan() {
   const int n = skeleton_->num_segments();
   const std::vector<Segment>& segs = skeleton_->segments();
-  if (static_cast<int>(need_.size()) != n) need_.assign(n, 1);
   const bool any_held = std::find(held_.begin(), held_.end(), char{1}) != held_.end();
   active_.clear();
   rotating_.clear();

@@ -240,9 +240,21 @@ TEST_F(EvaluatorTest, JacobianWithLockedDofsDoesNotDependOnEarlierEvaluations) {
             2.0, "second pose");
   ProblemEvaluator used(p, options_);
   ASSERT_TRUE(used.error().empty()) << used.error();
-  for (int trial = 0; trial < 8; ++trial) {
+  // r and J of `used` at x, bit for bit those of a fresh evaluator of `problem`.
+  auto expect_fresh = [&](const Problem& problem, const Eigen::VectorXd& x,
+                          const std::string& what) {
     Eigen::VectorXd r, r_fresh;
     Eigen::MatrixXd J, J_fresh;
+    ASSERT_TRUE(used.Evaluate(x, &r, &J)) << what;
+    ProblemEvaluator fresh(problem, options_);
+    ASSERT_TRUE(fresh.Evaluate(x, &r_fresh, &J_fresh)) << what;
+    EXPECT_TRUE(SameBits(r, r_fresh)) << what;
+    EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << what;
+    EXPECT_NE(J.cwiseAbs().maxCoeff(), 0.0) << what;
+  };
+  for (int trial = 0; trial < 8; ++trial) {
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
     ASSERT_TRUE(used.Evaluate(used.Reduce(Random(rng)), &r, &J));
     if (trial % 2 == 1) {
       ASSERT_TRUE(used.Evaluate(used.Reduce(Random(rng)), &r, nullptr));
@@ -252,13 +264,7 @@ TEST_F(EvaluatorTest, JacobianWithLockedDofsDoesNotDependOnEarlierEvaluations) {
       EXPECT_THROW(used.Evaluate(used.Reduce(Random(rng)), &r, &J), std::runtime_error);
       fail = false;
     }
-    const Eigen::VectorXd x = used.Reduce(Random(rng));
-    ASSERT_TRUE(used.Evaluate(x, &r, &J));
-    ProblemEvaluator fresh(p, options_);
-    ASSERT_TRUE(fresh.Evaluate(x, &r_fresh, &J_fresh));
-    EXPECT_TRUE(SameBits(r, r_fresh)) << "trial " << trial;
-    EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "trial " << trial;
-    EXPECT_NE(J.cwiseAbs().maxCoeff(), 0.0);
+    expect_fresh(p, used.Reduce(Random(rng)), "trial " + std::to_string(trial));
   }
   // Reset to a problem of the same shape that locks another DOF (a column the scratch held
   // locked becomes free) and weights a posture row on a locked DOF: still a fresh J.
@@ -275,28 +281,15 @@ TEST_F(EvaluatorTest, JacobianWithLockedDofsDoesNotDependOnEarlierEvaluations) {
   ASSERT_TRUE(used.CanReset(other));
   used.Reset(other, options_);
   ASSERT_TRUE(used.error().empty()) << used.error();
-  ProblemEvaluator fresh(other, options_);
   for (int trial = 0; trial < 3; ++trial) {
     Eigen::VectorXd q = Random(rng);
     q[sk_->GetDof("panda_joint7")] = 0.3;
-    const Eigen::VectorXd x = used.Reduce(q);
-    Eigen::VectorXd r, r_fresh;
-    Eigen::MatrixXd J, J_fresh;
-    ASSERT_TRUE(used.Evaluate(x, &r, &J));
-    ASSERT_TRUE(fresh.Evaluate(x, &r_fresh, &J_fresh));
-    EXPECT_TRUE(SameBits(r, r_fresh)) << "after the reset, trial " << trial;
-    EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "after the reset, trial " << trial;
+    expect_fresh(other, used.Reduce(q), "after the reset, trial " + std::to_string(trial));
   }
   // And back: the column of panda_joint7, written while locked, is free again.
   used.Reset(p, options_);
   ASSERT_TRUE(used.error().empty()) << used.error();
-  ProblemEvaluator fresh_p(p, options_);
-  const Eigen::VectorXd x = used.Reduce(Random(rng));
-  Eigen::VectorXd r, r_fresh;
-  Eigen::MatrixXd J, J_fresh;
-  ASSERT_TRUE(used.Evaluate(x, &r, &J));
-  ASSERT_TRUE(fresh_p.Evaluate(x, &r_fresh, &J_fresh));
-  EXPECT_TRUE(SameBitsMatrix(J, J_fresh)) << "after the reset back";
+  expect_fresh(p, used.Reduce(Random(rng)), "after the reset back");
 }
 
 }  // namespace
