@@ -11,6 +11,10 @@
 //                            a Solve call (driver + backend set-up + one evaluation);
 //   BM_AttemptOverhead/<solver>  Prepare() once, then Minimize() from a start point that meets
 //                            the goal: the fixed cost of one attempt of the backend;
+//   BM_Evaluate/<jacobian|residual>  one ProblemEvaluator::Evaluate (forward kinematics over
+//                            the active segments + the pose goal; with its Jacobian or without)
+//                            at the near set's 256 seeds in turn: the unit of the time-based
+//                            overhead factor (scripts/overhead-time);
 //   BM_Attempt/<set>/<lm|ceres|tiny>  one local attempt from the seed, no restarts, no driver:
 //                            LocalSolver::Prepare + Minimize for lm and ceres, and, as a
 //                            measured experiment only, ceres::TinySolver (dense LM with no
@@ -107,7 +111,7 @@ void BM_Solve(benchmark::State& state, Set set, const std::string& solver_name,
   auto solver = MakeSolver(solver_name);
   const SolverOptions options;
   size_t i = 0;
-  int64_t solved = 0, solves = 0, restarts = 0;
+  int64_t solved = 0, solves = 0, restarts = 0, evaluations = 0;
   SolveResult r;
   if (reuse) {  // one pass sizes the buffers (the steady state starts after it)
     for (const Problem& p : problems) solver->Solve(p, options, &r);
@@ -122,13 +126,37 @@ void BM_Solve(benchmark::State& state, Set set, const std::string& solver_name,
     benchmark::DoNotOptimize(r.q.data());
     solved += r.converged();
     restarts += r.restarts;
+    evaluations += r.evaluations;
     ++solves;
     i = (i + 1) % problems.size();
   }
   state.counters["success_rate"] = static_cast<double>(solved) / static_cast<double>(solves);
   state.counters["restarts"] = static_cast<double>(restarts) / static_cast<double>(solves);
+  state.counters["evaluations"] =
+      static_cast<double>(evaluations) / static_cast<double>(solves);
   state.counters["allocs"] =
       static_cast<double>(AllocationCount() - allocations_before) / static_cast<double>(solves);
+}
+
+// One evaluation of the first near problem, at the 256 near seeds in turn (a new θ each time,
+// so the evaluator never skips its forward-kinematics pass), with or without the Jacobian.
+void BM_Evaluate(benchmark::State& state, bool jacobian) {
+  const std::vector<Problem>& problems = Problems(Set::kNear);
+  const SolverOptions options;
+  ProblemEvaluator ev(problems.front(), options);
+  std::vector<Eigen::VectorXd> xs;
+  for (const Problem& p : problems) xs.push_back(ev.Reduce(p.seed()));
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  size_t i = 0;
+  int64_t finite = 0, n = 0;
+  for (auto _ : state) {
+    finite += ev.Evaluate(xs[i], &r, jacobian ? &J : nullptr);
+    benchmark::DoNotOptimize(r.data());
+    ++n;
+    i = (i + 1) % xs.size();
+  }
+  state.counters["finite"] = static_cast<double>(finite) / static_cast<double>(n);
 }
 
 // ceres::TinySolver over the same stacked residual (fixed 6 × 7: its best case). No bounds.
@@ -240,6 +268,11 @@ void RegisterAll() {
     benchmark::RegisterBenchmark(
         (std::string("BM_SolveInto/") + set_name + "/default").c_str(),
         [set = set](benchmark::State& st) { BM_Solve(st, set, "default", true); })
+        ->Unit(benchmark::kMicrosecond);
+  }
+  for (const bool jacobian : {true, false}) {
+    benchmark::RegisterBenchmark(jacobian ? "BM_Evaluate/jacobian" : "BM_Evaluate/residual",
+                                 [jacobian](benchmark::State& st) { BM_Evaluate(st, jacobian); })
         ->Unit(benchmark::kMicrosecond);
   }
   for (const char* solver : {"lm", "ceres", "nlopt"}) {

@@ -19,14 +19,33 @@ constexpr int kSmallGram = 12;
 // two-lane dot products of small_dense.h, a template on the number of residuals M (0: run
 // time) so that the dispatch on the length is made once per call, not once per product
 // (callgrind, BM_SolveInto on Panda: ~520 → ~220 instructions per gradient).
+// h == nullptr: g alone (h and its largest entry are then worked out by Diagonal when a step
+// needs them).
 template <int M>
 void GradientN(const double* J, int m_rt, int k, const double* r, double* g, double* h,
                double* max_diag) {
   const int m = M > 0 ? M : m_rt;
+  if (!h) {
+    for (int a = 0; a < k; ++a) {
+      g[a] = small_dense::Dot2N<M>(J + static_cast<Eigen::Index>(a) * m, r, m);
+    }
+    return;
+  }
   double md = 0.0;
   for (int a = 0; a < k; ++a) {
     const double* ca = J + static_cast<Eigen::Index>(a) * m;
     g[a] = small_dense::Dot2N<M>(ca, r, m);
+    h[a] = small_dense::Dot2N<M>(ca, ca, m);
+    md = std::max(md, h[a]);
+  }
+  *max_diag = md;
+}
+template <int M>
+void DiagonalN(const double* J, int m_rt, int k, double* h, double* max_diag) {
+  const int m = M > 0 ? M : m_rt;
+  double md = 0.0;
+  for (int a = 0; a < k; ++a) {
+    const double* ca = J + static_cast<Eigen::Index>(a) * m;
     h[a] = small_dense::Dot2N<M>(ca, ca, m);
     md = std::max(md, h[a]);
   }
@@ -47,6 +66,22 @@ void NormalLowerN(const double* J, int m_rt, const int* free_idx, int nf, small_
 // one column at a time (each is contiguous), for the m × m form of the step.
 template <int M>
 void GramLowerN(const double* J, int m_rt, const int* free_idx, int nf, small_dense::Square& A) {
+  if constexpr (M > 0) {
+    // A fixed size: the sums in a local array, column j from row j rounded down to even (two
+    // lanes), which the compiler keeps in registers; each entry's sum runs over a = 0 … nf−1 in
+    // order, as below, so the bits are the same.
+    double acc[M][M] = {};
+    for (int a = 0; a < nf; ++a) {
+      const double* c = J + static_cast<Eigen::Index>(free_idx[a]) * M;
+      for (int j = 0; j < M; ++j) {
+        for (int i = j & ~1; i < M; ++i) acc[j][i] += c[i] * c[j];
+      }
+    }
+    for (int j = 0; j < M; ++j) {
+      for (int i = j; i < M; ++i) A[i][j] = acc[j][i];
+    }
+    return;
+  }
   const int m = M > 0 ? M : m_rt;
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j <= i; ++j) A[i][j] = 0.0;
@@ -71,8 +106,16 @@ void Gradient(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::VectorX
   const int k = static_cast<int>(J.cols());
   const int m = static_cast<int>(J.rows());
   g->resize(k);
+  if (h) h->resize(k);
+  IKOPT_LM_DISPATCH_M(GradientN, J.data(), m, k, r.data(), g->data(), h ? h->data() : nullptr,
+                      max_diag)
+}
+
+void Diagonal(const Eigen::MatrixXd& J, Eigen::VectorXd* h, double* max_diag) {
+  const int k = static_cast<int>(J.cols());
+  const int m = static_cast<int>(J.rows());
   h->resize(k);
-  IKOPT_LM_DISPATCH_M(GradientN, J.data(), m, k, r.data(), g->data(), h->data(), max_diag)
+  IKOPT_LM_DISPATCH_M(DiagonalN, J.data(), m, k, h->data(), max_diag)
 }
 
 void NormalLower(const Eigen::MatrixXd& J, const int* free_idx, int nf, small_dense::Square& A) {
@@ -152,10 +195,19 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   // instructions on Panda, UR5e, iiwa14 and the Atlas leg and arm. The floor keeps the first
   // system well conditioned (1e7 at worst) where J is rank-deficient and the cost tiny.
   double mu = 0.1 * std::clamp(cost, 1e-6, 1.0) * std::max(max_diag, 1e-12);
+  // h_ and max_diag belong to the current J: after an accepted step only g is formed, and they
+  // are made when a step reads them (the k × k form, the damping cap of a rejected step). The
+  // m × m form needs neither: measured (callgrind, BM_Solve/near on Panda) −0.2k instructions a
+  // solve, the same bits.
+  bool diag_fresh = true;
+  auto fresh_diag = [&] {
+    if (!diag_fresh) Diagonal(J_, &h_, &max_diag);
+    diag_fresh = true;
+  };
   double nu = 2.0;
   int stalls = 0;
-  std::vector<int>& free_idx = free_idx_;
-  free_idx.reserve(k);
+  std::vector<int>& free_idx = free_idx_;  // [0, nf): the free variables of an iteration
+  if (static_cast<int>(free_idx.size()) < k) free_idx.resize(k);
   const int m = static_cast<int>(r_.size());
   // Buffers of the step's maps (below), grown only: sizes for any free set of this problem.
   const Eigen::Index n_sys = std::max(k, m);
@@ -171,15 +223,19 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       out.x = x_;
       return;
     }
-    // Active set and projected gradient.
-    free_idx.clear();
+    // Active set and projected gradient, without a branch per variable: each index is
+    // written, and kept when free.
+    int nf = 0;
     double pg = 0.0;
-    for (int i = 0; i < k; ++i) {
-      const bool at_lo = x_[i] <= lo[i] && g_[i] > 0.0;
-      const bool at_hi = x_[i] >= hi[i] && g_[i] < 0.0;
-      if (!at_lo && !at_hi) {
-        free_idx.push_back(i);
-        pg = std::max(pg, std::abs(g_[i]));
+    {
+      int* fi = free_idx.data();
+      const double* xv = x_.data();
+      const double* gv = g_.data();
+      for (int i = 0; i < k; ++i) {
+        const bool pinned = ((xv[i] <= lo[i]) & (gv[i] > 0.0)) | ((xv[i] >= hi[i]) & (gv[i] < 0.0));
+        fi[nf] = i;
+        nf += !pinned;
+        pg = std::max(pg, pinned ? 0.0 : std::abs(gv[i]));
       }
     }
     if (pg <= opt.gradient_tolerance) {
@@ -193,7 +249,6 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     // and J_F are compact (column-major, leading dimension = their size, as a fresh matrix
     // would be) maps over buffers sized for the largest case, factorised in place, so a new
     // size allocates nothing.
-    const int nf = static_cast<int>(free_idx.size());
     Eigen::Map<Eigen::VectorXd> delta(delta_.data(), nf);
     bool factored;
     if (2 * m < nf) {  // clearly fewer residuals: the m × m form
@@ -235,6 +290,7 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
       // Arms: the same system on the small dense kernels (solver/small_dense.h), about a third
       // of the instructions of Eigen's LLT at a run-time 7 × 7 size.
       small_dense::Square A;
+      fresh_diag();
       NormalLower(J_, free_idx.data(), nf, A);
       for (int a = 0; a < nf; ++a) {
         A[a][a] = h_[free_idx[a]] + mu;
@@ -315,7 +371,8 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         out.x = x_;
         return;
       }
-      Gradient(J_, r_, &g_, &h_, &max_diag);
+      Gradient(J_, r_, &g_, nullptr, nullptr);
+      diag_fresh = false;
       const double t = 2.0 * rho - 1.0;
       mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
       nu = 2.0;
@@ -327,6 +384,7 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
     } else {
       mu *= nu;
       nu *= 2.0;
+      fresh_diag();
       if (mu > 1e12 * std::max(1.0, max_diag)) {
         out.stop = LocalOutcome::Stop::kStationary;
         break;

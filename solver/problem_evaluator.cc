@@ -129,7 +129,6 @@ void ProblemEvaluator::Compile() {
   Fill(&level_number_, 1, 0);
   Fill(&level_begin_, 2, 0);
   Fill(&level_goals_, 1, char{0});
-  term_level_.clear();
   plain_levels_ = 0;
   active_levels_ = 1;
   evaluations_ = 0;
@@ -138,8 +137,11 @@ void ProblemEvaluator::Compile() {
   const Skeleton& sk = problem.skeleton();
   const int n = sk.num_dofs();
   const JointBounds& b = problem.bounds();
+  // term_level_ is emptied only here, not above: a good problem refills it in place (growing
+  // it again from empty was an out-of-line call, ~70 instructions a solve).
   auto fail = [this](std::string why) {
     free_.clear();
+    term_level_.clear();
     error_ = std::move(why);
   };
   if (problem.seed().size() != n) {
@@ -202,8 +204,13 @@ void ProblemEvaluator::Compile() {
       ++f;
     }
   }
+  // The evaluations' θ: its locked entries stay those of q_fixed_, so that an evaluation writes
+  // only the free ones (ScatterFree; the copy of q_fixed_ and the scatter were ~130
+  // instructions an evaluation on Panda, its two finger DOF locked; callgrind).
+  q_work_ = q_fixed_;
   for (const Term& t : problem.terms()) {
     if (t.priority > kMaxPriority) {
+      term_level_.clear();
       error_ = t.name + ".priority: must be <= " + std::to_string(kMaxPriority);
       return;
     }
@@ -388,12 +395,20 @@ bool ProblemEvaluator::CompleteJacobian(const Eigen::Ref<const Eigen::VectorXd>&
   return EvaluateUncounted(x, r, J);
 }
 
+void ProblemEvaluator::ScatterFree(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  assert(x.size() == static_cast<Eigen::Index>(free_.size()));
+  double* q = q_work_.data();
+  const double* v = x.data();
+  const int* f = free_.data();
+  for (size_t k = 0; k < free_.size(); ++k) q[f[k]] = v[k];
+}
+
 bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>& x,
                                          Eigen::VectorXd* r, Eigen::MatrixXd* J) {
   if (all_free_) {
     UpdateKinematics(x);
   } else {
-    FullInto(x, &q_work_);
+    ScatterFree(x);
     UpdateKinematics(q_work_);
   }
   const int m = num_residuals();
@@ -461,7 +476,7 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
 
 bool ProblemEvaluator::EvaluateHard(const Eigen::Ref<const Eigen::VectorXd>& x,
                                     Eigen::VectorXd* c, Eigen::MatrixXd* Jc) {
-  FullInto(x, &q_work_);
+  ScatterFree(x);
   UpdateKinematics(q_work_);
   c->resize(m_hard_);
   Eigen::MatrixXd& Jf = J_hard_full_;

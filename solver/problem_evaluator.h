@@ -156,6 +156,8 @@ class ProblemEvaluator {
                         double* linear_violation);
   bool SatisfiesGiven(double bounds_violation, double linear_violation, const SolveResult& report,
                       int levels) const;
+  /// q_work_[free_[k]] = x[k]: the evaluations' θ, whose locked entries Compile() set.
+  void ScatterFree(const Eigen::Ref<const Eigen::VectorXd>& x);
   /// Evaluate without counting.
   bool EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd* r,
                          Eigen::MatrixXd* J);
@@ -204,7 +206,7 @@ class ProblemEvaluator {
   int plain_levels_ = 0;
   mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)
   // Scratch kept so that Reset() and the evaluations allocate nothing in steady state.
-  Eigen::VectorXd q_work_;          // θ of the current evaluation
+  Eigen::VectorXd q_work_;          // θ of the current evaluation (locked entries: q_fixed_)
   Eigen::MatrixXd J_hard_full_;     // hard-term Jacobian over all DOF
   std::vector<int> number_;         // user's level number per problem term (Compile)
   std::vector<FrameId> frames_;     // frames the terms read (Compile)
