@@ -33,6 +33,8 @@ class AimGoal final : public FrameGoal {
           const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_FQ = Eigen::Vector3d::Zero());
 
   std::string type() const override { return "aim"; }
+
+  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 3; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;

@@ -67,6 +67,11 @@ class Objective {
   /// avoidance) appends d_0 … d_{m−1} (m = num_residuals()) and returns true; Evaluate then
   /// writes no other entry. False (the default): the rows may have any pattern.
   virtual bool AppendRowDofs(std::vector<int>* /*dofs*/) const { return false; }
+  /// True if Evaluate writes the same residual, bit for bit, with J as without (the residual is
+  /// formed before, and apart from, the Jacobian). The problem evaluator then keeps the residual
+  /// of an evaluation with J for the report at that θ instead of evaluating the term again.
+  /// False (the default) is always safe; the conformance test checks a term that says true.
+  virtual bool residual_independent_of_jacobian() const { return false; }
 };
 
 using ObjectivePtr = std::shared_ptr<const Objective>;

@@ -38,6 +38,8 @@ class PlaneGoal final : public FrameGoal {
             const Eigen::Vector3d& p_FQ = Eigen::Vector3d::Zero());
 
   std::string type() const override { return "plane"; }
+
+  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 1; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;

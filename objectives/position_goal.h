@@ -17,6 +17,8 @@ class PositionGoal final : public FrameGoal {
                const Eigen::Vector3d& p_FQ = Eigen::Vector3d::Zero());
 
   std::string type() const override { return "position"; }
+
+  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 3; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;

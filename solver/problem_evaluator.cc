@@ -126,6 +126,7 @@ void ProblemEvaluator::Compile() {
   m_hard_ = 0;
   soft_.clear();
   hard_.clear();
+  plain_with_jacobian_ = true;
   Fill(&level_number_, 1, 0);
   Fill(&level_begin_, 2, 0);
   Fill(&level_goals_, 1, char{0});
@@ -272,6 +273,7 @@ void ProblemEvaluator::Compile() {
         row_dof_.resize(first);  // not a usable pattern: the rows are treated as dense
       }
       m_ += c.size;
+      plain_with_jacobian_ = plain_with_jacobian_ && t.objective->residual_independent_of_jacobian();
       soft_.push_back(c);
       if (!c.preference && t.weight > 0.0) level_goals_[l] = 1;
     }
@@ -426,12 +428,14 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
     if (!j_full_zero_) J_full_.setZero();
     j_full_zero_ = false;
   }
+  // The unweighted residuals are kept for Report() at this θ (r_plain_) by an evaluation
+  // without J, and by one with J when every soft term writes the same residual either way.
+  const bool keep = !J || plain_with_jacobian_;
   for (const Compiled& c : soft_) {
     if (c.level >= active_levels_) break;  // rows are ordered by level
     auto rs = r->segment(c.row, c.size);
     if (!J) {
       c.term->objective->Evaluate(kin_, rs, nullptr);
-      r_plain_.segment(c.row, c.size) = rs;
     } else if (all_free_) {
       Eigen::Ref<Eigen::MatrixXd> Jb = J->middleRows(c.row, c.size);
       c.term->objective->Evaluate(kin_, rs, &Jb);
@@ -465,10 +469,11 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
                finite;
       ClearColumns(c.size, full, ld_full, locked_.data(), static_cast<int>(locked_.size()));
     }
+    if (keep) r_plain_.segment(c.row, c.size) = rs;
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
   if (J && !all_free_) j_full_zero_ = true;
-  if (!J) plain_levels_ = std::max(plain_levels_, active_levels_);
+  if (keep) plain_levels_ = std::max(plain_levels_, active_levels_);
   if (!AllFinite(*r)) return false;
   if (J && all_free_) return AllFinite(*J);
   return finite;

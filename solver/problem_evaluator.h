@@ -202,8 +202,12 @@ class ProblemEvaluator {
   // as in r, kept by an evaluation without J: the Report() at that θ (the driver's feasibility
   // check at a seed that meets the goals) takes those terms' residuals from it instead of
   // evaluating them again. The same bits: the same objective at the same poses, asked alike.
+  // An evaluation with J keeps them too when every soft term's residual_independent_of_jacobian()
+  // (plain_with_jacobian_): the report at the answer of a solve, whose last evaluation had J,
+  // then evaluates no term again (callgrind, BM_Solve/near on Panda: −0.5k instructions a solve).
   Eigen::VectorXd r_plain_;
   int plain_levels_ = 0;
+  bool plain_with_jacobian_ = false;
   mutable Eigen::VectorXd scratch_;  // unweighted residual of one term (GoalsMet)
   // Scratch kept so that Reset() and the evaluations allocate nothing in steady state.
   Eigen::VectorXd q_work_;          // θ of the current evaluation (locked entries: q_fixed_)

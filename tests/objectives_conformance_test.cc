@@ -6,6 +6,8 @@
 //   - type() is the registered name; num_residuals() entries are written, no more, no fewer;
 //     Evaluate works on a strided block of a bigger Jacobian (as the problem evaluator passes);
 //   - the residual is zero at the configuration the goal was taken from (FK at random θ*);
+//   - a term whose residual_independent_of_jacobian() writes the same residual bits with J as
+//     without;
 //   - the analytic Jacobian matches central finite differences to 1e-6 (relative) at 50 random
 //     configurations on Panda, Atlas (floating base) and a skeleton with every joint type, away
 //     from documented kinks (the checker skips columns whose one-sided quotients disagree; at
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <set>
 
@@ -122,6 +125,21 @@ TEST(ObjectivesConformance, EveryGoalOnEveryModel) {
           EvaluateObjective(*goal, restricted, &r_restricted, &J_restricted);
           EXPECT_EQ(r_full, r_restricted) << "reads a frame it did not declare";
           EXPECT_EQ(J_full, J_restricted) << "reads a frame it did not declare";
+        }
+
+        // A term that says its residual does not depend on whether J is asked for writes the
+        // same bits both ways (the problem evaluator's report then reuses the residual of an
+        // evaluation with J).
+        if (goal->residual_independent_of_jacobian()) {
+          kin.Update(testing::RandomGoalConfiguration(sk, rng));
+          Eigen::VectorXd r_with, r_without;
+          Eigen::MatrixXd J_with;
+          EvaluateObjective(*goal, kin, &r_with, &J_with);
+          EvaluateObjective(*goal, kin, &r_without, nullptr);
+          ASSERT_EQ(r_with.size(), r_without.size());
+          EXPECT_EQ(0, std::memcmp(r_with.data(), r_without.data(), sizeof(double) * m))
+              << "residual_independent_of_jacobian() but the residual differs: "
+              << (r_with - r_without).transpose();
         }
 
         // Jacobian against central differences at an independent random configuration.

@@ -1,7 +1,8 @@
 // Copyright ikopt authors. SPDX-License-Identifier: Apache-2.0
 //
 // ProblemEvaluator: the evaluation without a Jacobian, its completion (CompleteJacobian) and
-// the Report() that takes the residuals an evaluation without J kept at the same θ give, bit
+// the Report() that takes the residuals an evaluation kept at the same θ (without J, or with J
+// when no term's residual depends on it) give, bit
 // for bit, what a fresh evaluator computes; what was kept never outlives its θ or its problem.
 #include "solver/problem_evaluator.h"
 
@@ -111,6 +112,30 @@ TEST_F(EvaluatorTest, ReportAfterAnEvaluationWithoutJacobianIsAFreshReport) {
     ev.Report(q2, &kept);
     fresh.Report(q2, &made);
     ExpectSameReports(kept, made);
+  }
+}
+
+// An evaluation with J keeps the residuals too when every soft term's residual does not depend
+// on J (the pose goal alone; its weight 4 scales the rows, which must not reach the report), and
+// not when a term may differ (the posture preference): the report is a fresh one either way.
+TEST_F(EvaluatorTest, ReportAfterAnEvaluationWithJacobianIsAFreshReport) {
+  std::mt19937_64 rng(17);
+  for (const bool posture : {false, true}) {
+    SCOPED_TRACE(posture ? "pose + posture" : "pose only");
+    const Problem p = MakeProblem(Random(rng), posture);
+    ProblemEvaluator ev(p, options_);
+    ProblemEvaluator fresh(p, options_);
+    for (int trial = 0; trial < 20; ++trial) {
+      ev.set_active_levels(trial % 2 == 0 ? 1 : ev.num_levels());
+      const Eigen::VectorXd q = Random(rng);
+      Eigen::VectorXd r;
+      Eigen::MatrixXd J;
+      ASSERT_TRUE(ev.Evaluate(ev.Reduce(q), &r, &J));
+      SolveResult kept, made;
+      ev.Report(q, &kept);
+      fresh.Report(q, &made);
+      ExpectSameReports(kept, made);
+    }
   }
 }
 
