@@ -25,10 +25,15 @@
 // limits; for BM_Attempt judged after the loop on the first pass over the problems).
 //
 // Run: solver_benchmark --benchmark_min_time=0.5
+//      solver_benchmark --iterations=2560   (every benchmark runs exactly that many times, once:
+//      whole passes over the 256 problems, for instruction counts that do not depend on how
+//      many partial passes the timing runs made; scripts/profile-solve uses it)
 #include <benchmark/benchmark.h>
 #include <ceres/tiny_solver.h>
 
 #include <Eigen/Core>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -251,46 +256,44 @@ void BM_AttemptOverhead(benchmark::State& state, const std::string& backend) {
   state.counters["success_rate"] = static_cast<double>(met) / static_cast<double>(n);
 }
 
-void RegisterAll() {
+void RegisterAll(int64_t iterations) {
+  // Every benchmark in µs; with --iterations, run exactly that many times, once.
+  auto add = [iterations](const std::string& name, auto fn) {
+    benchmark::internal::Benchmark* b = benchmark::RegisterBenchmark(name.c_str(), fn);
+    b->Unit(benchmark::kMicrosecond);
+    if (iterations > 0) b->Iterations(iterations);
+  };
   const std::pair<Set, const char*> sets[] = {{Set::kNear, "near"}, {Set::kMid, "mid"}};
   for (const char* solver : {"default", "lm", "ceres", "nlopt"}) {
     for (const auto& [set, set_name] : sets) {
-      benchmark::RegisterBenchmark((std::string("BM_Solve/") + set_name + "/" + solver).c_str(),
-                                   [set = set, solver = std::string(solver)](benchmark::State& st) {
-                                     BM_Solve(st, set, solver);
-                                   })
-          ->Unit(benchmark::kMicrosecond);
+      add(std::string("BM_Solve/") + set_name + "/" + solver,
+          [set = set, solver = std::string(solver)](benchmark::State& st) {
+            BM_Solve(st, set, solver);
+          });
     }
   }
   const std::pair<Set, const char*> all_sets[] = {
       {Set::kNear, "near"}, {Set::kMid, "mid"}, {Set::kAt, "at"}};
   for (const auto& [set, set_name] : all_sets) {
-    benchmark::RegisterBenchmark(
-        (std::string("BM_SolveInto/") + set_name + "/default").c_str(),
-        [set = set](benchmark::State& st) { BM_Solve(st, set, "default", true); })
-        ->Unit(benchmark::kMicrosecond);
+    add(std::string("BM_SolveInto/") + set_name + "/default",
+        [set = set](benchmark::State& st) { BM_Solve(st, set, "default", true); });
   }
   for (const bool jacobian : {true, false}) {
-    benchmark::RegisterBenchmark(jacobian ? "BM_Evaluate/jacobian" : "BM_Evaluate/residual",
-                                 [jacobian](benchmark::State& st) { BM_Evaluate(st, jacobian); })
-        ->Unit(benchmark::kMicrosecond);
+    add(jacobian ? "BM_Evaluate/jacobian" : "BM_Evaluate/residual",
+        [jacobian](benchmark::State& st) { BM_Evaluate(st, jacobian); });
   }
   for (const char* solver : {"lm", "ceres", "nlopt"}) {
-    benchmark::RegisterBenchmark(
-        (std::string("BM_Solve/at/") + solver).c_str(),
-        [solver = std::string(solver)](benchmark::State& st) { BM_Solve(st, Set::kAt, solver); })
-        ->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(
-        (std::string("BM_AttemptOverhead/") + solver).c_str(),
-        [solver = std::string(solver)](benchmark::State& st) { BM_AttemptOverhead(st, solver); })
-        ->Unit(benchmark::kMicrosecond);
+    add(std::string("BM_Solve/at/") + solver,
+        [solver = std::string(solver)](benchmark::State& st) { BM_Solve(st, Set::kAt, solver); });
+    add(std::string("BM_AttemptOverhead/") + solver,
+        [solver = std::string(solver)](benchmark::State& st) { BM_AttemptOverhead(st, solver); });
   }
   for (const auto& [set, set_name] : sets) {
     for (const char* backend : {"lm", "ceres", "tiny"}) {
-      benchmark::RegisterBenchmark((std::string("BM_Attempt/") + set_name + "/" + backend).c_str(),
-                                   [set = set, backend = std::string(backend)](
-                                       benchmark::State& st) { BM_Attempt(st, set, backend); })
-          ->Unit(benchmark::kMicrosecond);
+      add(std::string("BM_Attempt/") + set_name + "/" + backend,
+          [set = set, backend = std::string(backend)](benchmark::State& st) {
+            BM_Attempt(st, set, backend);
+          });
     }
   }
 }
@@ -299,7 +302,25 @@ void RegisterAll() {
 }  // namespace ikopt
 
 int main(int argc, char** argv) {
-  ikopt::RegisterAll();
+  // --iterations=N (ours, taken out before Google Benchmark reads the flags).
+  int64_t iterations = 0;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--iterations=", 0) == 0) {
+      char* end = nullptr;
+      iterations = std::strtoll(a.c_str() + 13, &end, 10);
+      if (*end != '\0' || iterations <= 0) {
+        std::fprintf(stderr, "solver_benchmark: --iterations needs a positive integer, got '%s'\n",
+                     a.c_str() + 13);
+        return 1;
+      }
+      continue;
+    }
+    argv[kept++] = argv[i];
+  }
+  argc = kept;
+  ikopt::RegisterAll(iterations);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -209,40 +209,56 @@ void ProblemEvaluator::Compile() {
   // only the free ones (ScatterFree; the copy of q_fixed_ and the scatter were ~130
   // instructions an evaluation on Panda, its two finger DOF locked; callgrind).
   q_work_ = q_fixed_;
-  for (const Term& t : problem.terms()) {
+  // Levels: the user's numbers (automatic: goals 0, preferences 1), compacted to 0 … L−1. One
+  // pass checks the priorities and finds the soft terms' numbers and their range; one number
+  // (the common case, and every weighted problem) is one level, with no sort or search
+  // (callgrind, BM_Solve/near on Panda: ~0.1k instructions a solve).
+  const std::vector<Term>& terms = problem.terms();
+  const size_t T = terms.size();
+  std::vector<int>& number = number_;
+  Fill(&number, T, 0);
+  int low = 0, high = -1;  // range of the soft terms' numbers (none: high < low)
+  for (size_t i = 0; i < T; ++i) {
+    const Term& t = terms[i];
     if (t.priority > kMaxPriority) {
       term_level_.clear();
       error_ = t.name + ".priority: must be <= " + std::to_string(kMaxPriority);
       return;
     }
+    if (t.hard) continue;
+    const int num = options.priorities == Priorities::kWeighted ? 0
+                    : t.priority >= 0                           ? t.priority
+                    : t.objective->is_preference()              ? 1
+                                                                : 0;
+    number[i] = num;
+    if (high < low) {
+      low = high = num;
+    } else {
+      low = std::min(low, num);
+      high = std::max(high, num);
+    }
   }
-  // Levels: the user's numbers (automatic: goals 0, preferences 1), compacted to 0 … L−1.
-  const std::vector<Term>& terms = problem.terms();
-  std::vector<int>& number = number_;
-  Fill(&number, terms.size(), 0);
-  level_number_.clear();
-  for (size_t i = 0; i < terms.size(); ++i) {
-    const Term& t = terms[i];
-    if (t.hard || options.priorities == Priorities::kWeighted) continue;
-    number[i] = t.priority >= 0 ? t.priority : (t.objective->is_preference() ? 1 : 0);
+  Fill(&term_level_, T, 0);
+  if (high <= low) {  // one level (or no soft term: one empty level 0)
+    Fill(&level_number_, 1, high < low ? 0 : low);
+  } else {
+    level_number_.clear();
+    for (size_t i = 0; i < T; ++i) {
+      if (!terms[i].hard) level_number_.push_back(number[i]);
+    }
+    std::sort(level_number_.begin(), level_number_.end());
+    level_number_.erase(std::unique(level_number_.begin(), level_number_.end()),
+                        level_number_.end());
+    for (size_t i = 0; i < T; ++i) {
+      if (terms[i].hard) continue;
+      term_level_[i] = static_cast<int>(
+          std::lower_bound(level_number_.begin(), level_number_.end(), number[i]) -
+          level_number_.begin());
+    }
   }
-  for (size_t i = 0; i < terms.size(); ++i) {
-    if (!terms[i].hard) level_number_.push_back(number[i]);
-  }
-  std::sort(level_number_.begin(), level_number_.end());
-  level_number_.erase(std::unique(level_number_.begin(), level_number_.end()),
-                      level_number_.end());
-  if (level_number_.empty()) level_number_.push_back(0);
   const int L = static_cast<int>(level_number_.size());
-  Fill(&term_level_, terms.size(), 0);
   Fill(&level_goals_, L, char{0});
   Fill(&level_begin_, L + 1, 0);
-  for (size_t i = 0; i < terms.size(); ++i) {
-    if (terms[i].hard) continue;
-    term_level_[i] = static_cast<int>(
-        std::lower_bound(level_number_.begin(), level_number_.end(), number[i]) -
-        level_number_.begin());
-  }
   auto compile = [&options](const Term& t, int row) {
     Compiled c;
     c.term = &t;
