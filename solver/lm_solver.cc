@@ -195,20 +195,25 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   // instructions on Panda, UR5e, iiwa14 and the Atlas leg and arm. The floor keeps the first
   // system well conditioned (1e7 at worst) where J is rank-deficient and the cost tiny.
   double mu = 0.1 * std::clamp(cost, 1e-6, 1.0) * std::max(max_diag, 1e-12);
-  // h_ and max_diag belong to the current J: after an accepted step only g is formed, and they
-  // are made when a step reads them (the k × k form, the damping cap of a rejected step). The
-  // m × m form needs neither: measured (callgrind, BM_Solve/near on Panda) −0.2k instructions a
-  // solve, the same bits.
-  bool diag_fresh = true;
-  auto fresh_diag = [&] {
-    if (!diag_fresh) Diagonal(J_, &h_, &max_diag);
-    diag_fresh = true;
-  };
   double nu = 2.0;
   int stalls = 0;
   std::vector<int>& free_idx = free_idx_;  // [0, nf): the free variables of an iteration
   if (static_cast<int>(free_idx.size()) < k) free_idx.resize(k);
   const int m = static_cast<int>(r_.size());
+  // h_ and max_diag belong to the current J: after an accepted step only g is formed, and they
+  // are made when a step reads them (the k × k form, the damping cap of a rejected step). The
+  // m × m form needs neither: measured (callgrind, BM_Solve/near on Panda) −0.2k instructions a
+  // solve, the same bits.
+  // Formed with g at once (one pass over J) where the step with every variable free would
+  // take the k × k form on the small kernels (e.g. UR5e: 6 variables, 6 residuals): formed
+  // apart, it cost UR5e +0.6 % instructions a solve.
+  const bool diag_with_g = !(2 * m < k) && !(m < k && m <= kSmallGram) &&
+                           k <= small_dense::kSmallDense;
+  bool diag_fresh = true;
+  auto fresh_diag = [&] {
+    if (!diag_fresh) Diagonal(J_, &h_, &max_diag);
+    diag_fresh = true;
+  };
   // Buffers of the step's maps (below), grown only: sizes for any free set of this problem.
   const Eigen::Index n_sys = std::max(k, m);
   if (A_.size() < n_sys * n_sys) A_.resize(n_sys * n_sys);
@@ -371,8 +376,8 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
         out.x = x_;
         return;
       }
-      Gradient(J_, r_, &g_, nullptr, nullptr);
-      diag_fresh = false;
+      Gradient(J_, r_, &g_, diag_with_g ? &h_ : nullptr, &max_diag);
+      diag_fresh = diag_with_g;
       const double t = 2.0 * rho - 1.0;
       mu *= std::max(1.0 / 3.0, 1.0 - t * t * t);
       nu = 2.0;

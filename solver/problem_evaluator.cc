@@ -80,6 +80,22 @@ void ClearColumns(int rows, double* full, Eigen::Index ld_full, const int* cols,
   }
 }
 
+// to[0, n) = from[0, n), with fixed-size forms for a point's 3 rows and a pose's 6 (an
+// evaluation with J of an arm copies one pose: Eigen's segment assignment of a run-time size
+// cost ~33 instructions, ~1 % of a UR5e solve; callgrind).
+template <int N>
+void CopyRowsN(const double* from, double* to) {
+  for (int i = 0; i < N; ++i) to[i] = from[i];
+}
+void CopyRows(int n, const double* from, double* to) {
+  switch (n) {
+    case 3: return CopyRowsN<3>(from, to);
+    case 6: return CopyRowsN<6>(from, to);
+    default:
+      for (int i = 0; i < n; ++i) to[i] = from[i];
+  }
+}
+
 // True if every entry is finite: each entry times zero is ±0 when it is finite and NaN when it
 // is infinite or NaN, so their sum is finite exactly then. One vectorised reduction, where
 // Eigen's allFinite tests the entries one by one with a branch each (callgrind: ~400
@@ -485,7 +501,7 @@ bool ProblemEvaluator::EvaluateUncounted(const Eigen::Ref<const Eigen::VectorXd>
                finite;
       ClearColumns(c.size, full, ld_full, locked_.data(), static_cast<int>(locked_.size()));
     }
-    if (keep) r_plain_.segment(c.row, c.size) = rs;
+    if (keep) CopyRows(c.size, rs.data(), r_plain_.data() + c.row);
     if (c.sqrt_w != 1.0) rs *= c.sqrt_w;
   }
   if (J && !all_free_) j_full_zero_ = true;
