@@ -78,6 +78,17 @@ add_executable(solver_benchmark solver_benchmark.cc allocation_counter.cc)
 target_link_libraries(solver_benchmark PRIVATE ikopt::ikopt benchmark::benchmark Ceres::ceres)
 target_compile_definitions(solver_benchmark PRIVATE IKOPT_MODELS_DIR="${IKOPT_MODELS_DIR}")
 target_compile_options(solver_benchmark PRIVATE ${IKOPT_WARNINGS})
+# scripts/overhead-time (the #17 overhead factor in CPU time) and solver_benchmark --iterations:
+# one short round; what it checks is in the test's docstring.
+if(IKOPT_BUILD_TESTS)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME bench.overhead_time
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/overhead_time_test.py
+      ${PROJECT_SOURCE_DIR}/scripts/overhead-time ${CMAKE_BINARY_DIR}
+      ${IKOPT_MODELS_DIR}/panda/panda.urdf ${CMAKE_CURRENT_BINARY_DIR}/overhead_time_test)
+  set_tests_properties(bench.overhead_time PROPERTIES LABELS unit TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "SKIPPED: models not found")
+endif()
 
 # Collision: the all-pairs self-distance query with gradients (objectives/collision_goal.h) on
 # the Panda's mesh hulls and the iiwa14's primitives.
