@@ -7,27 +7,16 @@ Prints "SKIPPED: models not found: CLIP" (CTest: skipped) when the CMU clip is a
 """
 import json
 import os
-import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from script_checks import Checks, run, skip_without  # noqa: E402
+
 script, ikopt, clip, limits, goals, tmp = sys.argv[1:7]
-if not os.path.exists(clip):
-    print("SKIPPED: models not found: " + clip)
-    sys.exit(0)
+skip_without(clip)
 os.makedirs(tmp, exist_ok=True)
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL: " + what)
-
-
-def run(cmd):
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    return p.returncode, p.stdout, p.stderr
-
+checks = Checks()
+check = checks.check
 
 # A short foot-lock edit (frames 0..5) of the goal file, for loading the rigs in animate.
 spec = json.load(open(goals))
@@ -108,5 +97,4 @@ rc, out, err = run([sys.executable, script, "--bvh", clip, "--out", os.path.join
                     "--joints", "0"])
 check(rc == 1 and "--joints: must be >= 1" in err, "bad --joints: exit %d, %r" % (rc, err))
 
-print("%d failures" % len(failures))
-sys.exit(1 if failures else 0)
+checks.finish()

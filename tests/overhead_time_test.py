@@ -9,27 +9,16 @@ Prints "SKIPPED: models not found: PANDA_URDF" (CTest: skipped) when the model i
 import json
 import math
 import os
-import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from script_checks import Checks, run, skip_without  # noqa: E402
+
 script, build, panda, tmp = sys.argv[1:5]
-if not os.path.exists(panda):
-    print("SKIPPED: models not found: " + panda)
-    sys.exit(0)
+skip_without(panda)
 os.makedirs(tmp, exist_ok=True)
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL: " + what)
-
-
-def run(cmd):
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    return p.returncode, p.stdout, p.stderr
-
+checks = Checks()
+check = checks.check
 
 out = os.path.join(tmp, "overhead_time.json")
 rc, stdout, stderr = run([sys.executable, script, "--build", build, "--rounds", "1",
@@ -67,7 +56,4 @@ rc, _, stderr = run([exe, "--iterations=x"])
 check(rc == 1 and "--iterations needs a positive integer, got 'x'" in stderr,
       "--iterations=x refused: %r" % stderr)
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
-print("overhead-time: OK")
+checks.finish()
