@@ -14,8 +14,11 @@ def skip_without(path):
 
 
 def run(cmd):
-    """(exit code, stdout, stderr) of cmd."""
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    """(exit code, stdout, stderr) of cmd; 127 and the reason if it cannot be started."""
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    except OSError as e:
+        return 127, "", "%s: %s" % (cmd[0], e)
     return p.returncode, p.stdout, p.stderr
 
 
