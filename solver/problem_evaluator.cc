@@ -305,7 +305,8 @@ void ProblemEvaluator::Compile() {
         row_dof_.resize(first);  // not a usable pattern: the rows are treated as dense
       }
       m_ += c.size;
-      plain_with_jacobian_ = plain_with_jacobian_ && t.objective->residual_independent_of_jacobian();
+      plain_with_jacobian_ =
+          plain_with_jacobian_ && t.objective->residual_independent_of_jacobian();
       soft_.push_back(c);
       if (!c.preference && t.weight > 0.0) level_goals_[l] = 1;
     }
