@@ -163,8 +163,7 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   auto evals_left = [&] {
     return budget.max_evaluations <= 0 || ev.evaluations() - eval_start < budget.max_evaluations;
   };
-  x_ = x0;
-  out.x = x_;
+  x_ = x0;  // out.x is set on every return below (a copy at the start was one more per attempt)
   // The goal test on the residual alone first: a start point that already meets the goals (a
   // solve at the goal, a tracking frame whose target has not moved) needs no Jacobian.
   // Measured (callgrind, solver_benchmark BM_SolveInto, Panda): at the goal 10.2k → 8.0k
@@ -174,10 +173,12 @@ void LmSolver::MinimizeInto(ProblemEvaluator& ev, const Eigen::VectorXd& x0,
   bool finite = ev.Evaluate(x_, &r_, nullptr);
   if (finite && (k == 0 || ev.GoalsMet(r_))) {
     out.stop = k == 0 ? LocalOutcome::Stop::kStationary : LocalOutcome::Stop::kGoalsMet;
+    out.x = x_;
     return;
   }
   if (!finite || !ev.CompleteJacobian(x_, &r_, &J_)) {
     out.stop = LocalOutcome::Stop::kNumerical;
+    out.x = x_;
     out.message = "lm: non-finite residual or Jacobian at the start point";
     return;
   }
