@@ -33,11 +33,10 @@ class AimGoal final : public FrameGoal {
           const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_FQ = Eigen::Vector3d::Zero());
 
   std::string type() const override { return "aim"; }
-
-  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 3; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
+  bool residual_independent_of_jacobian() const override { return true; }
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
   const Eigen::Vector3d& axis() const { return a_F_; }

@@ -26,11 +26,10 @@ class DirectionGoal final : public FrameGoal {
                 const Eigen::Vector3d& d_W);
 
   std::string type() const override { return "direction"; }
-
-  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 3; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
+  bool residual_independent_of_jacobian() const override { return true; }
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
  private:

@@ -17,11 +17,10 @@ class OrientationGoal final : public FrameGoal {
   OrientationGoal(const Skeleton& skeleton, FrameId frame, const Eigen::Matrix3d& R_WG);
 
   std::string type() const override { return "orientation"; }
-
-  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 3; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
+  bool residual_independent_of_jacobian() const override { return true; }
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
  private:

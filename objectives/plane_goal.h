@@ -38,11 +38,10 @@ class PlaneGoal final : public FrameGoal {
             const Eigen::Vector3d& p_FQ = Eigen::Vector3d::Zero());
 
   std::string type() const override { return "plane"; }
-
-  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 1; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
+  bool residual_independent_of_jacobian() const override { return true; }
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
   const Eigen::Vector3d& normal() const { return plane_.n_W; }

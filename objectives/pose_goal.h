@@ -23,11 +23,10 @@ class PoseGoal final : public FrameGoal {
            const Eigen::Isometry3d& X_FE = Eigen::Isometry3d::Identity());
 
   std::string type() const override { return "pose"; }
-
-  bool residual_independent_of_jacobian() const override { return true; }
   int num_residuals() const override { return 6; }
   void Evaluate(const Kinematics& kin, Eigen::Ref<Eigen::VectorXd> r,
                 Eigen::Ref<Eigen::MatrixXd>* J) const override;
+  bool residual_independent_of_jacobian() const override { return true; }
   GoalError ErrorOf(const Eigen::Ref<const Eigen::VectorXd>& r) const override;
 
   const Eigen::Isometry3d& target() const { return X_WT_; }

@@ -204,7 +204,8 @@ class ProblemEvaluator {
   // evaluating them again. The same bits: the same objective at the same poses, asked alike.
   // An evaluation with J keeps them too when every soft term's residual_independent_of_jacobian()
   // (plain_with_jacobian_): the report at the answer of a solve, whose last evaluation had J,
-  // then evaluates no term again (callgrind, BM_Solve/near on Panda: −0.5k instructions a solve).
+  // then evaluates no term again (callgrind, Panda: −0.3k instructions a near solve, −0.1k a
+  // mid-limit one).
   Eigen::VectorXd r_plain_;
   int plain_levels_ = 0;
   bool plain_with_jacobian_ = false;

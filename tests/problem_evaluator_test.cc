@@ -2,8 +2,8 @@
 //
 // ProblemEvaluator: the evaluation without a Jacobian, its completion (CompleteJacobian) and
 // the Report() that takes the residuals an evaluation kept at the same θ (without J, or with J
-// when no term's residual depends on it) give, bit
-// for bit, what a fresh evaluator computes; what was kept never outlives its θ or its problem.
+// when no term's residual depends on it) give, bit for bit, what a fresh evaluator computes;
+// what was kept never outlives its θ or its problem.
 #include "solver/problem_evaluator.h"
 
 #include <gtest/gtest.h>
