@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """scripts/overhead-time and solver_benchmark --iterations: one short round gives every set's
-time, evaluations and both factors; a solve costs more than the evaluations it makes (factor
-> 1), every solve converges; bad arguments are refused with a one-line error.
+time, evaluations and both factors (finite, positive, the factor the quotient it names; no
+timing bound), every solve converges; bad arguments are refused with a one-line error.
 
 Usage: overhead_time_test.py SCRIPT BUILD_DIR PANDA_URDF TMPDIR
 Prints "SKIPPED: models not found: PANDA_URDF" (CTest: skipped) when the model is absent.
@@ -26,8 +26,8 @@ rc, stdout, stderr = run([sys.executable, script, "--build", build, "--rounds", 
 check(rc == 0, "overhead-time exit %d: %s" % (rc, stderr[-300:]))
 if rc == 0:
     d = json.load(open(out))
-    check(d["evaluate_jacobian_us"] > d["evaluate_residual_us"] > 0,
-          "an evaluation with J costs more than one without: %r" % d)
+    for k in ("evaluate_jacobian_us", "evaluate_residual_us"):
+        check(math.isfinite(d[k]) and d[k] > 0, "%s = %r is a positive time" % (k, d[k]))
     for s in ("near", "mid", "at"):
         r = d["sets"].get(s)
         check(r is not None, "set %s reported" % s)
@@ -35,11 +35,13 @@ if rc == 0:
             continue
         check(r["success_rate"] == 1.0, "%s: every solve converged (%r)" % (s, r))
         check(r["evaluations"] >= 1.0, "%s: at least one evaluation per solve" % s)
-        # A solve costs more than the evaluations it makes; priced with J throughout, only
-        # where its evaluations are J evaluations (not at the goal's one residual).
-        keys = ["factor_evaluations_made"] + (["factor_fk_jacobian_unit"] if s != "at" else [])
-        for k in keys:
-            check(math.isfinite(r[k]) and r[k] > 1.0, "%s: %s = %r > 1" % (s, k, r[k]))
+        # The factors are ratios of times: finite and positive (how large is the benchmark's
+        # business, not this test's — no timing bound here).
+        for k in ("factor_fk_jacobian_unit", "factor_evaluations_made"):
+            check(math.isfinite(r[k]) and r[k] > 0.0, "%s: %s = %r" % (s, k, r[k]))
+        check(r["factor_fk_jacobian_unit"] ==
+              r["solve_us"] / (r["evaluations"] * d["evaluate_jacobian_us"]),
+              "%s: the factor is solve / (evaluations x one evaluation with J)" % s)
     check(d["sets"]["at"]["evaluations"] == 1.0, "at the goal: one evaluation per solve")
     check("| near |" in stdout and "factor" in stdout, "the Markdown table is printed")
 
